@@ -1,0 +1,114 @@
+"""Shared base of the examples: a PySPH Application around our scheme.
+
+Every example is a :class:`ISPHApp`; all of PySPH's command-line options
+work. Added here: the scheme's options, the time-step check before
+compiling, ``results.json`` and a one-line error with exit status 2 for bad
+input (:func:`main`).
+"""
+import json
+import os
+import sys
+
+import numpy as np
+from pysph.solver.application import Application
+
+from .errors import ISPHError
+from .scheme import ISPHBinghamScheme
+
+
+class ISPHApp(Application):
+    """Base Application. Subclasses set ``dim``, ``scheme_defaults`` and
+    ``solver_defaults`` and implement ``create_particles``."""
+
+    dim = 2
+    scheme_defaults = {}
+    solver_defaults = dict(dt=1e-3, tf=1.0)
+    periodic = False
+
+    def create_scheme(self):
+        return ISPHBinghamScheme(
+            fluids=['fluid'], boundaries=['boundary'], walls=['wall'],
+            dim=self.dim, periodic=self.periodic, **self.scheme_defaults)
+
+    def configure_scheme(self):
+        self.scheme.configure(**self.scheme_overrides())
+        self.scheme.configure_solver(**self.solver_kwargs())
+
+    @property
+    def dx(self):
+        return self.scheme.dx
+
+    @property
+    def hdx(self):
+        return self.scheme.hdx
+
+    @property
+    def rho0(self):
+        return self.scheme.rho0
+
+    def scheme_overrides(self):
+        """Values the example derives from its own options (e.g. gy = -g)."""
+        return {}
+
+    def solver_kwargs(self):
+        return dict(self.solver_defaults)
+
+    def _configure_solver(self):
+        opts = self.options
+        dt = opts.time_step if opts.time_step is not None else self.solver.dt
+        self.scheme.check_time_step(dt)
+        super()._configure_solver()
+
+    # Results -------------------------------------------------------------
+    def results_path(self):
+        return os.path.join(self.output_dir, 'results.json')
+
+    def write_results(self, results):
+        """Write named observables to results.json (atomic rename)."""
+        path = self.results_path()
+        tmp = path + '.tmp'
+        with open(tmp, 'w') as f:
+            json.dump(_jsonable(results), f, indent=2, sort_keys=True)
+        os.replace(tmp, path)
+        return path
+
+    def ppe_stats(self):
+        """Summary of the PPE solves of this run (empty when not run here)."""
+        integ = getattr(self.scheme, 'integrator', None)
+        if integ is None or not integ.ppe.history:
+            return {}
+        s = integ.ppe.stats()
+        it = np.array(s['iterations'])
+        return dict(solver=integ.ppe.solver.name, solves=len(it),
+                    iterations_mean=float(it.mean()),
+                    iterations_max=int(it.max()),
+                    residual_max=float(np.max(s['residual'])),
+                    unknowns_mean=float(np.mean(s['unknowns'])),
+                    dt_min=float(np.min(s['dt'])),
+                    dt_max=float(np.max(s['dt'])))
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, (np.floating,)):
+        return float(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    return obj
+
+
+def main(app_cls, argv=None):
+    """Run an example and its post_process; bad input -> one line, exit 2."""
+    try:
+        app = app_cls()
+        app.run(argv)
+        app.post_process(app.info_filename)
+    except ISPHError as e:
+        print('error: %s' % e, file=sys.stderr)
+        sys.exit(2)
+    return app

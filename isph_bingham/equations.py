@@ -1,0 +1,486 @@
+"""SPH equations of the ISPH-Bingham projection method (SPEC.md section 3).
+
+Sections, in the order a time step uses them:
+
+1. no-slip ghost velocity of the solid particles
+2. velocity gradient -> strain rate -> Pi -> eta_eff -> stress -> divergence
+3. particle number density
+4. PPE rows (strided) and source
+5. solid pressure and the symmetric pressure gradient
+
+Conventions (PySPH): ``XIJ = x_i - x_j``, ``DWIJ = grad_i W_ij``; a 3x3
+tensor ``T`` is stored with stride 9 as ``T[9*i + 3*a + b] = T_ab``. Particle
+volume is ``V_j = m_j / rho_j``. Solid (``boundary`` and ``wall``) arrays hold
+their no-slip *ghost* velocity in ``u, v, w``; the walls themselves are at
+rest.
+"""
+from math import fabs  # noqa: F401 (compiled code uses libc's fabs)
+
+from compyle.api import declare
+from pysph.sph.equation import Equation
+
+from .rheology import effective_viscosity, is_yielded
+
+
+# ---------------------------------------------------------------------------
+# 1. No-slip ghost velocity
+# ---------------------------------------------------------------------------
+class GhostVelocity(Equation):
+    r"""**No-slip ghost velocity of a solid particle**
+
+    The velocity of the fluid, Shepard-interpolated to the solid particle, is
+    mirrored so that the interpolated velocity vanishes on the wall surface
+    (Eq. (22) in [Adami2012], wall at rest):
+
+    .. math::
+        \mathbf{u}_w = -\frac{\sum_f \mathbf{u}_f W_{wf}}{\sum_f W_{wf}}
+
+    Solid particles with no fluid neighbour get zero velocity.
+    Requires ``wsum`` on the destination.
+    """
+
+    def initialize(self, d_idx, d_u, d_v, d_w, d_wsum):
+        d_u[d_idx] = 0.0
+        d_v[d_idx] = 0.0
+        d_w[d_idx] = 0.0
+        d_wsum[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_u, d_v, d_w, d_wsum, s_u, s_v, s_w, WIJ):
+        d_u[d_idx] += s_u[s_idx] * WIJ
+        d_v[d_idx] += s_v[s_idx] * WIJ
+        d_w[d_idx] += s_w[s_idx] * WIJ
+        d_wsum[d_idx] += WIJ
+
+    def post_loop(self, d_idx, d_u, d_v, d_w, d_wsum):
+        if d_wsum[d_idx] > 1e-12:
+            d_u[d_idx] = -d_u[d_idx] / d_wsum[d_idx]
+            d_v[d_idx] = -d_v[d_idx] / d_wsum[d_idx]
+            d_w[d_idx] = -d_w[d_idx] / d_wsum[d_idx]
+
+
+# ---------------------------------------------------------------------------
+# 2. Viscous term from first derivatives only (Sakai's two-stage operator)
+# ---------------------------------------------------------------------------
+class StrainRateStress(Equation):
+    r"""**Velocity gradient, strain rate, Pi, effective viscosity and stress**
+
+    SPEC.md section 3 step 1 and eq. (17):
+
+    .. math::
+        L_i = \sum_j V_j (\mathbf{u}_j - \mathbf{u}_i)\otimes\nabla_i W_{ij},
+        \quad D = \tfrac12 (L + L^T), \quad \Pi = 2 D:D,
+
+    .. math::
+        \tau_i = 2\,\eta_\mathrm{eff}(\Pi_i)\, D_i
+
+    with :math:`\eta_\mathrm{eff}` from :func:`rheology.effective_viscosity`
+    (eqs. (14)-(16)). Writes ``gradv`` (stride 9), ``tau`` (stride 9),
+    ``Pi``, ``eta_eff`` and ``yielded`` (1 yielded, 0 plug).
+    """
+
+    def __init__(self, dest, sources, tau_y=0.0, eta_p=1e-3, beta=0.5,
+                 law=0, m_reg=1000.0):
+        self.tau_y = tau_y
+        self.eta_p = eta_p
+        self.beta = beta
+        self.law = law
+        self.m_reg = m_reg
+        super().__init__(dest, sources)
+
+    def _get_helpers_(self):
+        return [effective_viscosity, is_yielded]
+
+    def initialize(self, d_idx, d_gradv):
+        i = declare('int')
+        for i in range(9):
+            d_gradv[9 * d_idx + i] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_u, d_v, d_w, s_u, s_v, s_w,
+             d_gradv, DWIJ):
+        a, b = declare('int', 2)
+        uji = declare('matrix(3)')
+        Vj = s_m[s_idx] / s_rho[s_idx]
+        uji[0] = s_u[s_idx] - d_u[d_idx]
+        uji[1] = s_v[s_idx] - d_v[d_idx]
+        uji[2] = s_w[s_idx] - d_w[d_idx]
+        for a in range(3):
+            for b in range(3):
+                d_gradv[9 * d_idx + 3 * a + b] += Vj * uji[a] * DWIJ[b]
+
+    def post_loop(self, d_idx, d_gradv, d_tau, d_Pi, d_eta_eff, d_yielded):
+        a, b = declare('int', 2)
+        Dab = 0.0
+        Pi = 0.0
+        for a in range(3):
+            for b in range(3):
+                Dab = 0.5 * (d_gradv[9 * d_idx + 3 * a + b] +
+                             d_gradv[9 * d_idx + 3 * b + a])
+                Pi += 2.0 * Dab * Dab
+        eta = effective_viscosity(Pi, self.tau_y, self.eta_p, self.beta,
+                                  self.law, self.m_reg)
+        d_Pi[d_idx] = Pi
+        d_eta_eff[d_idx] = eta
+        d_yielded[d_idx] = is_yielded(Pi, self.tau_y, self.eta_p, self.beta)
+        for a in range(3):
+            for b in range(3):
+                d_tau[9 * d_idx + 3 * a + b] = eta * (
+                    d_gradv[9 * d_idx + 3 * a + b] +
+                    d_gradv[9 * d_idx + 3 * b + a])
+
+
+class StressDivergence(Equation):
+    r"""**Divergence of the deviatoric stress, plus gravity**
+
+    Momentum-conserving symmetric first derivative of the stress (the
+    viscous part of eq. (2)):
+
+    .. math::
+        \left(\frac{\nabla\cdot\tau}{\rho}\right)_i = \sum_j m_j
+        \left(\frac{\tau_i}{\rho_i^2} + \frac{\tau_j}{\rho_j^2}\right)
+        \cdot\nabla_i W_{ij}
+
+    Sets ``au, av, aw`` to this plus the body force ``(gx, gy, gz)``.
+    """
+
+    def __init__(self, dest, sources, gx=0.0, gy=0.0, gz=0.0):
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] = self.gx
+        d_av[d_idx] = self.gy
+        d_aw[d_idx] = self.gz
+
+    def loop(self, d_idx, s_idx, d_rho, s_rho, s_m, d_tau, s_tau, d_au, d_av,
+             d_aw, DWIJ):
+        a, b = declare('int', 2)
+        acc = declare('matrix(3)')
+        ri = 1.0 / (d_rho[d_idx] * d_rho[d_idx])
+        rj = 1.0 / (s_rho[s_idx] * s_rho[s_idx])
+        for a in range(3):
+            acc[a] = 0.0
+            for b in range(3):
+                acc[a] += (d_tau[9 * d_idx + 3 * a + b] * ri +
+                           s_tau[9 * s_idx + 3 * a + b] * rj) * DWIJ[b]
+        d_au[d_idx] += s_m[s_idx] * acc[0]
+        d_av[d_idx] += s_m[s_idx] * acc[1]
+        d_aw[d_idx] += s_m[s_idx] * acc[2]
+
+
+class BodyForce(Equation):
+    """**Gravity only**: ``au = gx`` etc., for runs without a viscous term."""
+
+    def __init__(self, dest, sources=None, gx=0.0, gy=0.0, gz=0.0):
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] = self.gx
+        d_av[d_idx] = self.gy
+        d_aw[d_idx] = self.gz
+
+
+# ---------------------------------------------------------------------------
+# 3. Particle number density
+# ---------------------------------------------------------------------------
+class FluidNumberDensity(Equation):
+    """**Fluid part of the number density**, ``nf`` (wet/dry solid test)."""
+
+    def initialize(self, d_idx, d_nf):
+        d_nf[d_idx] = 0.0
+
+    def loop(self, d_idx, d_nf, WIJ):
+        d_nf[d_idx] += WIJ
+
+
+class NumberDensity(Equation):
+    r"""**Particle number density** (SPEC.md section 3, self term included)
+
+    .. math:: n_i = \sum_j W(|\mathbf{x}_i - \mathbf{x}_j|, h)
+
+    over fluid, boundary and wall particles. Incompressibility is
+    :math:`n = n_0` with ``n0`` the interior value of the initial lattice.
+    """
+
+    def initialize(self, d_idx, d_n):
+        d_n[d_idx] = 0.0
+
+    def loop(self, d_idx, d_n, WIJ):
+        d_n[d_idx] += WIJ
+
+
+class VelocityDivergence(Equation):
+    r"""**Divergence of the predicted velocity** (for the mixed PPE source)
+
+    .. math::
+        (\nabla\cdot\mathbf{u}^*)_i = \sum_j V_j (\mathbf{u}^*_j -
+        \mathbf{u}^*_i)\cdot\nabla_i W_{ij}
+
+    ``solid_source = 1`` for solid sources (at rest: ``u_j = 0``, their
+    ghost velocity is not used); ``rest = 1`` for a solid destination.
+    Requires ``divu``; initialise it with :class:`ZeroDivergence`.
+    """
+
+    def __init__(self, dest, sources, rest=0, solid_source=0):
+        self.rest = rest
+        self.solid_source = solid_source
+        super().__init__(dest, sources)
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_u, d_v, d_w, s_u, s_v, s_w,
+             d_divu, DWIJ):
+        fi = 1.0 - self.rest
+        fj = 1.0 - self.solid_source
+        du = fj * s_u[s_idx] - fi * d_u[d_idx]
+        dv = fj * s_v[s_idx] - fi * d_v[d_idx]
+        dw = fj * s_w[s_idx] - fi * d_w[d_idx]
+        d_divu[d_idx] += s_m[s_idx] / s_rho[s_idx] * (
+            du * DWIJ[0] + dv * DWIJ[1] + dw * DWIJ[2])
+
+
+class ZeroDivergence(Equation):
+    """Sets ``divu = 0`` before the :class:`VelocityDivergence` sums."""
+
+    def initialize(self, d_idx, d_divu):
+        d_divu[d_idx] = 0.0
+
+
+# ---------------------------------------------------------------------------
+# 4. PPE rows and source
+# ---------------------------------------------------------------------------
+class PPERows(Equation):
+    r"""**Rows of the pressure Poisson equation** (eqs. (12)-(13))
+
+    The Laplacian of Sakai et al. in matrix form, ``A = -<lap>``:
+
+    .. math::
+        c_{ij} = \frac{2 V_j |\mathbf{x}_{ij}\cdot\nabla_i W_{ij}|}
+                 {|\mathbf{x}_{ij}|^2 + \epsilon^2},\qquad
+        A_{ii} = \sum_j c_{ij},\quad A_{ij} = -c_{ij}
+
+    and the source :math:`b_i = \gamma\,(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0`
+    so that :math:`A p = b` is eq. (12) (``gamma`` = ``relax`` is 1 in the
+    paper). A solid (boundary) row, ``solid = 1``, uses its own initial
+    number density as reference instead of n0 (its support is cut by the
+    free surface at rest), and is Dirichlet when it is dry (``nf``, the
+    fluid part of its number density, is zero). With ``mixed = 1`` the source is the stabilised mix
+    :math:`b_i = -(\rho_0/\Delta t)(\nabla\cdot\mathbf{u}^*)_i +
+    \gamma(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0` (divergence-free projection
+    plus a relaxed density correction, as in Asai et al. 2012). A particle with :math:`n^*_i < \beta_s n_0` is on the free surface
+    (``surf = 1``, Dirichlet p = 0).
+
+    Off-diagonal entries go to the strided properties ``ppe_col`` (global
+    column: ``s_ppe_off[0] + s_pid``) and ``ppe_val``, ``stride`` per row;
+    ``ppe_nnz`` counts *all* neighbours, so a count above ``stride`` reveals
+    an overflow (checked in :mod:`ppe`, never silent).
+    """
+
+    def __init__(self, dest, sources, rho0=1000.0, beta_s=0.97, relax=1.0,
+                 mixed=0, solid=0, stride=64):
+        self.solid = solid
+        self.rho0 = rho0
+        self.beta_s = beta_s
+        self.relax = relax
+        self.mixed = mixed
+        self.stride = stride
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag):
+        d_ppe_nnz[d_idx] = 0
+        d_ppe_diag[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, s_pid, s_ppe_off, d_ppe_nnz,
+             d_ppe_diag, d_ppe_col, d_ppe_val, XIJ, DWIJ, R2IJ, HIJ):
+        k = declare('int')
+        if R2IJ > 1e-24:
+            xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
+            # Eq. (13): eps^2 = (0.01 h)^2 keeps close pairs finite.
+            c = 2.0 * s_m[s_idx] / s_rho[s_idx] * fabs(xdw) / (
+                R2IJ + 1e-4 * HIJ * HIJ)
+            d_ppe_diag[d_idx] += c
+            k = d_ppe_nnz[d_idx]
+            if k < self.stride:
+                d_ppe_col[d_idx * self.stride + k] = s_ppe_off[0] + s_pid[s_idx]
+                d_ppe_val[d_idx * self.stride + k] = c
+            d_ppe_nnz[d_idx] = k + 1
+
+    def post_loop(self, d_idx, d_n, d_n_ref, d_nf, d_surf, d_ppe_rhs, d_divu,
+                  dt):
+        # Reference number density: n0 for fluid (set at start); for a solid
+        # particle its own value in the initial configuration, recorded at
+        # the first evaluation (d_n_ref < 0 until then).
+        if d_n_ref[d_idx] < 0.0:
+            d_n_ref[d_idx] = d_n[d_idx]
+        nref = d_n_ref[d_idx]
+        d_surf[d_idx] = 0.0
+        if d_n[d_idx] < self.beta_s * nref:
+            d_surf[d_idx] = 1.0
+        if self.solid == 1 and d_nf[d_idx] < 1e-6 * nref:
+            d_surf[d_idx] = 1.0      # a dry solid particle: p = 0
+        # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>.
+        d_ppe_rhs[d_idx] = self.relax * self.rho0 / (dt * dt) * (
+            d_n[d_idx] - nref) / nref
+        if self.mixed == 1:
+            d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]
+
+
+# ---------------------------------------------------------------------------
+# 5. Pressure of the dummy walls and the pressure gradient
+# ---------------------------------------------------------------------------
+class WallPressure(Equation):
+    r"""**Pressure of the outer (dummy) wall particles**
+
+    The wall layers outside the PPE need a pressure so that the symmetric
+    gradient near a wall sees a full kernel support. It is extrapolated from
+    the fluid with the hydrostatic correction of Eq. (27) in [Adami2012]
+    (walls at rest):
+
+    .. math::
+        p_w = \frac{\sum_f p_f W_{wf} + \mathbf{g}\cdot\sum_f \rho_f
+        \mathbf{x}_{wf} W_{wf}}{\sum_f W_{wf}}
+
+    clamped at zero (a wall pushes, it does not pull).
+    """
+
+    def __init__(self, dest, sources, gx=0.0, gy=0.0, gz=0.0):
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_p, d_wsum):
+        d_p[d_idx] = 0.0
+        d_wsum[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_p, d_wsum, s_p, s_rho, XIJ, WIJ):
+        gdotx = self.gx * XIJ[0] + self.gy * XIJ[1] + self.gz * XIJ[2]
+        d_p[d_idx] += (s_p[s_idx] + s_rho[s_idx] * gdotx) * WIJ
+        d_wsum[d_idx] += WIJ
+
+    def post_loop(self, d_idx, d_p, d_wsum):
+        if d_wsum[d_idx] > 1e-12:
+            d_p[d_idx] /= d_wsum[d_idx]
+        # A wall pushes, it does not pull: above a free surface the
+        # hydrostatic correction would give p_w < 0 and suck fluid in.
+        if d_p[d_idx] < 0.0:
+            d_p[d_idx] = 0.0
+
+
+class GradientCorrection(Equation):
+    r"""**Kernel gradient correction matrix** (Bonet & Lok 1999)
+
+    .. math::
+        M_i = \left(\sum_j V_j (\mathbf{x}_j - \mathbf{x}_i)\otimes
+        \nabla_i W_{ij}\right)^{-1}
+
+    stored with stride 9 in ``gcm``; with it :math:`M_i \sum_j V_j
+    (p_j - p_i)\nabla_i W_{ij}` is exact for a linear field even where the
+    kernel support is cut by the free surface. Only the leading ``dim`` x
+    ``dim`` block is inverted (the rest is the identity).
+    """
+
+    def __init__(self, dest, sources, dim=2):
+        self.dim = dim
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_gcm):
+        i = declare('int')
+        for i in range(9):
+            d_gcm[9 * d_idx + i] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_gcm, XIJ, DWIJ):
+        a, b = declare('int', 2)
+        Vj = s_m[s_idx] / s_rho[s_idx]
+        for a in range(3):
+            for b in range(3):
+                d_gcm[9 * d_idx + 3 * a + b] -= Vj * XIJ[a] * DWIJ[b]
+
+    def post_loop(self, d_idx, d_gcm):
+        a, b = declare('int', 2)
+        m = declare('matrix(9)')
+        for a in range(9):
+            m[a] = d_gcm[9 * d_idx + a]
+        for a in range(3):
+            for b in range(3):
+                if a >= self.dim or b >= self.dim:
+                    m[3 * a + b] = 1.0 if a == b else 0.0
+        det = (m[0] * (m[4] * m[8] - m[5] * m[7]) -
+               m[1] * (m[3] * m[8] - m[5] * m[6]) +
+               m[2] * (m[3] * m[7] - m[4] * m[6]))
+        if fabs(det) < 1e-6:
+            # too few neighbours to correct: leave the identity
+            for a in range(3):
+                for b in range(3):
+                    d_gcm[9 * d_idx + 3 * a + b] = 1.0 if a == b else 0.0
+        else:
+            d_gcm[9 * d_idx + 0] = (m[4] * m[8] - m[5] * m[7]) / det
+            d_gcm[9 * d_idx + 1] = (m[2] * m[7] - m[1] * m[8]) / det
+            d_gcm[9 * d_idx + 2] = (m[1] * m[5] - m[2] * m[4]) / det
+            d_gcm[9 * d_idx + 3] = (m[5] * m[6] - m[3] * m[8]) / det
+            d_gcm[9 * d_idx + 4] = (m[0] * m[8] - m[2] * m[6]) / det
+            d_gcm[9 * d_idx + 5] = (m[2] * m[3] - m[0] * m[5]) / det
+            d_gcm[9 * d_idx + 6] = (m[3] * m[7] - m[4] * m[6]) / det
+            d_gcm[9 * d_idx + 7] = (m[1] * m[6] - m[0] * m[7]) / det
+            d_gcm[9 * d_idx + 8] = (m[0] * m[4] - m[1] * m[3]) / det
+
+
+class PressureGradient(Equation):
+    r"""**Pressure gradient of the correction step**
+
+    The symmetric form of eqs. (8)-(9) conserves linear and angular
+    momentum:
+
+    .. math::
+        \left(\frac{\nabla p}{\rho}\right)_i = \sum_j m_j
+        \left(\frac{p_i}{\rho_i^2} + \frac{p_j}{\rho_j^2}\right)
+        \nabla_i W_{ij}
+
+    On a free-surface particle (``surf = 1``, p = 0) its kernel support is
+    cut and this sum gives only about half of the true gradient, so the
+    surface layer is not held up against gravity and falls into the fluid.
+    With ``surface_correction = 1`` a surface particle uses instead the
+    corrected form :math:`M_i\sum_j V_j (p_j - p_i)\nabla_i W_{ij}/\rho_i`
+    (:class:`GradientCorrection`), exact for a linear pressure.
+
+    Sets ``au, av, aw`` to :math:`-(\nabla p/\rho)_i`.
+    """
+
+    def __init__(self, dest, sources, surface_correction=0):
+        self.surface_correction = surface_correction
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] = 0.0
+        d_av[d_idx] = 0.0
+        d_aw[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_p, s_p, d_rho, s_rho, s_m, d_au, d_av,
+             d_aw, d_surf, DWIJ):
+        if self.surface_correction == 1 and d_surf[d_idx] > 0.5:
+            fac = -s_m[s_idx] / s_rho[s_idx] * (s_p[s_idx] - d_p[d_idx]) / \
+                d_rho[d_idx]
+        else:
+            fac = -s_m[s_idx] * (
+                d_p[d_idx] / (d_rho[d_idx] * d_rho[d_idx]) +
+                s_p[s_idx] / (s_rho[s_idx] * s_rho[s_idx]))
+        d_au[d_idx] += fac * DWIJ[0]
+        d_av[d_idx] += fac * DWIJ[1]
+        d_aw[d_idx] += fac * DWIJ[2]
+
+    def post_loop(self, d_idx, d_au, d_av, d_aw, d_surf, d_gcm):
+        a = declare('int')
+        g = declare('matrix(3)')
+        if self.surface_correction == 1 and d_surf[d_idx] > 0.5:
+            g[0] = d_au[d_idx]
+            g[1] = d_av[d_idx]
+            g[2] = d_aw[d_idx]
+            a = 9 * d_idx
+            d_au[d_idx] = d_gcm[a] * g[0] + d_gcm[a + 1] * g[1] + \
+                d_gcm[a + 2] * g[2]
+            d_av[d_idx] = d_gcm[a + 3] * g[0] + d_gcm[a + 4] * g[1] + \
+                d_gcm[a + 5] * g[2]
+            d_aw[d_idx] = d_gcm[a + 6] * g[0] + d_gcm[a + 7] * g[1] + \
+                d_gcm[a + 8] * g[2]

@@ -1,0 +1,115 @@
+"""Hydrostatic tank: water at rest in an open tank, run for a long time.
+
+What:      a column of water of height H and width W at rest in a tank with
+           no-slip walls, under gravity g.
+Reference: p = rho0 g (H - y) (exact), u = 0, no particle crosses a wall.
+Cost:      defaults (H/dx = 40, 1600 particles, 2 s, dt = 2 ms, 1000 steps)
+           take about a minute on one core, compilation included.
+Run:       isph-bingham run hydrostatic_tank [--height 1 --width 1 --dx 0.025]
+           python -m isph_bingham.examples.hydrostatic_tank --tf 2
+Results:   results.json (p_rms_error, p_rms_error_all, u_max, escaped, ...)
+           and hydrostatic_tank.png (pressure against depth; max |u| in time).
+
+The pressure error is RMS(p - rho0 g (H - y)) / (rho0 g H) over the interior
+fluid particles (farther than 2h from the free surface and the walls);
+``p_rms_error_all`` is the same over every fluid particle.
+"""
+import os
+
+import numpy as np
+
+from isph_bingham.app import ISPHApp, main
+from isph_bingham.errors import InputError
+from isph_bingham.geometry import tank
+
+
+class HydrostaticTank(ISPHApp):
+    scheme_defaults = dict(dx=0.025, rho0=1000.0, eta_p=1e-3)
+    solver_defaults = dict(dt=2e-3, tf=2.0, pfreq=100)
+
+    def add_user_options(self, group):
+        group.add_argument('--height', type=float, default=1.0,
+                           help='water depth H [m]')
+        group.add_argument('--width', type=float, default=1.0,
+                           help='tank (and water) width W [m]')
+        group.add_argument('--g', type=float, default=9.81,
+                           help='gravity [m/s^2]')
+
+    def consume_user_options(self):
+        o = self.options
+        self.H, self.W, self.g = o.height, o.width, o.g
+        if not self.g > 0:
+            raise InputError('--g = %r m/s^2 must be > 0' % self.g)
+
+    def scheme_overrides(self):
+        return dict(gy=-self.g)
+
+    def create_particles(self):
+        fluid, boundary, wall = tank(self.W, self.H, self.W, 1.2 * self.H,
+                                     self.dx, self.rho0, self.hdx)
+        arrays = [fluid, boundary, wall]
+        self.scheme.setup_properties(arrays)
+        return arrays
+
+    def post_process(self, info_fname):
+        from pysph.solver.utils import iter_output, load
+        self.read_info(info_fname)
+        files = self.output_files
+        if not files:
+            return
+        rho, g, H, W = self.rho0, self.g, self.H, self.W
+        t_series, umax_series = [], []
+        for sd, fluid in iter_output(files, 'fluid'):
+            t_series.append(sd['t'])
+            umax_series.append(float(np.sqrt(
+                fluid.u ** 2 + fluid.v ** 2).max()))
+        data = load(files[-1])
+        f = data['arrays']['fluid']
+        p_ex = rho * g * (H - f.y)
+        h = self.hdx * self.dx
+        interior = ((f.x > 2 * h) & (f.x < W - 2 * h) & (f.y > 2 * h) &
+                    (f.y < H - 2 * h))
+        scale = rho * g * H
+        err_int = np.sqrt(np.mean((f.p[interior] - p_ex[interior]) ** 2))
+        err_all = np.sqrt(np.mean((f.p - p_ex) ** 2))
+        tol = 1e-9
+        escaped = int(np.sum((f.x < -tol) | (f.x > W + tol) | (f.y < -tol)))
+        u_ref = np.sqrt(g * H)
+        res = dict(
+            scene='hydrostatic_tank', H=H, W=W, dx=self.dx, hdx=self.hdx,
+            H_over_dx=H / self.dx, n_fluid=len(f.x), t_final=data['solver_data']['t'],
+            steps=data['solver_data']['count'],
+            p_rms_error=err_int / scale, p_rms_error_all=err_all / scale,
+            u_max=max(umax_series), u_max_over_sqrt_gH=max(umax_series) / u_ref,
+            u_max_final=umax_series[-1], escaped=escaped,
+            time=t_series, u_max_series=umax_series, ppe=self.ppe_stats())
+        self.write_results(res)
+        self._plot(f, p_ex, interior, t_series, umax_series, u_ref)
+
+    def _plot(self, f, p_ex, interior, t, umax, u_ref):
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+        ax[0].plot(f.p / 1e3, f.y, '.', ms=2, label='ISPH (all fluid)')
+        ax[0].plot(f.p[interior] / 1e3, f.y[interior], '.', ms=2,
+                   label='ISPH (interior)')
+        yy = np.linspace(0, self.H, 50)
+        ax[0].plot(self.rho0 * self.g * (self.H - yy) / 1e3, yy, 'k-',
+                   label=r'$\rho g (H - y)$')
+        ax[0].set_xlabel('p [kPa]')
+        ax[0].set_ylabel('y [m]')
+        ax[0].legend()
+        ax[1].semilogy(t, np.maximum(np.array(umax) / u_ref, 1e-12), 'o-')
+        ax[1].axhline(0.01, color='r', ls='--', label='1 % limit')
+        ax[1].set_xlabel('t [s]')
+        ax[1].set_ylabel(r'max $|u| / \sqrt{gH}$')
+        ax[1].legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(self.output_dir, 'hydrostatic_tank.png'),
+                    dpi=100)
+        plt.close(fig)
+
+
+if __name__ == '__main__':
+    main(HydrostaticTank)

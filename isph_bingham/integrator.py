@@ -1,0 +1,94 @@
+"""The projection time step (paper Fig. 3, SPEC.md section 3).
+
+``one_timestep`` is pasted by PySPH into generated Cython; the global PPE
+solve is Python, reached through ``self.integrator`` (this object).
+"""
+import numpy as np
+from compyle.profile import profile_ctx
+from pysph.sph.integrator import Integrator
+from pysph.sph.integrator_step import IntegratorStep
+
+from .ppe import set_offsets
+
+
+class ProjectionStep(IntegratorStep):
+    """Fluid update of the projection method.
+
+    stage1 (predict, eq. (11)): ``u* = u + dt a_visc``, ``x* = x + dt u*``.
+    stage2 (correct): ``u' = dt a_p``; ``u = u* + u'``, ``x = x* + dt u'``.
+    """
+
+    def stage1(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_au, d_av, d_aw,
+               dt):
+        d_u[d_idx] += dt * d_au[d_idx]
+        d_v[d_idx] += dt * d_av[d_idx]
+        d_w[d_idx] += dt * d_aw[d_idx]
+        d_x[d_idx] += dt * d_u[d_idx]
+        d_y[d_idx] += dt * d_v[d_idx]
+        d_z[d_idx] += dt * d_w[d_idx]
+
+    def stage2(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_au, d_av, d_aw,
+               dt):
+        d_u[d_idx] += dt * d_au[d_idx]
+        d_v[d_idx] += dt * d_av[d_idx]
+        d_w[d_idx] += dt * d_aw[d_idx]
+        d_x[d_idx] += dt * dt * d_au[d_idx]
+        d_y[d_idx] += dt * dt * d_av[d_idx]
+        d_z[d_idx] += dt * dt * d_aw[d_idx]
+
+
+class ProjectionIntegrator(Integrator):
+    """Viscous predictor, number density, PPE solve, pressure corrector.
+
+    Attributes set by the scheme: ``ppe`` (a :class:`ppe.PPESystem`),
+    ``ppe_arrays`` (names of the arrays in the PPE, fluid first),
+    ``fluid_names``, ``h`` (smoothing length), ``dt_max`` and
+    ``dt_visc`` (explicit viscous limit, inf when implicit).
+    """
+
+    def one_timestep(self, t, dt):
+        # 1. viscous term + gravity from the current velocities
+        self.compute_accelerations(0)
+        # 2. predict u*, x*
+        self.stage1()
+        self.update_domain()
+        self.do_post_stage(dt, 1)
+        # 3. number density n* and PPE rows at x*
+        self.integrator.number_ppe_arrays()
+        self.compute_accelerations(1)
+        # 4. solve the PPE (Python: CSR assembly and ICCG)
+        self.integrator.solve_pressure(t, dt)
+        # 5. pressure gradient at x*, then correct u and x
+        self.compute_accelerations(2, update_nnps=False)
+        self.stage2()
+        self.update_domain()
+        self.do_post_stage(dt, 2)
+
+    def initial_acceleration(self, t, dt):
+        """Nothing to do: every step computes its own accelerations."""
+
+    # Python side of the step -------------------------------------------
+    def _arrays(self):
+        return {pa.name: pa for pa in self.acceleration_evals[0].particle_arrays}
+
+    def number_ppe_arrays(self):
+        arrays = self._arrays()
+        set_offsets([arrays[n] for n in self.ppe_arrays])
+
+    def solve_pressure(self, t, dt):
+        arrays = self._arrays()
+        with profile_ctx('ppe_solve'):
+            self.ppe.solve([arrays[n] for n in self.ppe_arrays], t, dt)
+
+    def compute_time_step(self, dt, cfl):
+        """dt = min(dt_max, cfl h / max|u|, explicit viscous limit)."""
+        umax = 0.0
+        arrays = self._arrays()
+        for name in self.fluid_names:
+            pa = arrays[name]
+            n = pa.get_number_of_particles(real=True)
+            if n:
+                u2 = pa.u[:n] ** 2 + pa.v[:n] ** 2 + pa.w[:n] ** 2
+                umax = max(umax, float(np.sqrt(u2.max())))
+        dt_cfl = cfl * self.h / umax if umax > 0 else np.inf
+        return float(min(self.dt_max, dt_cfl, self.dt_visc))

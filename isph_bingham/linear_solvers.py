@@ -1,0 +1,191 @@
+"""Solvers for the symmetric positive definite PPE system ``A p = b``.
+
+A solver is picked by name from :data:`SOLVERS` (``iccg`` is the paper's).
+Every solver returns the same :class:`SolveInfo` with the relative residual
+``||b - A x|| / ||b||`` computed here, not by the backend, and raises
+:class:`PPESolverError` when it does not reach the tolerance.
+
+Optional back-ends (pyamg) are imported only when their solver is used.
+"""
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import PPESolverError
+
+
+@dataclass
+class SolveInfo:
+    """What one solve did: iterations, relative residual and seconds."""
+    solver: str
+    iterations: int
+    residual: float
+    setup_time: float
+    solve_time: float
+    n: int
+
+
+def relative_residual(A, x, b):
+    """||b - A x|| / ||b|| (0 when b = 0 and x solves it)."""
+    nb = np.linalg.norm(b)
+    r = np.linalg.norm(b - A @ x)
+    return r / nb if nb > 0 else r
+
+
+def pcg(A, b, x0, apply_prec, tol, maxiter):
+    """Preconditioned conjugate gradients; returns (x, iterations, converged).
+
+    The stopping test is on the true relative residual definition used by
+    every solver here, ``||r|| <= tol ||b||``.
+    """
+    x = np.array(x0, dtype=float, copy=True)
+    r = b - A @ x
+    nb = np.linalg.norm(b)
+    if nb == 0.0:
+        return np.zeros_like(b), 0, True
+    target = tol * nb
+    if np.linalg.norm(r) <= target:
+        return x, 0, True
+    z = apply_prec(r)
+    p = z.copy()
+    rz = r @ z
+    for it in range(1, maxiter + 1):
+        Ap = A @ p
+        pAp = p @ Ap
+        if not pAp > 0.0:
+            return x, it, False
+        alpha = rz / pAp
+        x += alpha * p
+        r -= alpha * Ap
+        if np.linalg.norm(r) <= target:
+            return x, it, True
+        z = apply_prec(r)
+        rz_new = r @ z
+        p *= rz_new / rz
+        p += z
+        rz = rz_new
+    return x, maxiter, False
+
+
+class LinearSolver:
+    """Base class: ``setup(A)`` once per matrix, then ``solve(b, x0)``."""
+    name = 'base'
+    iterative = True
+
+    def __init__(self, tol=1e-6, maxiter=2000):
+        self.tol = float(tol)
+        self.maxiter = int(maxiter)
+        self.A = None
+
+    def setup(self, A):
+        self.A = A
+
+    def _solve(self, b, x0):
+        raise NotImplementedError
+
+    def solve(self, A, b, x0=None):
+        """Set up for ``A`` and solve; returns (x, SolveInfo)."""
+        b = np.asarray(b, dtype=float)
+        x0 = np.zeros_like(b) if x0 is None else np.asarray(x0, dtype=float)
+        t0 = time.perf_counter()
+        self.setup(A)
+        t1 = time.perf_counter()
+        x, its, ok = self._solve(b, x0)
+        t2 = time.perf_counter()
+        res = relative_residual(A, x, b)
+        info = SolveInfo(self.name, its, float(res), t1 - t0, t2 - t1, len(b))
+        if not ok or not np.isfinite(res) or res > max(self.tol, 1e-12) * 10:
+            raise PPESolverError(
+                '%s did not converge: relative residual %.3e after %d '
+                'iterations (tolerance %.1e, %d unknowns)'
+                % (self.name, res, its, self.tol, len(b)), info=info)
+        return x, info
+
+
+class ICCG(LinearSolver):
+    """CG preconditioned by IC(0), the paper's solver."""
+    name = 'iccg'
+
+    def setup(self, A):
+        from ._ichol import ichol0, FactorizationError
+        self.A = A
+        Lw = sp.tril(A, format='csr')
+        Lw.sort_indices()
+        self._ip = Lw.indptr.astype(np.int32)
+        self._ix = Lw.indices.astype(np.int32)
+        try:
+            self._L = ichol0(A.shape[0], self._ip, self._ix,
+                             Lw.data.astype(np.float64))
+        except FactorizationError as e:
+            raise PPESolverError('iccg: incomplete Cholesky failed: %s' % e)
+
+    def _prec(self, r):
+        from ._ichol import ichol_solve
+        z = np.empty_like(r)
+        ichol_solve(len(r), self._ip, self._ix, self._L,
+                    np.ascontiguousarray(r), z)
+        return z
+
+    def _solve(self, b, x0):
+        return pcg(self.A, b, x0, self._prec, self.tol, self.maxiter)
+
+
+class JacobiCG(LinearSolver):
+    """CG with the diagonal (Jacobi) preconditioner; the plain baseline."""
+    name = 'cg'
+
+    def setup(self, A):
+        self.A = A
+        self._dinv = 1.0 / A.diagonal()
+
+    def _solve(self, b, x0):
+        return pcg(self.A, b, x0, lambda r: self._dinv * r, self.tol,
+                   self.maxiter)
+
+
+class AMGCG(LinearSolver):
+    """CG preconditioned by one smoothed-aggregation AMG V-cycle (pyamg)."""
+    name = 'amg'
+
+    def setup(self, A):
+        try:
+            import pyamg
+        except ImportError:
+            raise PPESolverError('amg needs pyamg: pip install pyamg')
+        self.A = A
+        self._ml = pyamg.smoothed_aggregation_solver(A, symmetry='symmetric')
+        self._M = self._ml.aspreconditioner(cycle='V')
+
+    def _solve(self, b, x0):
+        return pcg(self.A, b, x0, lambda r: self._M @ r, self.tol,
+                   self.maxiter)
+
+
+class Direct(LinearSolver):
+    """Sparse LU (SuperLU) with a symmetric ordering; exact up to round-off."""
+    name = 'direct'
+    iterative = False
+
+    def setup(self, A):
+        from scipy.sparse.linalg import splu
+        self.A = A
+        self._lu = splu(A.tocsc(), permc_spec='MMD_AT_PLUS_A',
+                        options=dict(SymmetricMode=True))
+
+    def _solve(self, b, x0):
+        return self._lu.solve(b), 1, True
+
+
+SOLVERS = {cls.name: cls for cls in (ICCG, JacobiCG, AMGCG, Direct)}
+
+
+def get_solver(name, tol=1e-6, maxiter=2000):
+    """Solver instance by registry name; unknown names are a ValueError."""
+    try:
+        cls = SOLVERS[name]
+    except KeyError:
+        raise ValueError('unknown PPE solver %r; choose one of %s'
+                         % (name, ', '.join(sorted(SOLVERS))))
+    return cls(tol=tol, maxiter=maxiter)

@@ -1,0 +1,319 @@
+"""ISPHBinghamScheme: the only place equations are wired into named Groups.
+
+Each parameter is declared once, in :data:`PARAMETERS`; that one table
+drives ``__init__`` defaults, the command-line options (same names with
+dashes) and ``consume_user_options``, and the validation of values.
+"""
+import numpy as np
+from pysph.sph.equation import Group, MultiStageEquations
+from pysph.sph.scheme import Scheme
+
+from . import equations as eq
+from .errors import InputError
+from .integrator import ProjectionIntegrator, ProjectionStep
+from .ppe import PPESystem, ppe_stride
+from .rheology import LAWS, max_viscosity
+
+# name: (type, default, unit, help, check) -- check is (lo, hi, lo_open) or
+# a tuple of choices; None means any value of that type.
+PARAMETERS = {
+    'rho0': (float, 1000.0, 'kg/m^3', 'reference density', (0, None, True)),
+    'dx': (float, 0.0, 'm', 'particle spacing', (0, None, True)),
+    'hdx': (float, 1.2, '-', 'smoothing length over dx (cubic spline)',
+            (1.0, 2.0, False)),
+    'gx': (float, 0.0, 'm/s^2', 'body force per unit mass, x', None),
+    'gy': (float, 0.0, 'm/s^2', 'body force per unit mass, y', None),
+    'gz': (float, 0.0, 'm/s^2', 'body force per unit mass, z', None),
+    'tau_y': (float, 0.0, 'Pa', 'yield stress (0: Newtonian)',
+              (0, None, False)),
+    'eta_p': (float, 1e-3, 'Pa s', 'plastic (Newtonian) viscosity',
+              (0, None, True)),
+    'beta': (float, 0.5, '-', 'bi-viscosity parameter, eq. (16)',
+             (0, None, True)),
+    'rheology': (str, 'biviscosity', '-', 'viscosity law', tuple(LAWS)),
+    'm_reg': (float, 1000.0, 's', 'Papanastasiou regularisation m',
+              (0, None, True)),
+    'viscous_step': (str, 'explicit', '-',
+                     'viscous operator: explicit (paper), none (inviscid)',
+                     ('explicit', 'none')),
+    'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
+               (0, 1, True)),
+    'ppe_solver': (str, 'iccg', '-', 'PPE solver', None),
+    'ppe_tol': (float, 1e-6, '-', 'PPE relative residual tolerance',
+                (0, 1, True)),
+    'ppe_maxiter': (int, 2000, '-', 'PPE iteration limit', (0, None, True)),
+    'ppe_source': (str, 'density', '-',
+                   'PPE source: density (paper, eq. 12) or mixed '
+                   '(divergence + relaxed density)', ('density', 'mixed')),
+    'ppe_relax': (float, 1.0, '-', 'weight gamma of the density source',
+                  (0, 1, True)),
+    'ppe_stride': (int, 0, '-', 'PPE row storage per particle (0: auto)',
+                   (0, None, False)),
+    'surface_correction': (bool, True, '-',
+                           'kernel-corrected pressure gradient on free-'
+                           'surface particles (symmetric elsewhere)', None),
+    'clamp_negative': (bool, False, '-', 'clamp negative pressure to 0',
+                       None),
+}
+
+
+def _check(name, value):
+    typ, _, unit, _, check = PARAMETERS[name]
+    if check is None:
+        return
+    if isinstance(check, tuple) and check and isinstance(check[0], str):
+        if value not in check:
+            raise InputError('--%s %r is not one of %s' % (
+                name.replace('_', '-'), value, ', '.join(check)))
+        return
+    lo, hi, lo_open = check
+    bad = (lo is not None and (value <= lo if lo_open else value < lo)) or \
+        (hi is not None and value > hi)
+    if bad or not np.isfinite(value):
+        rng = '%s%s, %s]' % ('(' if lo_open else '[', lo,
+                             'inf)' if hi is None else hi)
+        raise InputError('--%s = %r %s is outside the allowed range %s' % (
+            name.replace('_', '-'), value, unit, rng.replace('inf)]', 'inf)')))
+
+
+class ISPHBinghamScheme(Scheme):
+    """Incompressible SPH projection with a bi-viscosity Bingham fluid.
+
+    Particle arrays: ``fluids`` move; ``boundaries`` (inner wall layer) take
+    part in the PPE; ``walls`` (outer dummy layers) only fill the kernel
+    support. ``periodic`` must be True when a DomainManager makes periodic
+    ghosts (the stress is then refreshed on the ghosts).
+    """
+
+    def __init__(self, fluids, boundaries, walls, dim, periodic=False, **kw):
+        self.fluids = list(fluids)
+        self.boundaries = list(boundaries)
+        self.walls = list(walls)
+        self.solids = self.boundaries + self.walls
+        self.dim = dim
+        self.periodic = periodic
+        self.solver = None
+        for name, spec in PARAMETERS.items():
+            setattr(self, name, spec[1])
+        self.configure(**kw)
+
+    # Options -------------------------------------------------------------
+    def add_user_options(self, group):
+        for name, (typ, default, unit, hlp, check) in PARAMETERS.items():
+            flag = '--' + name.replace('_', '-')
+            text = '%s [%s] (default: %s)' % (hlp, unit, getattr(self, name))
+            if typ is bool:
+                group.add_argument(flag, action='store_true', dest=name,
+                                   default=None, help=text)
+                group.add_argument('--no-' + name.replace('_', '-'),
+                                   action='store_false', dest=name,
+                                   default=None, help='do not ' + hlp)
+                continue
+            kw = {}
+            if isinstance(check, tuple) and check and isinstance(check[0], str):
+                kw['choices'] = check
+            group.add_argument(flag, type=typ, dest=name, default=None,
+                               help=text, **kw)
+
+    def consume_user_options(self, options):
+        data = {k: getattr(options, k) for k in PARAMETERS
+                if getattr(options, k, None) is not None}
+        self.configure(**data)
+
+    def attributes_changed(self):
+        self.validate()
+
+    def validate(self):
+        """Raise InputError naming the first non-physical parameter."""
+        for name in PARAMETERS:
+            if name == 'dx' and self.dx == 0.0:
+                continue   # set by the example before particles are made
+            _check(name, getattr(self, name))
+        from .linear_solvers import SOLVERS
+        if self.ppe_solver not in SOLVERS:
+            raise InputError('--ppe-solver %r is not one of %s' % (
+                self.ppe_solver, ', '.join(sorted(SOLVERS))))
+
+    # Derived quantities ----------------------------------------------------
+    @property
+    def h(self):
+        return self.hdx * self.dx
+
+    @property
+    def eta_max(self):
+        return max_viscosity(self.tau_y, self.eta_p, self.beta, self.rheology,
+                             self.m_reg)
+
+    def viscous_dt_limit(self):
+        """Explicit viscous limit 0.125 rho0 dx^2 / eta_max (inf if off)."""
+        if self.viscous_step != 'explicit':
+            return np.inf
+        return 0.125 * self.rho0 * self.dx ** 2 / self.eta_max
+
+    def stride(self):
+        return self.ppe_stride or ppe_stride(self.hdx, self.dim)
+
+    # Solver ----------------------------------------------------------------
+    def configure_solver(self, kernel=None, integrator_cls=None,
+                         extra_steppers=None, **kw):
+        from pysph.base.kernels import CubicSpline
+        from pysph.solver.solver import Solver
+        if self.dx <= 0:
+            raise InputError('--dx = %r m must be > 0' % self.dx)
+        kernel = kernel or CubicSpline(dim=self.dim)
+        steppers = dict(extra_steppers or {})
+        for f in self.fluids:
+            steppers.setdefault(f, ProjectionStep())
+        cls = integrator_cls or ProjectionIntegrator
+        integrator = cls(**steppers)
+        self.integrator = integrator
+        self._setup_integrator(integrator)
+        kw.setdefault('adaptive_timestep', True)
+        kw.setdefault('cfl', 0.25)
+        self.solver = Solver(dim=self.dim, integrator=integrator,
+                             kernel=kernel, **kw)
+
+    def _setup_integrator(self, integrator):
+        integrator.ppe = PPESystem(
+            solver=self.ppe_solver, tol=self.ppe_tol,
+            maxiter=self.ppe_maxiter, stride=self.stride(),
+            clamp_negative=self.clamp_negative)
+        integrator.ppe_arrays = self.fluids + self.boundaries
+        integrator.fluid_names = self.fluids
+        integrator.h = self.h
+        integrator.dt_visc = self.viscous_dt_limit()
+        integrator.dt_max = np.inf
+
+    def check_time_step(self, dt):
+        """Refuse an explicit dt above the viscous limit (named numbers)."""
+        lim = self.viscous_dt_limit()
+        if dt > lim:
+            raise InputError(
+                'time step %.3g s exceeds the explicit viscous limit '
+                '0.125 rho0 dx^2 / eta_max = %.3g s (eta_max = %.3g Pa s); '
+                'lower --timestep' % (dt, lim, self.eta_max))
+        self.integrator.dt_max = dt
+
+    # Equations -------------------------------------------------------------
+    def get_equations(self):
+        everything = self.fluids + self.solids
+        g = dict(gx=self.gx, gy=self.gy, gz=self.gz)
+
+        viscous = []
+        if self.viscous_step == 'explicit':
+            if self.solids:
+                viscous.append(Group(name='ghost_velocity', equations=[
+                    eq.GhostVelocity(dest=s, sources=self.fluids)
+                    for s in self.solids]))
+            law = LAWS[self.rheology]
+            viscous.append(Group(
+                name='strain_rate_stress', update_nnps=self.periodic,
+                equations=[eq.StrainRateStress(
+                    dest=d, sources=everything, tau_y=self.tau_y,
+                    eta_p=self.eta_p, beta=self.beta, law=law,
+                    m_reg=self.m_reg) for d in everything]))
+            viscous.append(Group(name='stress_divergence', equations=[
+                eq.StressDivergence(dest=f, sources=everything, **g)
+                for f in self.fluids]))
+        else:
+            viscous.append(Group(name='body_force', equations=[
+                eq.BodyForce(dest=f, sources=None, **g) for f in self.fluids]))
+
+        ppe_members = self.fluids + self.boundaries
+        rows = []
+        mixed = int(self.ppe_source == 'mixed')
+        for d in ppe_members:
+            rows.append(eq.NumberDensity(dest=d, sources=everything))
+            rows.append(eq.ZeroDivergence(dest=d, sources=None))
+            if mixed:
+                rest = int(d in self.solids)
+                rows.append(eq.VelocityDivergence(
+                    dest=d, sources=self.fluids, rest=rest))
+                if self.solids:
+                    rows.append(eq.VelocityDivergence(
+                        dest=d, sources=self.solids, rest=rest,
+                        solid_source=1))
+            solid = int(d in self.solids)
+            if solid:
+                rows.append(eq.FluidNumberDensity(dest=d, sources=self.fluids))
+            rows.append(eq.PPERows(dest=d, sources=ppe_members,
+                                   rho0=self.rho0, beta_s=self.beta_s,
+                                   relax=self.ppe_relax, mixed=mixed,
+                                   solid=solid, stride=self.stride()))
+        ppe = [Group(name='ppe_rows', equations=rows)]
+
+        correct = []
+        if self.walls:
+            correct.append(Group(name='wall_pressure', equations=[
+                eq.WallPressure(dest=w, sources=ppe_members, **g)
+                for w in self.walls]))
+        sc = int(self.surface_correction)
+        if sc:
+            correct.append(Group(name='gradient_correction', equations=[
+                eq.GradientCorrection(dest=f, sources=everything,
+                                      dim=self.dim) for f in self.fluids]))
+        correct.append(Group(name='pressure_gradient', equations=[
+            eq.PressureGradient(dest=f, sources=everything,
+                                surface_correction=sc)
+            for f in self.fluids]))
+        return MultiStageEquations([viscous, ppe, correct])
+
+    # Properties ------------------------------------------------------------
+    def lattice_n0(self, kernel=None):
+        """n0: number density of an interior particle of the initial lattice.
+
+        The lattice sum of W over a square (cubic) lattice of spacing dx,
+        self term included -- exactly what NumberDensity gives a particle
+        whose support is full.
+        """
+        from pysph.base.kernels import CubicSpline
+        kernel = kernel or CubicSpline(dim=self.dim)
+        h = self.h
+        k = int(np.ceil(kernel.radius_scale * self.hdx)) + 1
+        r1 = np.arange(-k, k + 1) * self.dx
+        grids = np.meshgrid(*([r1] * self.dim), indexing='ij')
+        total = 0.0
+        for pt in zip(*[gr.ravel() for gr in grids]):
+            xij = list(pt) + [0.0] * (3 - self.dim)
+            rij = float(np.sqrt(sum(c * c for c in xij)))
+            total += kernel.kernel(xij, rij, h)
+        return total
+
+    def setup_properties(self, particles, clean=False):
+        n0 = self.lattice_n0()
+        S = self.stride()
+        common = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'rho', 'h', 'p', 'gid',
+                  'tag', {'name': 'pid', 'type': 'int'}, 'n',
+                  {'name': 'gradv', 'stride': 9}, {'name': 'tau', 'stride': 9},
+                  'Pi', 'eta_eff', 'yielded', 'wsum']
+        ppe_props = ['surf', 'ppe_diag', 'ppe_rhs', 'divu', 'n_ref', 'nf',
+                     {'name': 'ppe_nnz', 'type': 'int'},
+                     {'name': 'ppe_col', 'stride': S, 'type': 'int'},
+                     {'name': 'ppe_val', 'stride': S}]
+        for pa in particles:
+            props = list(common)
+            if pa.name in self.fluids:
+                props += ['au', 'av', 'aw', {'name': 'gcm', 'stride': 9}]
+                props += ppe_props
+            elif pa.name in self.boundaries:
+                props += ppe_props
+            self._ensure_properties(pa, props, clean)
+            if 'n_ref' in pa.properties:
+                # fluid: n0; solids: recorded at the first evaluation
+                pa.n_ref[:] = n0 if pa.name in self.fluids else -1.0
+            pa.pid[:] = np.arange(pa.get_number_of_particles())
+            for name, val in (('n0', float(n0)), ('ppe_off', 0)):
+                if name not in pa.constants:
+                    pa.add_constant(name, val)
+                else:
+                    pa.get_carray(name)[0] = val
+            out = ['x', 'y', 'z', 'u', 'v', 'w', 'p', 'm', 'rho', 'h', 'n',
+                   'pid', 'gid', 'tag']
+            if pa.name in self.boundaries:
+                out += ['n_ref', 'surf']
+            if pa.name in self.fluids:
+                out += ['Pi', 'eta_eff', 'yielded', 'surf']
+                for extra in ('layer', 'tracer'):
+                    if extra in pa.properties:
+                        out.append(extra)
+            pa.set_output_arrays(out)
