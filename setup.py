@@ -18,6 +18,7 @@ setup(
     license='BSD-3-Clause',
     python_requires='>=3.9',
     packages=find_packages(include=['isph_bingham', 'isph_bingham.*']),
+    package_data={'isph_bingham': ['data/*.json']},
     ext_modules=cythonize([ext], language_level=3),
     install_requires=[
         'pysph>=1.0b2',   # the framework; 1.0b2 is the release that builds with Cython 3

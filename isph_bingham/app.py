@@ -59,6 +59,27 @@ class ISPHApp(Application):
         self.scheme.check_time_step(dt)
         super()._configure_solver()
 
+    # Per-step monitor ----------------------------------------------------
+    def post_step(self, solver):
+        """Record t, dt and max|u| of the fluid every step, then
+        :meth:`observe` (the example's own per-step observables)."""
+        f = self.particles[0]
+        n = f.get_number_of_particles(real=True)
+        u2 = f.u[:n] ** 2 + f.v[:n] ** 2 + f.w[:n] ** 2
+        mon = self.__dict__.setdefault('monitor', [])
+        mon.append((solver.t, solver.dt, float(np.sqrt(u2.max())) if n else 0.0))
+        self.observe(solver)
+
+    def observe(self, solver):
+        """Per-step hook for subclasses (called after every step)."""
+
+    def monitor_series(self):
+        """(t, dt, umax) arrays of this run's steps (empty if not run)."""
+        mon = self.__dict__.get('monitor', [])
+        if not mon:
+            return np.zeros(0), np.zeros(0), np.zeros(0)
+        return tuple(np.array(c) for c in zip(*mon))
+
     # Results -------------------------------------------------------------
     def results_path(self):
         return os.path.join(self.output_dir, 'results.json')
@@ -74,8 +95,9 @@ class ISPHApp(Application):
 
     def ppe_stats(self):
         """Summary of the PPE solves of this run (empty when not run here)."""
-        integ = getattr(self.scheme, 'integrator', None)
-        if integ is None or not integ.ppe.history:
+        integ = getattr(self.solver, 'integrator', None)
+        if integ is None or not getattr(integ, 'ppe', None) or \
+                not integ.ppe.history:
             return {}
         s = integ.ppe.stats()
         it = np.array(s['iterations'])
@@ -102,10 +124,10 @@ def _jsonable(obj):
     return obj
 
 
-def main(app_cls, argv=None):
+def main(app_cls, argv=None, fname=None):
     """Run an example and its post_process; bad input -> one line, exit 2."""
     try:
-        app = app_cls()
+        app = app_cls(fname=fname)
         app.run(argv)
         app.post_process(app.info_filename)
     except ISPHError as e:

@@ -42,10 +42,10 @@ PARAMETERS = {
     'ppe_tol': (float, 1e-6, '-', 'PPE relative residual tolerance',
                 (0, 1, True)),
     'ppe_maxiter': (int, 2000, '-', 'PPE iteration limit', (0, None, True)),
-    'ppe_source': (str, 'density', '-',
+    'ppe_source': (str, 'mixed', '-',
                    'PPE source: density (paper, eq. 12) or mixed '
                    '(divergence + relaxed density)', ('density', 'mixed')),
-    'ppe_relax': (float, 1.0, '-', 'weight gamma of the density source',
+    'ppe_relax': (float, 0.3, '-', 'weight gamma of the density source',
                   (0, 1, True)),
     'ppe_stride': (int, 0, '-', 'PPE row storage per particle (0: auto)',
                    (0, None, False)),
@@ -72,7 +72,8 @@ def _check(name, value):
     if bad or not np.isfinite(value):
         rng = '%s%s, %s]' % ('(' if lo_open else '[', lo,
                              'inf)' if hi is None else hi)
-        raise InputError('--%s = %r %s is outside the allowed range %s' % (
+        unit = '' if unit == '-' else ' ' + unit
+        raise InputError('--%s = %r%s is outside the allowed range %s' % (
             name.replace('_', '-'), value, unit, rng.replace('inf)]', 'inf)')))
 
 

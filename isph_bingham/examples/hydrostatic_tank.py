@@ -7,8 +7,9 @@ Cost:      defaults (H/dx = 40, 1600 particles, 2 s, dt = 2 ms, 1000 steps)
            take about a minute on one core, compilation included.
 Run:       isph-bingham run hydrostatic_tank [--height 1 --width 1 --dx 0.025]
            python -m isph_bingham.examples.hydrostatic_tank --tf 2
-Results:   results.json (p_rms_error, p_rms_error_all, u_max, escaped, ...)
-           and hydrostatic_tank.png (pressure against depth; max |u| in time).
+Results:   results.json (p_rms_error, p_rms_error_all, u_max over every
+           step, escaped, ...) and hydrostatic_tank.png (pressure against
+           depth; max |u| in time).
 
 The pressure error is RMS(p - rho0 g (H - y)) / (rho0 g H) over the interior
 fluid particles (farther than 2h from the free surface and the walls);
@@ -58,11 +59,14 @@ class HydrostaticTank(ISPHApp):
         if not files:
             return
         rho, g, H, W = self.rho0, self.g, self.H, self.W
-        t_series, umax_series = [], []
-        for sd, fluid in iter_output(files, 'fluid'):
-            t_series.append(sd['t'])
-            umax_series.append(float(np.sqrt(
-                fluid.u ** 2 + fluid.v ** 2).max()))
+        t_series, _, umax_series = self.monitor_series()
+        if len(t_series) == 0:          # --post-only: from the dumps
+            t_series, umax_series = [], []
+            for sd, fluid in iter_output(files, 'fluid'):
+                t_series.append(sd['t'])
+                umax_series.append(float(np.sqrt(
+                    fluid.u ** 2 + fluid.v ** 2).max()))
+            t_series, umax_series = np.array(t_series), np.array(umax_series)
         data = load(files[-1])
         f = data['arrays']['fluid']
         p_ex = rho * g * (H - f.y)
@@ -80,9 +84,11 @@ class HydrostaticTank(ISPHApp):
             H_over_dx=H / self.dx, n_fluid=len(f.x), t_final=data['solver_data']['t'],
             steps=data['solver_data']['count'],
             p_rms_error=err_int / scale, p_rms_error_all=err_all / scale,
-            u_max=max(umax_series), u_max_over_sqrt_gH=max(umax_series) / u_ref,
-            u_max_final=umax_series[-1], escaped=escaped,
-            time=t_series, u_max_series=umax_series, ppe=self.ppe_stats())
+            u_max=float(umax_series.max()),
+            u_max_over_sqrt_gH=float(umax_series.max()) / u_ref,
+            u_max_final=float(umax_series[-1]), escaped=escaped,
+            time=t_series[::10], u_max_series=umax_series[::10],
+            ppe=self.ppe_stats())
         self.write_results(res)
         self._plot(f, p_ex, interior, t_series, umax_series, u_ref)
 
@@ -100,7 +106,7 @@ class HydrostaticTank(ISPHApp):
         ax[0].set_xlabel('p [kPa]')
         ax[0].set_ylabel('y [m]')
         ax[0].legend()
-        ax[1].semilogy(t, np.maximum(np.array(umax) / u_ref, 1e-12), 'o-')
+        ax[1].semilogy(t, np.maximum(np.array(umax) / u_ref, 1e-12), '-')
         ax[1].axhline(0.01, color='r', ls='--', label='1 % limit')
         ax[1].set_xlabel('t [s]')
         ax[1].set_ylabel(r'max $|u| / \sqrt{gH}$')

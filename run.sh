@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# One entry point that does its own set-up on a fresh machine.
+#   bash run.sh main   install, then run the main job with its pictures
+#   bash run.sh test   install, then run the default test suite
+set -euo pipefail
+cd "$(dirname "$0")"
+PY=${PYTHON:-python3}
+
+setup() {
+    # pip skips what is already there; the first time it builds PySPH (~3 min)
+    "$PY" -m pip install --quiet --disable-pip-version-check -e '.[test]'
+}
+
+case "${1:-}" in
+    main)
+        setup
+        "$PY" -m isph_bingham.cli run dam_break -d dam_break_output "${@:2}"
+        echo "pictures and results.json in dam_break_output/"
+        ;;
+    test)
+        setup
+        set +e
+        "$PY" -m pytest -m 'not slow' tests "${@:2}"
+        rc=$?
+        set -e
+        if [ "$rc" -eq 5 ]; then
+            echo 'error: pytest collected no tests' >&2
+            exit 1
+        fi
+        exit "$rc"
+        ;;
+    *)
+        echo 'usage: bash run.sh main|test [options]' >&2
+        exit 2
+        ;;
+esac

@@ -1,0 +1,65 @@
+"""Every example runs from the command line; bad input is one line, exit 2."""
+import os
+import subprocess
+import sys
+
+import pytest
+
+from isph_bingham.cli import example_names
+from conftest import run_example
+
+SMOKE = {'hydrostatic_tank': ['--tf', 0.02], 'dam_break': ['--tf', 0.02]}
+
+
+def test_every_example_has_a_smoke_run():
+    assert set(example_names()) == set(SMOKE)
+
+
+@pytest.mark.parametrize('name', sorted(SMOKE))
+def test_example_smoke(name, tmp_path):
+    run_example(name, tmp_path, *SMOKE[name])
+    assert os.path.exists(tmp_path / 'results.json')
+    assert any(f.endswith('.png') for f in os.listdir(tmp_path))
+
+
+def test_module_entry_point_runs(tmp_path):
+    p = subprocess.run([sys.executable, '-m',
+                        'isph_bingham.examples.hydrostatic_tank', '--tf',
+                        '0.01', '-q', '-d', str(tmp_path)],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert os.path.exists(tmp_path / 'results.json')
+
+
+def test_list_names_every_example():
+    p = subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'list'],
+                       capture_output=True, text=True)
+    assert p.returncode == 0
+    for name in SMOKE:
+        assert name in p.stdout
+
+
+@pytest.mark.parametrize('args, message', [
+    (['--dx', '-0.01'], '--dx = -0.01 m is outside the allowed range (0, inf)'),
+    (['--rho0', '0'], '--rho0 = 0.0 kg/m^3 is outside'),
+    (['--eta-p', '-1'], '--eta-p = -1.0 Pa s is outside'),
+    (['--beta', '0'], '--beta = 0.0 is outside'),
+    (['--tau-y', '-5'], '--tau-y = -5.0 Pa is outside'),
+    (['--hdx', '3'], '--hdx = 3.0 is outside the allowed range [1.0, 2.0]'),
+    (['--height', '0.01', '--dx', '0.025'], 'holds fewer than 2 particles'),
+    (['--eta-p', '50', '--timestep', '0.002'],
+     'exceeds the explicit viscous limit'),
+    (['--ppe-solver', 'gauss'], "--ppe-solver 'gauss' is not one of"),
+])
+def test_bad_input_is_one_line_and_exit_2(args, message, tmp_path):
+    p = run_example('hydrostatic_tank', tmp_path, *args, check=False)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('error: '), p.stderr
+    assert message in lines[0], lines[0]
+
+
+def test_unknown_example_is_refused():
+    p = subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'run',
+                        'nope'], capture_output=True, text=True)
+    assert p.returncode == 2 and 'no example' in p.stderr

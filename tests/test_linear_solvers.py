@@ -1,0 +1,75 @@
+"""PPE solvers: IC(0) itself, every registered solver on a manufactured SPD
+system, and the failure path."""
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from isph_bingham._ichol import ichol0
+from isph_bingham.errors import PPESolverError
+from isph_bingham.linear_solvers import SOLVERS, get_solver, relative_residual
+
+
+def poisson2d(n):
+    """5-point -Laplacian with Dirichlet ends: SPD, condition ~ n^2."""
+    T = sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(n, n))
+    I = sp.identity(n)
+    return (sp.kron(T, I) + sp.kron(I, T)).tocsr()
+
+
+def test_ic0_of_tridiagonal_matrix_is_the_exact_cholesky_factor():
+    # Given a tridiagonal SPD matrix (IC(0) has no fill to drop)
+    n = 12
+    A = sp.diags([-1.0, 4.0, -1.0], [-1, 0, 1], shape=(n, n)).tocsr()
+    Lw = sp.tril(A, format='csr')
+    Lw.sort_indices()
+    # When factorised by IC(0)
+    vals = ichol0(n, Lw.indptr.astype(np.int32), Lw.indices.astype(np.int32),
+                  Lw.data.copy())
+    L = sp.csr_matrix((vals, Lw.indices, Lw.indptr), shape=(n, n)).toarray()
+    # Then it equals the exact Cholesky factor
+    assert np.allclose(L, np.linalg.cholesky(A.toarray()), rtol=1e-13)
+
+
+def test_ic0_refuses_an_indefinite_matrix():
+    A = sp.csr_matrix(np.array([[1.0, 2.0], [2.0, 1.0]]))
+    with pytest.raises(PPESolverError, match='incomplete Cholesky'):
+        get_solver('iccg').solve(A, np.ones(2))
+
+
+@pytest.mark.parametrize('name', sorted(SOLVERS))
+def test_every_solver_solves_a_manufactured_system(name):
+    A = poisson2d(40)
+    x_true = np.sin(0.1 * np.arange(A.shape[0])) + 1.0
+    b = A @ x_true
+    x, info = get_solver(name, tol=1e-8).solve(A, b)
+    assert info.residual == pytest.approx(relative_residual(A, x, b))
+    assert info.residual <= 1e-8
+    assert np.abs(x - x_true).max() < 1e-5
+    assert info.solver == name and info.n == len(b)
+
+
+def test_iccg_needs_fewer_iterations_than_jacobi_cg():
+    A = poisson2d(40)
+    b = A @ np.ones(A.shape[0])
+    _, ic = get_solver('iccg', tol=1e-8).solve(A, b)
+    _, jac = get_solver('cg', tol=1e-8).solve(A, b)
+    assert ic.iterations < 0.6 * jac.iterations, (ic, jac)
+
+
+def test_warm_start_from_the_solution_takes_no_iteration():
+    A = poisson2d(20)
+    x_true = np.linspace(0, 1, A.shape[0])
+    _, info = get_solver('iccg', tol=1e-8).solve(A, A @ x_true, x0=x_true)
+    assert info.iterations == 0
+
+
+def test_non_convergence_is_a_named_error_with_the_numbers():
+    A = poisson2d(30)
+    with pytest.raises(PPESolverError, match=r'iccg did not converge: '
+                       r'relative residual .* after 2 iterations'):
+        get_solver('iccg', tol=1e-12, maxiter=2).solve(A, np.ones(900))
+
+
+def test_unknown_solver_name_lists_the_choices():
+    with pytest.raises(ValueError, match='amg, cg, direct, iccg'):
+        get_solver('gauss')

@@ -1,0 +1,152 @@
+"""Patch tests of the SPH operators on a fixed square lattice.
+
+Given a lattice and a field with a known derivative, when an operator is
+evaluated by PySPH (compiled), then the interior particles (farther than 3h
+from the block's edges) reproduce the exact value within a tolerance that
+is the measured lattice error of the cubic spline at h = 1.2 dx, rounded up.
+"""
+import numpy as np
+import pytest
+from pysph.base.kernels import CubicSpline
+from pysph.sph.equation import Group
+from pysph.tools.sph_evaluator import SPHEvaluator
+
+from isph_bingham import equations as eq
+from isph_bingham.geometry import lattice, make_array
+from isph_bingham.scheme import ISPHBinghamScheme
+
+DX, HDX, RHO, N = 0.1, 1.2, 1000.0, 24
+
+
+@pytest.fixture(scope='module')
+def block():
+    scheme = ISPHBinghamScheme(['fluid'], [], [], dim=2, dx=DX, hdx=HDX,
+                               rho0=RHO)
+    x, y = lattice([0.0, 0.0], [N * DX, N * DX], DX)
+    pa = make_array('fluid', [x, y], DX, RHO, HDX, 2)
+    scheme.setup_properties([pa])
+    h = HDX * DX
+    inner = ((x > 3 * h) & (x < N * DX - 3 * h) & (y > 3 * h) &
+             (y < N * DX - 3 * h))
+    kernel = CubicSpline(dim=2)
+    first = SPHEvaluator([pa], [
+        Group(name='t_rows', equations=[
+            eq.NumberDensity('fluid', ['fluid']),
+            eq.ZeroDivergence('fluid', None),
+            eq.PPERows('fluid', ['fluid'], rho0=RHO,
+                       stride=scheme.stride()),
+            eq.StrainRateStress('fluid', ['fluid'], tau_y=0.0, eta_p=2.0)]),
+        Group(name='t_divtau', equations=[
+            eq.StressDivergence('fluid', ['fluid'])])],
+        dim=2, kernel=kernel)
+    second = SPHEvaluator([pa], [
+        Group(name='t_gcm', equations=[
+            eq.GradientCorrection('fluid', ['fluid'], dim=2)]),
+        Group(name='t_gradp', equations=[
+            eq.PressureGradient('fluid', ['fluid'], surface_correction=1)])],
+        dim=2, kernel=kernel)
+    return dict(pa=pa, inner=inner, first=first, second=second, scheme=scheme)
+
+
+def test_number_density_interior_equals_lattice_n0(block):
+    pa, inner = block['pa'], block['inner']
+    block['first'].evaluate(0.0, 1e-3)
+    assert pa.n0[0] == pytest.approx(block['scheme'].lattice_n0(), rel=1e-14)
+    assert np.allclose(pa.n[inner], pa.n0[0], rtol=1e-12)
+    assert pa.n[~inner].min() < 0.9 * pa.n0[0]   # edges really are cut
+
+
+def test_velocity_gradient_of_linear_field(block):
+    pa, inner = block['pa'], block['inner']
+    A = np.array([[0.3, -1.2], [0.7, 0.5]])
+    pa.u[:] = A[0, 0] * pa.x + A[0, 1] * pa.y
+    pa.v[:] = A[1, 0] * pa.x + A[1, 1] * pa.y
+    block['first'].evaluate(0.0, 1e-3)
+    g = pa.gradv.reshape(-1, 9)[inner]
+    for a in range(2):
+        for b in range(2):
+            # lattice sum of x (x) grad W is 0.991 I for h = 1.2 dx
+            assert np.allclose(g[:, 3 * a + b], A[a, b], rtol=0.012), \
+                (a, b, np.abs(g[:, 3 * a + b] - A[a, b]).max())
+    # Pi = 2 D:D with D the symmetric part
+    D = 0.5 * (A + A.T)
+    assert np.allclose(pa.Pi[inner], 2 * np.sum(D * D), rtol=0.02)
+
+
+def _apply_rows(pa, p):
+    S = block_stride(pa)
+    n = pa.get_number_of_particles()
+    col = pa.ppe_col.reshape(n, S)
+    val = pa.ppe_val.reshape(n, S)
+    k = np.arange(S)[None, :] < pa.ppe_nnz[:, None]
+    off = np.where(k, val * p[np.where(k, col, 0)], 0.0).sum(axis=1)
+    return pa.ppe_diag * p - off
+
+
+def block_stride(pa):
+    return len(pa.ppe_col) // pa.get_number_of_particles()
+
+
+def test_ppe_laplacian_of_quadratic_field(block):
+    pa, inner = block['pa'], block['inner']
+    block['first'].evaluate(0.0, 1e-3)
+    p = pa.x ** 2 + 3.0 * pa.y ** 2           # lap p = 8
+    Ap = _apply_rows(pa, p)                    # A = -<lap>
+    err = np.abs(Ap[inner] + 8.0).max() / 8.0
+    assert err < 0.02, err
+    assert pa.ppe_nnz.max() <= block_stride(pa)
+
+
+def test_ppe_rows_are_symmetric(block):
+    pa = block['pa']
+    block['first'].evaluate(0.0, 1e-3)
+    n, S = pa.get_number_of_particles(), block_stride(pa)
+    col, val = pa.ppe_col.reshape(n, S), pa.ppe_val.reshape(n, S)
+    M = np.zeros((n, n))
+    for i in range(n):
+        k = pa.ppe_nnz[i]
+        M[i, col[i, :k]] = val[i, :k]
+    assert np.allclose(M, M.T, rtol=1e-12, atol=0)
+
+
+def test_symmetric_pressure_gradient_of_hydrostatic_field(block):
+    pa, inner = block['pa'], block['inner']
+    g, H = 9.81, 3.0
+    pa.p[:] = RHO * g * (H - pa.y)
+    pa.surf[:] = 0.0
+    block['second'].evaluate(0.0, 1e-3)
+    assert np.allclose(pa.av[inner], g, rtol=0.012)
+    assert np.allclose(pa.au[inner], 0.0, atol=1e-3 * g)
+
+
+def test_corrected_gradient_is_exact_for_linear_field_at_cut_support(block):
+    pa = block['pa']
+    g, H = 9.81, 3.0
+    pa.p[:] = RHO * g * (H - pa.y) + 50.0 * pa.x
+    pa.surf[:] = 1.0                       # every particle uses the correction
+    block['second'].evaluate(0.0, 1e-3)
+    assert np.allclose(pa.av, g, rtol=1e-9)        # edges and corners too
+    assert np.allclose(pa.au, -50.0 / RHO, rtol=1e-9)
+
+
+def test_stress_divergence_of_couette_field_vanishes(block):
+    pa, inner = block['pa'], block['inner']
+    pa.u[:] = 1.5 * pa.y
+    pa.v[:] = 0.0
+    block['first'].evaluate(0.0, 1e-3)
+    tau_xy = pa.tau.reshape(-1, 9)[inner, 1]
+    assert np.allclose(tau_xy, 2.0 * 1.5, rtol=0.012)      # eta du/dy
+    assert np.abs(pa.au[inner]).max() < 1e-9
+    assert np.abs(pa.av[inner]).max() < 1e-9
+
+
+def test_stress_divergence_of_poiseuille_field(block):
+    pa, inner = block['pa'], block['inner']
+    U, Hc, eta = 0.8, N * DX / 2, 2.0
+    pa.u[:] = U * (1 - ((pa.y - Hc) / Hc) ** 2)
+    pa.v[:] = 0.0
+    block['first'].evaluate(0.0, 1e-3)
+    exact = -2 * eta * U / (RHO * Hc ** 2)     # (1/rho) d/dy (eta du/dy)
+    assert np.allclose(pa.au[inner], exact, rtol=0.02), \
+        np.abs(pa.au[inner] / exact - 1).max()
+    assert np.abs(pa.av[inner]).max() < 1e-6 * abs(exact) + 1e-12

@@ -1,0 +1,31 @@
+"""Verification of the Newtonian scenes against their references.
+
+Hydrostatic tank (exact): H/dx = 40, 2 s of physical time.
+Dam break (regression on reduced observables): the front Z/L(T), T <= 2.8,
+against the converged EDAC front shipped in isph_bingham/data.
+Tolerances are those of the issue; the measured values are in
+docs/validation.md.
+"""
+from conftest import results, run_example
+
+
+def test_hydrostatic_tank_matches_rho_g_depth_for_two_seconds(tmp_path):
+    run_example('hydrostatic_tank', tmp_path, '--tf', 2.0)
+    r = results(tmp_path)
+    assert r['H_over_dx'] >= 40 and r['t_final'] >= 2.0 - 1e-9
+    assert r['p_rms_error'] < 0.01, r['p_rms_error']
+    assert r['u_max_over_sqrt_gH'] < 0.01, r['u_max_over_sqrt_gH']
+    assert r['escaped'] == 0
+    assert r['ppe']['residual_max'] <= 1e-6
+
+
+def test_dam_break_front_follows_the_converged_reference(tmp_path):
+    run_example('dam_break', tmp_path, '--tf', 0.7, '--disable-output')
+    r = results(tmp_path)
+    assert r['L_over_dx'] >= 33
+    assert r['T_max'] >= 2.8
+    assert r['front_rms_vs_reference'] < 0.05, r['front_rms_vs_reference']
+    # every stable scheme runs ahead of the experiment by 0.2-0.3 in Z/L
+    assert 0.1 < r['front_rms_vs_martin_moyce'] < 0.4
+    # the time step follows the fluid speed, not a sound speed
+    assert r['dt_min'] < r['dt_max'] and r['steps'] < 1000
