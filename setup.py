@@ -30,6 +30,7 @@ setup(
         'pyvista',        # VTK output and viewers
         'matplotlib',     # charts in post_process and benchmarks
         'pyamg',          # algebraic multigrid PPE solver
+        'imageio',        # GIF animations of a run (PyVista's open_gif)
     ],
     extras_require={'test': ['pytest']},
     entry_points={'console_scripts': ['isph-bingham=isph_bingham.cli:main']},

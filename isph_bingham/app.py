@@ -53,11 +53,34 @@ class ISPHApp(Application):
     def solver_kwargs(self):
         return dict(self.solver_defaults)
 
+    def _setup_argparse(self):
+        super()._setup_argparse()
+        self.arg_parse.add_argument(
+            '--no-vtk', action='store_false', dest='vtk', default=True,
+            help='do not write VTK (.vtp per dump and a .pvd series) into '
+            'OUTPUT_DIR/vtk during the run')
+
     def _configure_solver(self):
         opts = self.options
         dt = opts.time_step if opts.time_step is not None else self.solver.dt
         self.scheme.check_time_step(dt)
         super()._configure_solver()
+        if opts.vtk and not opts.disable_output:
+            self._hook_vtk()
+
+    def _hook_vtk(self):
+        """Write VTK right after every PySPH dump (same times, same count)."""
+        from .output import VTKWriter
+        solver = self.solver
+        stem = os.path.basename(self.fname)
+        self.vtk_writer = VTKWriter(self.output_dir, stem)
+        dump = solver.dump_output
+
+        def dump_with_vtk():
+            dump()
+            self.vtk_writer.write(solver.particles, solver.t, solver.count)
+
+        solver.dump_output = dump_with_vtk
 
     # Per-step monitor ----------------------------------------------------
     def post_step(self, solver):

@@ -1,9 +1,14 @@
-"""``isph-bingham``: list and run the examples, mirroring ``pysph run``.
+"""``isph-bingham``: run the examples (mirroring ``pysph run``) and look at
+their results.
 
     isph-bingham list
     isph-bingham run NAME [PySPH and example options]
+    isph-bingham vtk OUTPUT_DIR           convert PySPH output files to VTK
+    isph-bingham view OUTPUT_DIR [--scalar p] [--gif] [--interactive]
 
 ``run NAME`` is the same as ``python -m isph_bingham.examples.NAME``.
+``view`` writes OUTPUT_DIR/view_<scalar>.png (and view_<scalar>.gif with
+--gif) off-screen; --interactive opens a window where a display exists.
 """
 import importlib
 import pkgutil
@@ -35,8 +40,8 @@ def _summary(module):
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    usage = ('usage: isph-bingham list | run NAME [options] '
-             '(run NAME -h lists the options)')
+    usage = ('usage: isph-bingham list | run NAME [options] | vtk DIR | '
+             'view DIR (run NAME -h lists the options)')
     if not argv or argv[0] in ('-h', '--help'):
         print(__doc__.strip())
         return 0
@@ -60,8 +65,63 @@ def main(argv=None):
         sys.argv = ['isph-bingham run ' + name] + rest[1:]
         run_app(_app_class(mod), rest[1:], fname=name)
         return 0
+    if cmd in ('vtk', 'view'):
+        return _view(cmd, rest)
     print('error: unknown command %r; %s' % (cmd, usage), file=sys.stderr)
     return 2
+
+
+def _find_pvd(outdir):
+    import glob
+    import os
+    pvds = sorted(glob.glob(os.path.join(outdir, 'vtk', '*.pvd')))
+    if pvds:
+        return pvds[0]
+    from .output import convert
+    return convert(outdir)
+
+
+def _view(cmd, rest):
+    import argparse
+    import os
+    ap = argparse.ArgumentParser(prog='isph-bingham ' + cmd)
+    ap.add_argument('output_dir')
+    if cmd == 'view':
+        ap.add_argument('--scalar', default='p',
+                        help='point array to colour by (p, velocity, '
+                        'eta_eff, Pi, yielded, layer, n, ...)')
+        ap.add_argument('--time', type=float, default=None,
+                        help='dump nearest to this time (default: last)')
+        ap.add_argument('--gif', action='store_true',
+                        help='also write an animation of every dump')
+        ap.add_argument('--interactive', action='store_true',
+                        help='open a window (needs a display)')
+    a = ap.parse_args(rest)
+    if not os.path.isdir(a.output_dir):
+        print('error: %s is not a directory' % a.output_dir, file=sys.stderr)
+        return 2
+    try:
+        if cmd == 'vtk':
+            from .output import convert
+            print(convert(a.output_dir))
+            return 0
+        from . import viewer
+        pvd = _find_pvd(a.output_dir)
+        if a.interactive:
+            if not viewer.has_display():
+                print('error: --interactive needs a display (DISPLAY is not '
+                      'set)', file=sys.stderr)
+                return 2
+            viewer.interactive(pvd, a.scalar)
+            return 0
+        png = os.path.join(a.output_dir, 'view_%s.png' % a.scalar)
+        print(viewer.snapshot(pvd, png, a.scalar, a.time))
+        if a.gif:
+            print(viewer.animate(pvd, png[:-4] + '.gif', a.scalar))
+    except FileNotFoundError as e:
+        print('error: %s' % e, file=sys.stderr)
+        return 2
+    return 0
 
 
 if __name__ == '__main__':

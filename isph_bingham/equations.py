@@ -169,6 +169,52 @@ class StressDivergence(Equation):
         d_aw[d_idx] += s_m[s_idx] * acc[2]
 
 
+class ViscousRows(Equation):
+    r"""**Rows of the semi-implicit viscous operator** (Morris et al. 1997)
+
+    .. math::
+        \left(\frac{\nabla\cdot(\eta\nabla\mathbf{u})}{\rho}\right)_i
+        = \sum_j c_{ij}(\mathbf{u}_j - \mathbf{u}_i),\quad
+        c_{ij} = \frac{V_j}{\rho_i}\frac{4\eta_i\eta_j}{\eta_i + \eta_j}
+        \frac{|\mathbf{x}_{ij}\cdot\nabla_i W_{ij}|}{|\mathbf{x}_{ij}|^2
+        + \epsilon^2}
+
+    with ``eta_eff`` from :class:`StrainRateStress` (lagged); the harmonic
+    mean (instead of Morris' arithmetic mean) keeps the shear stress
+    continuous across a yield surface where eta jumps. Written into
+    the same strided row storage as :class:`PPERows` (the viscous solve of
+    stage 0 is done before the PPE rows of stage 1 overwrite it); columns
+    are global numbers over fluid, boundary and wall arrays.
+    """
+
+    def __init__(self, dest, sources, stride=64):
+        self.stride = stride
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag):
+        d_ppe_nnz[d_idx] = 0
+        d_ppe_diag[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_eta_eff, s_eta_eff,
+             s_pid, s_ppe_off, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
+             XIJ, DWIJ, R2IJ, HIJ):
+        k = declare('int')
+        if R2IJ > 1e-24:
+            xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
+            # 2 x the harmonic mean of the viscosities: the stress, not the
+            # viscosity, is continuous where eta jumps at a yield surface
+            ei = d_eta_eff[d_idx]
+            ej = s_eta_eff[s_idx]
+            c = s_m[s_idx] / s_rho[s_idx] * 4.0 * ei * ej / (ei + ej) / \
+                d_rho[d_idx] * fabs(xdw) / (R2IJ + 1e-4 * HIJ * HIJ)
+            d_ppe_diag[d_idx] += c
+            k = d_ppe_nnz[d_idx]
+            if k < self.stride:
+                d_ppe_col[d_idx * self.stride + k] = s_ppe_off[0] + s_pid[s_idx]
+                d_ppe_val[d_idx * self.stride + k] = c
+            d_ppe_nnz[d_idx] = k + 1
+
+
 class BodyForce(Equation):
     """**Gravity only**: ``au = gx`` etc., for runs without a viscous term."""
 
@@ -263,10 +309,11 @@ class PPERows(Equation):
 
     and the source :math:`b_i = \gamma\,(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0`
     so that :math:`A p = b` is eq. (12) (``gamma`` = ``relax`` is 1 in the
-    paper). A solid (boundary) row, ``solid = 1``, uses its own initial
-    number density as reference instead of n0 (its support is cut by the
-    free surface at rest), and is Dirichlet when it is dry (``nf``, the
-    fluid part of its number density, is zero). With ``mixed = 1`` the source is the stabilised mix
+    paper). A solid (boundary) row, ``solid = 1``, is Dirichlet when it is
+    dry (``nf``, the fluid part of its number density, is zero); with the
+    density source it uses its own initial number density as reference
+    instead of n0 (its support is cut by the free surface at rest); with
+    the mixed source its source is the divergence term alone. With ``mixed = 1`` the source is the stabilised mix
     :math:`b_i = -(\rho_0/\Delta t)(\nabla\cdot\mathbf{u}^*)_i +
     \gamma(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0` (divergence-free projection
     plus a relaxed density correction, as in Asai et al. 2012). A particle with :math:`n^*_i < \beta_s n_0` is on the free surface
@@ -316,15 +363,22 @@ class PPERows(Equation):
             d_n_ref[d_idx] = d_n[d_idx]
         nref = d_n_ref[d_idx]
         d_surf[d_idx] = 0.0
-        if d_n[d_idx] < self.beta_s * nref:
-            d_surf[d_idx] = 1.0
         if self.solid == 1 and d_nf[d_idx] < 1e-6 * nref:
             d_surf[d_idx] = 1.0      # a dry solid particle: p = 0
-        # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>.
-        d_ppe_rhs[d_idx] = self.relax * self.rho0 / (dt * dt) * (
-            d_n[d_idx] - nref) / nref
-        if self.mixed == 1:
-            d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]
+        if self.solid == 1 and self.mixed == 1:
+            # A wet solid particle keeps the fluid out through the
+            # divergence alone: its number density has no reference that
+            # holds both where the wall was wet at the start and where the
+            # fluid arrives later.
+            d_ppe_rhs[d_idx] = -self.rho0 / dt * d_divu[d_idx]
+        else:
+            if d_n[d_idx] < self.beta_s * nref:
+                d_surf[d_idx] = 1.0
+            # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>.
+            d_ppe_rhs[d_idx] = self.relax * self.rho0 / (dt * dt) * (
+                d_n[d_idx] - nref) / nref
+            if self.mixed == 1:
+                d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]
 
 
 # ---------------------------------------------------------------------------
@@ -445,20 +499,30 @@ class PressureGradient(Equation):
     corrected form :math:`M_i\sum_j V_j (p_j - p_i)\nabla_i W_{ij}/\rho_i`
     (:class:`GradientCorrection`), exact for a linear pressure.
 
-    Sets ``au, av, aw`` to :math:`-(\nabla p/\rho)_i`.
+    Sets ``au, av, aw`` to :math:`-(\nabla p/\rho)_i`, and ``gc`` (stride 3)
+    to :math:`\sum_j V_j\nabla_i W_{ij}`, the gradient of the particle
+    concentration that :class:`integrator.ProjectionStep` shifts along.
     """
 
     def __init__(self, dest, sources, surface_correction=0):
         self.surface_correction = surface_correction
         super().__init__(dest, sources)
 
-    def initialize(self, d_idx, d_au, d_av, d_aw):
+    def initialize(self, d_idx, d_au, d_av, d_aw, d_gc):
+        i = declare('int')
         d_au[d_idx] = 0.0
         d_av[d_idx] = 0.0
         d_aw[d_idx] = 0.0
+        for i in range(3):
+            d_gc[3 * d_idx + i] = 0.0
 
     def loop(self, d_idx, s_idx, d_p, s_p, d_rho, s_rho, s_m, d_au, d_av,
-             d_aw, d_surf, DWIJ):
+             d_aw, d_surf, d_gc, DWIJ):
+        Vj = s_m[s_idx] / s_rho[s_idx]
+        # concentration gradient sum_j V_j grad W_ij, for particle shifting
+        d_gc[3 * d_idx] += Vj * DWIJ[0]
+        d_gc[3 * d_idx + 1] += Vj * DWIJ[1]
+        d_gc[3 * d_idx + 2] += Vj * DWIJ[2]
         if self.surface_correction == 1 and d_surf[d_idx] > 0.5:
             fac = -s_m[s_idx] / s_rho[s_idx] * (s_p[s_idx] - d_p[d_idx]) / \
                 d_rho[d_idx]

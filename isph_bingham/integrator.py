@@ -3,6 +3,8 @@
 ``one_timestep`` is pasted by PySPH into generated Cython; the global PPE
 solve is Python, reached through ``self.integrator`` (this object).
 """
+from math import sqrt  # noqa: F401 (compiled code uses libc's sqrt)
+
 import numpy as np
 from compyle.profile import profile_ctx
 from pysph.sph.integrator import Integrator
@@ -15,7 +17,9 @@ class ProjectionStep(IntegratorStep):
     """Fluid update of the projection method.
 
     stage1 (predict, eq. (11)): ``u* = u + dt a_visc``, ``x* = x + dt u*``.
-    stage2 (correct): ``u' = dt a_p``; ``u = u* + u'``, ``x = x* + dt u'``.
+    stage2 (correct): ``u' = dt a_p``; ``u = u* + u'``, ``x = x* + dt u'``,
+    then, with ``shift = A > 0``, the particle shift ``-A h |u| dt grad C``
+    (off by default).
     """
 
     def stage1(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_au, d_av, d_aw,
@@ -27,20 +31,35 @@ class ProjectionStep(IntegratorStep):
         d_y[d_idx] += dt * d_v[d_idx]
         d_z[d_idx] += dt * d_w[d_idx]
 
+    def __init__(self, shift=0.0, h=0.0):
+        self.shift = shift
+        self.h = h
+
     def stage2(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_au, d_av, d_aw,
-               dt):
+               d_gc, d_surf, dt):
         d_u[d_idx] += dt * d_au[d_idx]
         d_v[d_idx] += dt * d_av[d_idx]
         d_w[d_idx] += dt * d_aw[d_idx]
         d_x[d_idx] += dt * dt * d_au[d_idx]
         d_y[d_idx] += dt * dt * d_av[d_idx]
         d_z[d_idx] += dt * dt * d_aw[d_idx]
+        # Fickian particle shifting (Lind et al. 2012), away from the free
+        # surface only: dr = -A h |u| dt grad C.
+        if self.shift > 0.0 and d_surf[d_idx] < 0.5:
+            umag = sqrt(d_u[d_idx] * d_u[d_idx] + d_v[d_idx] * d_v[d_idx] +
+                        d_w[d_idx] * d_w[d_idx])
+            D = self.shift * self.h * umag * dt
+            d_x[d_idx] -= D * d_gc[3 * d_idx]
+            d_y[d_idx] -= D * d_gc[3 * d_idx + 1]
+            d_z[d_idx] -= D * d_gc[3 * d_idx + 2]
 
 
 class ProjectionIntegrator(Integrator):
     """Viscous predictor, number density, PPE solve, pressure corrector.
 
     Attributes set by the scheme: ``ppe`` (a :class:`ppe.PPESystem`),
+    ``viscous`` (a :class:`ppe.ViscousSystem`, or None for the explicit
+    step), ``all_arrays``, ``solid_names``, ``dim``,
     ``ppe_arrays`` (names of the arrays in the PPE, fluid first),
     ``fluid_names``, ``h`` (smoothing length), ``dt_max`` and
     ``dt_visc`` (explicit viscous limit, inf when implicit).
@@ -48,13 +67,14 @@ class ProjectionIntegrator(Integrator):
 
     def one_timestep(self, t, dt):
         # 1. viscous term + gravity from the current velocities
+        self.integrator.number_arrays()
         self.compute_accelerations(0)
+        self.integrator.implicit_viscous_step(dt)
         # 2. predict u*, x*
         self.stage1()
         self.update_domain()
         self.do_post_stage(dt, 1)
         # 3. number density n* and PPE rows at x*
-        self.integrator.number_ppe_arrays()
         self.compute_accelerations(1)
         # 4. solve the PPE (Python: CSR assembly and ICCG)
         self.integrator.solve_pressure(t, dt)
@@ -71,9 +91,20 @@ class ProjectionIntegrator(Integrator):
     def _arrays(self):
         return {pa.name: pa for pa in self.acceleration_evals[0].particle_arrays}
 
-    def number_ppe_arrays(self):
+    def number_arrays(self):
+        """Global row/column numbers: fluids, boundaries, then walls."""
         arrays = self._arrays()
-        set_offsets([arrays[n] for n in self.ppe_arrays])
+        set_offsets([arrays[n] for n in self.all_arrays])
+
+    def implicit_viscous_step(self, dt):
+        """Replace a_visc by the semi-implicit update (no-op if explicit)."""
+        if self.viscous is None:
+            return
+        arrays = self._arrays()
+        with profile_ctx('viscous_solve'):
+            self.viscous.solve([arrays[n] for n in self.fluid_names],
+                               [arrays[n] for n in self.solid_names], dt,
+                               self.dim)
 
     def solve_pressure(self, t, dt):
         arrays = self._arrays()

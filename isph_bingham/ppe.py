@@ -39,6 +39,35 @@ def set_offsets(arrays):
     return off
 
 
+def gather_rows(arrays, S):
+    """Strided rows of the real particles of ``arrays`` as COO triplets.
+
+    Returns ``(rows, cols, vals, diag, counts)``; row numbers follow the
+    order of ``arrays``, columns are the global numbers written by the
+    equations (``ppe_off`` + ``pid``). Raises StrideOverflowError when a
+    particle has more neighbours than the stride holds.
+    """
+    counts = [pa.get_number_of_particles(real=True) for pa in arrays]
+    nnz = np.concatenate([pa.ppe_nnz[:n] for pa, n in zip(arrays, counts)])
+    if len(nnz) and nnz.max() > S:
+        k = int(np.argmax(nnz))
+        off = np.cumsum([0] + counts)
+        a = int(np.searchsorted(off, k, side='right') - 1)
+        raise StrideOverflowError(
+            'particle %d of array %r has %d neighbours, more than the '
+            'row stride %d: particles are clustering; reduce the time '
+            'step or raise --ppe-stride'
+            % (k - off[a], arrays[a].name, nnz[k], S))
+    col = np.concatenate([pa.ppe_col[:n * S].reshape(n, S)
+                          for pa, n in zip(arrays, counts)])
+    val = np.concatenate([pa.ppe_val[:n * S].reshape(n, S)
+                          for pa, n in zip(arrays, counts)])
+    diag = np.concatenate([pa.ppe_diag[:n] for pa, n in zip(arrays, counts)])
+    mask = np.arange(S)[None, :] < nnz[:, None]
+    rows = np.repeat(np.arange(len(diag)), nnz)
+    return rows, col[mask], val[mask], diag, counts
+
+
 class PPESystem:
     """Assemble and solve the PPE of the given particle arrays each step."""
 
@@ -52,35 +81,20 @@ class PPESystem:
 
     def assemble(self, arrays):
         """Return ``(A, b, unknown, counts)`` for the real particles."""
-        S = self.stride
-        counts = [pa.get_number_of_particles(real=True) for pa in arrays]
-        nnz = np.concatenate([pa.ppe_nnz[:n] for pa, n in zip(arrays, counts)])
-        if len(nnz) and nnz.max() > S:
-            k = int(np.argmax(nnz))
-            off = np.cumsum([0] + counts)
-            a = int(np.searchsorted(off, k, side='right') - 1)
-            raise StrideOverflowError(
-                'particle %d of array %r has %d PPE neighbours, more than the '
-                'row stride %d: particles are clustering; reduce the time '
-                'step or raise --ppe-stride'
-                % (k - off[a], arrays[a].name, nnz[k], S))
-        col = np.concatenate([pa.ppe_col[:n * S].reshape(n, S)
-                              for pa, n in zip(arrays, counts)])
-        val = np.concatenate([pa.ppe_val[:n * S].reshape(n, S)
-                              for pa, n in zip(arrays, counts)])
-        diag = np.concatenate([pa.ppe_diag[:n] for pa, n in zip(arrays, counts)])
+        rows, cols, vals, diag, counts = gather_rows(arrays, self.stride)
         rhs = np.concatenate([pa.ppe_rhs[:n] for pa, n in zip(arrays, counts)])
         surf = np.concatenate([pa.surf[:n] for pa, n in zip(arrays, counts)])
-        N = len(diag)
         unknown = surf < 0.5
+        if len(unknown) and unknown.all():
+            # A closed domain (no free surface, every wall wet): the
+            # pressure is fixed up to a constant; p = 0 at particle 0.
+            unknown[0] = False
+        N = len(diag)
         nu = int(unknown.sum())
-        mask = np.arange(S)[None, :] < nnz[:, None]
-        rows = np.repeat(np.arange(N), nnz)
-        cols = col[mask]
-        vals = val[mask]
         newidx = np.full(N, -1, dtype=np.int64)
         newidx[unknown] = np.arange(nu)
-        keep = unknown[rows] & unknown[cols]
+        keep = (cols < N)
+        keep[keep] &= unknown[rows[keep]] & unknown[cols[keep]]
         A = sp.csr_matrix((-vals[keep], (newidx[rows[keep]],
                                          newidx[cols[keep]])), shape=(nu, nu))
         A = A + sp.diags(diag[unknown], format='csr')
@@ -120,3 +134,52 @@ class PPESystem:
                 'assembly_time', 'setup_time', 'solve_time')
         cols = list(zip(*self.history)) if self.history else [[]] * len(keys)
         return {k: list(map(float, c)) for k, c in zip(keys, cols)}
+
+
+class ViscousSystem:
+    """Semi-implicit viscous step: ``(I - dt L_eta) u* = u + dt g + ...``.
+
+    Rows come from :class:`equations.ViscousRows` (Morris' variable-
+    viscosity Laplacian with eta_eff lagged from the current velocities);
+    solid neighbours enter with their no-slip ghost velocity as known
+    values. The matrix ``I + dt C`` is SPD and well conditioned.
+    """
+
+    def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64):
+        self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
+        self.stride = int(stride)
+        self.history = []
+
+    def solve(self, fluids, solids, dt, dim):
+        rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
+        nf = len(diag)
+        ghost = np.concatenate(
+            [np.column_stack([s.u[:s.get_number_of_particles(real=True)],
+                              s.v[:s.get_number_of_particles(real=True)],
+                              s.w[:s.get_number_of_particles(real=True)]])
+             for s in solids] or [np.zeros((0, 3))])
+        inner = cols < nf
+        A = sp.csr_matrix((-dt * vals[inner], (rows[inner], cols[inner])),
+                          shape=(nf, nf))
+        A = A + sp.diags(1.0 + dt * diag, format='csr')
+        un = np.concatenate([np.column_stack([f.u[:n], f.v[:n], f.w[:n]])
+                             for f, n in zip(fluids, counts)])
+        acc = np.concatenate([np.column_stack([f.au[:n], f.av[:n], f.aw[:n]])
+                              for f, n in zip(fluids, counts)])
+        rhs = un + dt * acc
+        outer = ~inner
+        if outer.any():
+            contrib = dt * vals[outer, None] * ghost[cols[outer] - nf]
+            np.add.at(rhs, rows[outer], contrib)
+        new = np.empty_like(un)
+        its = 0
+        for c in range(dim):
+            new[:, c], info = self.solver.solve(A, rhs[:, c], un[:, c])
+            its += info.iterations
+        new[:, dim:] = rhs[:, dim:]
+        self.history.append(its)
+        start = 0
+        for f, n in zip(fluids, counts):
+            a = (new[start:start + n] - un[start:start + n]) / dt
+            f.au[:n], f.av[:n], f.aw[:n] = a[:, 0], a[:, 1], a[:, 2]
+            start += n

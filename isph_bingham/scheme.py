@@ -11,7 +11,7 @@ from pysph.sph.scheme import Scheme
 from . import equations as eq
 from .errors import InputError
 from .integrator import ProjectionIntegrator, ProjectionStep
-from .ppe import PPESystem, ppe_stride
+from .ppe import PPESystem, ViscousSystem, ppe_stride
 from .rheology import LAWS, max_viscosity
 
 # name: (type, default, unit, help, check) -- check is (lo, hi, lo_open) or
@@ -34,8 +34,9 @@ PARAMETERS = {
     'm_reg': (float, 1000.0, 's', 'Papanastasiou regularisation m',
               (0, None, True)),
     'viscous_step': (str, 'explicit', '-',
-                     'viscous operator: explicit (paper), none (inviscid)',
-                     ('explicit', 'none')),
+                     'viscous operator: explicit (paper), implicit '
+                     '(semi-implicit, no viscous dt limit), none (inviscid)',
+                     ('explicit', 'implicit', 'none')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
     'ppe_solver': (str, 'iccg', '-', 'PPE solver', None),
@@ -52,6 +53,9 @@ PARAMETERS = {
     'surface_correction': (bool, True, '-',
                            'kernel-corrected pressure gradient on free-'
                            'surface particles (symmetric elsewhere)', None),
+    'shift': (float, 0.0, '-',
+              'particle shifting coefficient A (0: off), dr = -A h |u| dt '
+              'grad C', (0, None, False)),
     'clamp_negative': (bool, False, '-', 'clamp negative pressure to 0',
                        None),
 }
@@ -164,7 +168,7 @@ class ISPHBinghamScheme(Scheme):
         kernel = kernel or CubicSpline(dim=self.dim)
         steppers = dict(extra_steppers or {})
         for f in self.fluids:
-            steppers.setdefault(f, ProjectionStep())
+            steppers.setdefault(f, ProjectionStep(shift=self.shift, h=self.h))
         cls = integrator_cls or ProjectionIntegrator
         integrator = cls(**steppers)
         self.integrator = integrator
@@ -179,8 +183,15 @@ class ISPHBinghamScheme(Scheme):
             solver=self.ppe_solver, tol=self.ppe_tol,
             maxiter=self.ppe_maxiter, stride=self.stride(),
             clamp_negative=self.clamp_negative)
+        integrator.viscous = None
+        if self.viscous_step == 'implicit':
+            integrator.viscous = ViscousSystem(
+                solver=self.ppe_solver, stride=self.stride())
         integrator.ppe_arrays = self.fluids + self.boundaries
+        integrator.all_arrays = self.fluids + self.boundaries + self.walls
         integrator.fluid_names = self.fluids
+        integrator.solid_names = self.solids
+        integrator.dim = self.dim
         integrator.h = self.h
         integrator.dt_visc = self.viscous_dt_limit()
         integrator.dt_max = np.inf
@@ -201,11 +212,12 @@ class ISPHBinghamScheme(Scheme):
         g = dict(gx=self.gx, gy=self.gy, gz=self.gz)
 
         viscous = []
-        if self.viscous_step == 'explicit':
+        if self.viscous_step in ('explicit', 'implicit'):
             if self.solids:
-                viscous.append(Group(name='ghost_velocity', equations=[
-                    eq.GhostVelocity(dest=s, sources=self.fluids)
-                    for s in self.solids]))
+                viscous.append(Group(
+                    name='ghost_velocity', real=not self.periodic,
+                    equations=[eq.GhostVelocity(dest=s, sources=self.fluids)
+                               for s in self.solids]))
             law = LAWS[self.rheology]
             viscous.append(Group(
                 name='strain_rate_stress', update_nnps=self.periodic,
@@ -213,12 +225,17 @@ class ISPHBinghamScheme(Scheme):
                     dest=d, sources=everything, tau_y=self.tau_y,
                     eta_p=self.eta_p, beta=self.beta, law=law,
                     m_reg=self.m_reg) for d in everything]))
+        if self.viscous_step == 'explicit':
             viscous.append(Group(name='stress_divergence', equations=[
                 eq.StressDivergence(dest=f, sources=everything, **g)
                 for f in self.fluids]))
         else:
             viscous.append(Group(name='body_force', equations=[
                 eq.BodyForce(dest=f, sources=None, **g) for f in self.fluids]))
+        if self.viscous_step == 'implicit':
+            viscous.append(Group(name='viscous_rows', equations=[
+                eq.ViscousRows(dest=f, sources=everything,
+                               stride=self.stride()) for f in self.fluids]))
 
         ppe_members = self.fluids + self.boundaries
         rows = []
@@ -245,7 +262,8 @@ class ISPHBinghamScheme(Scheme):
 
         correct = []
         if self.walls:
-            correct.append(Group(name='wall_pressure', equations=[
+            correct.append(Group(name='wall_pressure',
+                                 real=not self.periodic, equations=[
                 eq.WallPressure(dest=w, sources=ppe_members, **g)
                 for w in self.walls]))
         sc = int(self.surface_correction)
@@ -294,7 +312,8 @@ class ISPHBinghamScheme(Scheme):
         for pa in particles:
             props = list(common)
             if pa.name in self.fluids:
-                props += ['au', 'av', 'aw', {'name': 'gcm', 'stride': 9}]
+                props += ['au', 'av', 'aw', {'name': 'gcm', 'stride': 9},
+                          {'name': 'gc', 'stride': 3}]
                 props += ppe_props
             elif pa.name in self.boundaries:
                 props += ppe_props

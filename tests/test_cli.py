@@ -8,7 +8,9 @@ import pytest
 from isph_bingham.cli import example_names
 from conftest import run_example
 
-SMOKE = {'hydrostatic_tank': ['--tf', 0.02], 'dam_break': ['--tf', 0.02]}
+SMOKE = {'hydrostatic_tank': ['--tf', 0.02], 'dam_break': ['--tf', 0.02],
+         'bingham_poiseuille': ['--tf', 0.05], 'bingham_collapse': ['--tf', 0.02],
+         'l_flow': ['--tf', 0.002, '--tracer-every', 5]}
 
 
 def test_every_example_has_a_smoke_run():

@@ -1,0 +1,198 @@
+"""Bingham column collapse: a yield-stress column slumps against a back wall
+and arrests.
+
+What:      a column (--column-width x --column-height) of bi-viscosity
+           Bingham material (semi-implicit viscous step) released at t = 0 against
+           the back wall x = 0 on a no-slip floor; run until it stops.
+Reference: 2D lubrication theory of an arrested yield-stress layer:
+           h = sqrt(2 B (x_f - x)), B = tau_y / (rho0 g), runout
+           x_N = (3 A / (2 sqrt(2 B)))^(2/3) for the column area A
+           (isph_bingham.exact).
+           By default the back wall is a symmetry plane, as the theory has
+           it: a column twice as wide on an open floor (--back-wall no-slip
+           for a solid wall, which holds a film of material and shortens
+           the runout).
+           Defaults: tau_y 50 Pa, eta_p 2 Pa s, beta 0.0002 (plug viscosity
+           eta_0 = 2501 eta_p = 5000 Pa s), so that the creep of the
+           bi-viscosity plug, at most 2 beta tau_y h / eta_p, is below
+           1 mm/s, and the slump arrests within a second.
+Cost:      defaults (dx = 5 mm, 800 particles, 6 s at dt <= 1 ms) about
+           a minute on one core.
+Run:       isph-bingham run bingham_collapse [--beta 0.5] [--tau-y 50]
+Results:   results.json (runout, runout_exact, runout_error, stopped,
+           stop_time, front_speed_final, shape_rms, creep_speed) and
+           bingham_collapse.png (final shape against theory, front in time).
+
+The front is max x + dx/2 of the material; its speed is the slope of a
+least-squares line through the front over the last --speed-window seconds;
+the front has stopped when that speed is below 1 mm/s.
+"""
+import os
+
+import numpy as np
+
+from isph_bingham.app import ISPHApp, main
+from isph_bingham.errors import InputError
+from isph_bingham.exact import lubrication_profile, lubrication_runout
+from isph_bingham.geometry import tank
+
+STOP_SPEED = 1e-3      # m/s
+
+
+def front_speed(t, z, window):
+    """Least-squares slope of z(t) over the last ``window`` seconds."""
+    t, z = np.asarray(t), np.asarray(z)
+    sel = t >= t[-1] - window
+    if sel.sum() < 3:
+        return float('nan')
+    return float(np.polyfit(t[sel], z[sel], 1)[0])
+
+
+def stop_time(t, z, window, speed=STOP_SPEED):
+    """First time after which the windowed front speed stays below ``speed``."""
+    t, z = np.asarray(t), np.asarray(z)
+    stops = None
+    for k in range(len(t) - 1, -1, -1):
+        if t[k] - t[0] < window:
+            break
+        v = front_speed(t[:k + 1], z[:k + 1], window)
+        if abs(v) >= speed:
+            break
+        stops = t[k]
+    return stops
+
+
+class BinghamCollapse(ISPHApp):
+    scheme_defaults = dict(dx=0.005, rho0=2300.0, tau_y=50.0, eta_p=2.0,
+                           beta=0.0002, viscous_step='implicit')
+    solver_defaults = dict(dt=1e-3, tf=6.0, pfreq=500)
+
+    def add_user_options(self, group):
+        group.add_argument('--column-width', type=float, default=0.1,
+                           help='column width [m]')
+        group.add_argument('--column-height', type=float, default=0.1,
+                           help='column height [m]')
+        group.add_argument('--tank-width', type=float, default=0.6,
+                           help='floor length from the back wall [m]')
+        group.add_argument('--g', type=float, default=9.81,
+                           help='gravity [m/s^2]')
+        group.add_argument('--speed-window', type=float, default=0.2,
+                           help='window for the front speed [s]')
+        group.add_argument('--back-wall', default='symmetric',
+                           choices=('symmetric', 'no-slip'),
+                           help='symmetric: the back wall is a symmetry plane '
+                           '(a column of twice the width on an open floor, '
+                           'as lubrication theory assumes); no-slip: a solid '
+                           'wall, which holds a film of material')
+
+    def consume_user_options(self):
+        o = self.options
+        self.a, self.b, self.W = o.column_width, o.column_height, o.tank_width
+        self.g, self.window = o.g, o.speed_window
+        self.symmetric = o.back_wall == 'symmetric'
+        if not self.g > 0:
+            raise InputError('--g = %r m/s^2 must be > 0' % self.g)
+        self._front = getattr(self, '_front', [])
+
+    def scheme_overrides(self):
+        return dict(gy=-self.g)
+
+    def create_particles(self):
+        if self.symmetric:
+            arrays = list(tank(2 * self.a, self.b, 2 * self.W, 1.5 * self.b,
+                               self.dx, self.rho0, self.hdx))
+            for pa in arrays:
+                pa.x -= self.W       # column centred on the symmetry plane
+            arrays[0].x += self.W - self.a
+        else:
+            arrays = list(tank(self.a, self.b, self.W, 1.5 * self.b, self.dx,
+                               self.rho0, self.hdx))
+        self.scheme.setup_properties(arrays)
+        return arrays
+
+    def runout_of(self, x):
+        """Front distance from the back wall (or symmetry plane)."""
+        if self.symmetric:
+            return 0.5 * (float(x.max()) - float(x.min())) + 0.5 * self.dx
+        return float(x.max()) + 0.5 * self.dx
+
+    def observe(self, solver):
+        f = self.particles[0]
+        n = f.get_number_of_particles(real=True)
+        self._front.append((solver.t, self.runout_of(f.x[:n])))
+
+    def post_process(self, info_fname):
+        from pysph.solver.utils import load
+        self.read_info(info_fname)
+        if not self.output_files or not self._front:
+            return
+        f = load(self.output_files[-1])['arrays']['fluid']
+        if self.symmetric:        # fold the two halves onto x >= 0
+            f.x[:] = np.abs(f.x)
+        s = self.scheme
+        t, z = map(np.array, zip(*self._front))
+        A = self.a * self.b
+        xN = lubrication_runout(A, s.tau_y, s.rho0, self.g)
+        xf = z[-1]
+        v_end = front_speed(t, z, self.window)
+        ts = stop_time(t, z, self.window)
+        # Final free surface: highest particle of each dx-wide column.
+        edges = np.arange(0.0, xf + self.dx, self.dx)
+        idx = np.digitize(f.x, edges) - 1
+        xc, hc = [], []
+        for k in range(len(edges) - 1):
+            sel = idx == k
+            if sel.any():
+                xc.append(0.5 * (edges[k] + edges[k + 1]))
+                hc.append(f.y[sel].max() + 0.5 * self.dx)
+        xc, hc = np.array(xc), np.array(hc)
+        h_th = lubrication_profile(xc, xf, s.tau_y, s.rho0, self.g)
+        inner = xc < xf - 2 * self.dx
+        res = dict(scene='bingham_collapse', dx=self.dx, column_width=self.a,
+                   column_height=self.b, area=A, tau_y=s.tau_y, eta_p=s.eta_p,
+                   beta=s.beta, viscous_step=s.viscous_step,
+                   B=s.tau_y / (s.rho0 * self.g), t_final=float(t[-1]),
+                   runout=float(xf), runout_exact=float(xN),
+                   runout_error=float(xf / xN - 1),
+                   front_speed_final=v_end,
+                   stopped=bool(abs(v_end) < STOP_SPEED),
+                   stop_time=ts, creep_speed=v_end,
+                   shape_rms=float(np.sqrt(np.mean((hc - h_th)[inner] ** 2))),
+                   height_at_wall=float(hc[0]),
+                   height_at_wall_exact=float(lubrication_profile(
+                       0.0, xN, s.tau_y, s.rho0, self.g)),
+                   time=t[::20], front=z[::20], ppe=self.ppe_stats())
+        self.write_results(res)
+        self._plot(f, xc, hc, t, z, xN, res)
+
+    def _plot(self, f, xc, hc, t, z, xN, res):
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        s = self.scheme
+        fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+        ax[0].scatter(f.x, f.y, s=4, c=f.yielded, cmap='coolwarm', vmin=0,
+                      vmax=1)
+        xx = np.linspace(0, xN, 200)
+        ax[0].plot(xx, lubrication_profile(xx, xN, s.tau_y, s.rho0, self.g),
+                   'k-', label='lubrication theory, $x_N$ = %.3f m' % xN)
+        ax[0].plot(xc, hc, 'g.', label='computed surface')
+        ax[0].set_aspect('equal')
+        ax[0].set_xlabel('x [m]')
+        ax[0].set_ylabel('y [m]')
+        ax[0].set_title(r'$\beta$ = %g: runout %.3f m (%+.1f %%)' % (
+            s.beta, res['runout'], 100 * res['runout_error']), fontsize=9)
+        ax[0].legend(fontsize=8)
+        ax[1].plot(t, z, 'k-')
+        ax[1].axhline(xN, color='r', ls='--', label='$x_N$')
+        ax[1].set_xlabel('t [s]')
+        ax[1].set_ylabel('front x [m]')
+        ax[1].legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(self.output_dir, 'bingham_collapse.png'),
+                    dpi=110)
+        plt.close(fig)
+
+
+if __name__ == '__main__':
+    main(BinghamCollapse)

@@ -1,0 +1,119 @@
+"""PyVista viewers: off-screen PNG snapshots, GIF animations, pathlines,
+and an interactive window where a display exists.
+
+Headless machines render off-screen with VTK's own off-screen support
+(the VTK wheel falls back to EGL/OSMesa when there is no X display).
+"""
+import os
+
+import numpy as np
+
+from .output import read_pvd
+
+
+def _pv(offscreen=True):
+    import pyvista as pv
+    import vtk
+    if offscreen:
+        pv.OFF_SCREEN = True
+    vtk.vtkObject.GlobalWarningDisplayOff()   # "bad X server connection"
+    return pv
+
+
+def has_display():
+    return bool(os.environ.get('DISPLAY') or os.environ.get('WAYLAND_DISPLAY'))
+
+
+def frames(pvd_path):
+    """{time: {part: file}} of a .pvd, times ascending."""
+    out = {}
+    for t, part, f in read_pvd(pvd_path):
+        out.setdefault(t, {})[part] = f
+    return dict(sorted(out.items()))
+
+
+def _scene(pl, files, scalar, clim, point_size):
+    pv = _pv()
+    for part, f in sorted(files.items()):
+        mesh = pv.read(f)
+        if part == 'fluid' and scalar in mesh.point_data:
+            data = mesh.point_data[scalar]
+            if data.ndim == 2:
+                data = np.linalg.norm(data, axis=1)
+            pl.add_points(mesh, scalars=data, clim=clim, point_size=point_size,
+                          render_points_as_spheres=True, cmap='viridis',
+                          scalar_bar_args=dict(title=scalar))
+        else:
+            pl.add_points(mesh, color='lightgray' if part == 'wall' else 'gray',
+                          point_size=point_size * 0.8)
+    pl.view_xy()
+    pl.camera.parallel_projection = True
+
+
+def _clim(frames_, scalar):
+    pv = _pv()
+    lo, hi = np.inf, -np.inf
+    for files in frames_.values():
+        f = files.get('fluid')
+        if f is None:
+            continue
+        m = pv.read(f)
+        if scalar in m.point_data:
+            d = m.point_data[scalar]
+            d = np.linalg.norm(d, axis=1) if d.ndim == 2 else d
+            lo, hi = min(lo, float(d.min())), max(hi, float(d.max()))
+    return (lo, hi) if lo < hi else None
+
+
+def snapshot(pvd_path, png, scalar='p', time=None, size=(1000, 700),
+             point_size=6.0):
+    """Render one dump (the last, or the nearest to ``time``) to a PNG."""
+    pv = _pv()
+    fr = frames(pvd_path)
+    times = np.array(list(fr))
+    t = times[-1] if time is None else times[np.argmin(abs(times - time))]
+    pl = pv.Plotter(off_screen=True, window_size=size)
+    _scene(pl, fr[t], scalar, None, point_size)
+    pl.add_text('t = %.4g s   %s' % (t, scalar), font_size=10)
+    pl.screenshot(png)
+    pl.close()
+    return png
+
+
+def animate(pvd_path, gif, scalar='p', size=(800, 560), point_size=5.0,
+            fps=10):
+    """All dumps of a run as a GIF (fixed colour range over the run)."""
+    pv = _pv()
+    fr = frames(pvd_path)
+    clim = _clim(fr, scalar)
+    pl = pv.Plotter(off_screen=True, window_size=size)
+    pl.open_gif(gif, fps=fps)
+    for t, files in fr.items():
+        pl.clear()
+        _scene(pl, files, scalar, clim, point_size)
+        pl.add_text('t = %.4g s   %s' % (t, scalar), font_size=10)
+        pl.write_frame()
+    pl.close()
+    return gif
+
+
+def pathlines(vtp_path, png, size=(1000, 700)):
+    """Picture of tracer pathlines (a .vtp of polylines)."""
+    pv = _pv()
+    mesh = pv.read(vtp_path)
+    pl = pv.Plotter(off_screen=True, window_size=size)
+    scal = 'layer' if 'layer' in mesh.cell_data else None
+    pl.add_mesh(mesh, scalars=scal, line_width=2, cmap='coolwarm')
+    pl.view_xy()
+    pl.screenshot(png)
+    pl.close()
+    return png
+
+
+def interactive(pvd_path, scalar='p'):
+    """Open a window on the last dump (needs a display)."""
+    pv = _pv(offscreen=False)
+    fr = frames(pvd_path)
+    pl = pv.Plotter()
+    _scene(pl, fr[list(fr)[-1]], scalar, None, 6.0)
+    pl.show()

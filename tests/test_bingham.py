@@ -1,0 +1,49 @@
+"""Verification of the Bingham scenes against exact solutions.
+
+Poiseuille: exact bi-viscosity profile, >= 20 particles across H, steady
+state; limits from the issue (2 % L2 relative to the centre-line speed,
+yield surface within one dx). Collapse: lubrication-theory runout within
+10 %, front speed below 1 mm/s. The implicit viscous step runs a stiff plug
+(beta = 0.01, eta_0 = 51 eta_p) at the paper's dt = 1e-4 s, which the
+explicit step refuses.
+"""
+import numpy as np
+import pytest
+
+from conftest import results, run_example
+
+
+def test_poiseuille_matches_the_exact_biviscosity_profile(tmp_path):
+    run_example('bingham_poiseuille', tmp_path)
+    r = results(tmp_path)
+    assert r['H_over_dx'] >= 20 and r['beta'] == 0.5
+    assert r['profile_error_biviscosity'] < 0.02, r['profile_error_biviscosity']
+    assert r['yield_surface_error_over_dx'] < 1.0, r
+    # the pseudo-plug is not the ideal plug: the error against ideal
+    # Bingham must be large at beta = 0.5 (tau_c = 2 tau_y)
+    assert r['profile_error_bingham'] > 0.1
+
+
+def test_collapse_with_a_stiff_plug_arrests_at_the_lubrication_runout(tmp_path):
+    run_example('bingham_collapse', tmp_path)
+    r = results(tmp_path)
+    assert r['beta'] <= 0.01
+    assert r['stopped'], r['front_speed_final']
+    assert abs(r['runout_error']) < 0.10, r['runout_error']
+
+
+def test_implicit_step_runs_a_stiff_plug_at_the_paper_time_step(tmp_path):
+    run_example('bingham_collapse', tmp_path, '--beta', 0.01, '--eta-p', 50,
+                '--timestep', 1e-4, '--tf', 0.05, '--pfreq', 250)
+    r = results(tmp_path)
+    assert np.isfinite(r['runout']) and r['runout'] < 0.2
+    assert r['ppe']['dt_max'] == pytest.approx(1e-4)
+
+
+def test_explicit_step_refuses_the_stiff_plug_at_that_time_step(tmp_path):
+    p = run_example('bingham_collapse', tmp_path, '--beta', 0.01, '--eta-p',
+                    50, '--viscous-step', 'explicit', '--timestep', 1e-4,
+                    check=False)
+    assert p.returncode == 2
+    assert 'exceeds the explicit viscous limit' in p.stderr
+    assert 'eta_max = 2.55e+03 Pa s' in p.stderr
