@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One entry point that does its own set-up on a fresh machine.
-#   bash run.sh main   install, then run the main job with its pictures
+#   bash run.sh main   install, then run the paper's L-flow test with its pictures
 #   bash run.sh test   install, then run the default test suite
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -14,8 +14,10 @@ setup() {
 case "${1:-}" in
     main)
         setup
-        "$PY" -m isph_bingham.cli run dam_break -d dam_break_output "${@:2}"
-        echo "pictures and results.json in dam_break_output/"
+        # The paper's L-flow test (a few minutes), then a PyVista picture
+        "$PY" -m isph_bingham.cli run l_flow -d l_flow_output "${@:2}"
+        "$PY" -m isph_bingham.cli view l_flow_output --scalar layer
+        echo "pictures, results.json and vtk/l_flow.pvd in l_flow_output/"
         ;;
     test)
         setup

@@ -12,7 +12,7 @@ import sys
 import numpy as np
 from pysph.solver.application import Application
 
-from .errors import ISPHError
+from .errors import InputError, ISPHError
 from .scheme import ISPHBinghamScheme
 
 
@@ -21,6 +21,7 @@ class ISPHApp(Application):
     ``solver_defaults`` and implement ``create_particles``."""
 
     dim = 2
+    uses_gravity = True      # adds --g [m/s^2], gravity along -y
     scheme_defaults = {}
     solver_defaults = dict(dt=1e-3, tf=1.0)
     periodic = False
@@ -31,6 +32,12 @@ class ISPHApp(Application):
             dim=self.dim, periodic=self.periodic, **self.scheme_defaults)
 
     def configure_scheme(self):
+        if self.uses_gravity:
+            self.g = self.options.g
+            if not (self.g > 0 and np.isfinite(self.g)):
+                raise InputError('--g = %r m/s^2 is outside the allowed range '
+                                 '(0, inf)' % self.g)
+            self.scheme.configure(gy=-self.g)
         self.scheme.configure(**self.scheme_overrides())
         self.scheme.configure_solver(**self.solver_kwargs())
 
@@ -55,6 +62,9 @@ class ISPHApp(Application):
 
     def _setup_argparse(self):
         super()._setup_argparse()
+        if self.uses_gravity:
+            self.arg_parse.add_argument('--g', type=float, default=9.81,
+                                        help='gravity along -y [m/s^2]')
         self.arg_parse.add_argument(
             '--no-vtk', action='store_false', dest='vtk', default=True,
             help='do not write VTK (.vtp per dump and a .pvd series) into '

@@ -169,7 +169,21 @@ class StressDivergence(Equation):
         d_aw[d_idx] += s_m[s_idx] * acc[2]
 
 
-class ViscousRows(Equation):
+class StridedRows(Equation):
+    """Base of the equations that write matrix rows into the strided
+    properties ``ppe_col``/``ppe_val`` (``stride`` entries per row),
+    ``ppe_diag`` and the neighbour count ``ppe_nnz``."""
+
+    def __init__(self, dest, sources, stride=64):
+        self.stride = stride
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag):
+        d_ppe_nnz[d_idx] = 0
+        d_ppe_diag[d_idx] = 0.0
+
+
+class ViscousRows(StridedRows):
     r"""**Rows of the semi-implicit viscous operator** (Morris et al. 1997)
 
     .. math::
@@ -186,14 +200,6 @@ class ViscousRows(Equation):
     stage 0 is done before the PPE rows of stage 1 overwrite it); columns
     are global numbers over fluid, boundary and wall arrays.
     """
-
-    def __init__(self, dest, sources, stride=64):
-        self.stride = stride
-        super().__init__(dest, sources)
-
-    def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag):
-        d_ppe_nnz[d_idx] = 0
-        d_ppe_diag[d_idx] = 0.0
 
     def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_eta_eff, s_eta_eff,
              s_pid, s_ppe_off, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
@@ -297,7 +303,7 @@ class ZeroDivergence(Equation):
 # ---------------------------------------------------------------------------
 # 4. PPE rows and source
 # ---------------------------------------------------------------------------
-class PPERows(Equation):
+class PPERows(StridedRows):
     r"""**Rows of the pressure Poisson equation** (eqs. (12)-(13))
 
     The Laplacian of Sakai et al. in matrix form, ``A = -<lap>``:
@@ -310,10 +316,12 @@ class PPERows(Equation):
     and the source :math:`b_i = \gamma\,(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0`
     so that :math:`A p = b` is eq. (12) (``gamma`` = ``relax`` is 1 in the
     paper). A solid (boundary) row, ``solid = 1``, is Dirichlet when it is
-    dry (``nf``, the fluid part of its number density, is zero); with the
-    density source it uses its own initial number density as reference
-    instead of n0 (its support is cut by the free surface at rest); with
-    the mixed source its source is the divergence term alone. With ``mixed = 1`` the source is the stabilised mix
+    dry (``nf``, the fluid part of its number density, is zero). Its
+    reference number density is its own initial value if the fluid touches
+    it at the start (beside a free surface at rest its support is cut, and
+    n0 would read that as a deficit and suck the contact line into the
+    wall), and n0 if it is dry at the start (a floor wetted later would
+    otherwise read the arriving fluid as a compression and lift it off). With ``mixed = 1`` the source is the stabilised mix
     :math:`b_i = -(\rho_0/\Delta t)(\nabla\cdot\mathbf{u}^*)_i +
     \gamma(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0` (divergence-free projection
     plus a relaxed density correction, as in Asai et al. 2012). A particle with :math:`n^*_i < \beta_s n_0` is on the free surface
@@ -332,12 +340,7 @@ class PPERows(Equation):
         self.beta_s = beta_s
         self.relax = relax
         self.mixed = mixed
-        self.stride = stride
-        super().__init__(dest, sources)
-
-    def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag):
-        d_ppe_nnz[d_idx] = 0
-        d_ppe_diag[d_idx] = 0.0
+        super().__init__(dest, sources, stride)
 
     def loop(self, d_idx, s_idx, s_m, s_rho, s_pid, s_ppe_off, d_ppe_nnz,
              d_ppe_diag, d_ppe_col, d_ppe_val, XIJ, DWIJ, R2IJ, HIJ):
@@ -354,31 +357,29 @@ class PPERows(Equation):
                 d_ppe_val[d_idx * self.stride + k] = c
             d_ppe_nnz[d_idx] = k + 1
 
-    def post_loop(self, d_idx, d_n, d_n_ref, d_nf, d_surf, d_ppe_rhs, d_divu,
-                  dt):
-        # Reference number density: n0 for fluid (set at start); for a solid
-        # particle its own value in the initial configuration, recorded at
-        # the first evaluation (d_n_ref < 0 until then).
+    def post_loop(self, d_idx, d_n, d_n0, d_n_ref, d_nf, d_surf, d_ppe_rhs,
+                  d_divu, dt):
+        # Reference number density: n0 for fluid (set at start). A solid
+        # particle records it at the first evaluation (d_n_ref < 0 until
+        # then): its own value if the fluid touches it at the start (its
+        # support may be cut by the free surface), else n0, the value of a
+        # wall fully covered by the fluid lattice.
         if d_n_ref[d_idx] < 0.0:
-            d_n_ref[d_idx] = d_n[d_idx]
+            if d_nf[d_idx] > 1e-6 * d_n0[0]:
+                d_n_ref[d_idx] = d_n[d_idx]
+            else:
+                d_n_ref[d_idx] = d_n0[0]
         nref = d_n_ref[d_idx]
         d_surf[d_idx] = 0.0
+        if d_n[d_idx] < self.beta_s * nref:
+            d_surf[d_idx] = 1.0
         if self.solid == 1 and d_nf[d_idx] < 1e-6 * nref:
             d_surf[d_idx] = 1.0      # a dry solid particle: p = 0
-        if self.solid == 1 and self.mixed == 1:
-            # A wet solid particle keeps the fluid out through the
-            # divergence alone: its number density has no reference that
-            # holds both where the wall was wet at the start and where the
-            # fluid arrives later.
-            d_ppe_rhs[d_idx] = -self.rho0 / dt * d_divu[d_idx]
-        else:
-            if d_n[d_idx] < self.beta_s * nref:
-                d_surf[d_idx] = 1.0
-            # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>.
-            d_ppe_rhs[d_idx] = self.relax * self.rho0 / (dt * dt) * (
-                d_n[d_idx] - nref) / nref
-            if self.mixed == 1:
-                d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]
+        # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>.
+        d_ppe_rhs[d_idx] = self.relax * self.rho0 / (dt * dt) * (
+            d_n[d_idx] - nref) / nref
+        if self.mixed == 1:
+            d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]
 
 
 # ---------------------------------------------------------------------------

@@ -52,6 +52,7 @@ def test_list_names_every_example():
     (['--eta-p', '50', '--timestep', '0.002'],
      'exceeds the explicit viscous limit'),
     (['--ppe-solver', 'gauss'], "--ppe-solver 'gauss' is not one of"),
+    (['--g', '-1'], '--g = -1.0 m/s^2 is outside the allowed range (0, inf)'),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, message, tmp_path):
     p = run_example('hydrostatic_tank', tmp_path, *args, check=False)

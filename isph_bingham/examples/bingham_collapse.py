@@ -16,7 +16,7 @@ Reference: 2D lubrication theory of an arrested yield-stress layer:
            eta_0 = 2501 eta_p = 5000 Pa s), so that the creep of the
            bi-viscosity plug, at most 2 beta tau_y h / eta_p, is below
            1 mm/s, and the slump arrests within a second.
-Cost:      defaults (dx = 5 mm, 800 particles, 6 s at dt <= 1 ms) about
+Cost:      defaults (dx = 5 mm, 800 particles, 8 s at dt <= 1 ms) about
            a minute on one core.
 Run:       isph-bingham run bingham_collapse [--beta 0.5] [--tau-y 50]
 Results:   results.json (runout, runout_exact, runout_error, stopped,
@@ -32,7 +32,6 @@ import os
 import numpy as np
 
 from isph_bingham.app import ISPHApp, main
-from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_profile, lubrication_runout
 from isph_bingham.geometry import tank
 
@@ -65,7 +64,7 @@ def stop_time(t, z, window, speed=STOP_SPEED):
 class BinghamCollapse(ISPHApp):
     scheme_defaults = dict(dx=0.005, rho0=2300.0, tau_y=50.0, eta_p=2.0,
                            beta=0.0002, viscous_step='implicit')
-    solver_defaults = dict(dt=1e-3, tf=6.0, pfreq=500)
+    solver_defaults = dict(dt=1e-3, tf=8.0, pfreq=500)
 
     def add_user_options(self, group):
         group.add_argument('--column-width', type=float, default=0.1,
@@ -74,8 +73,6 @@ class BinghamCollapse(ISPHApp):
                            help='column height [m]')
         group.add_argument('--tank-width', type=float, default=0.6,
                            help='floor length from the back wall [m]')
-        group.add_argument('--g', type=float, default=9.81,
-                           help='gravity [m/s^2]')
         group.add_argument('--speed-window', type=float, default=0.2,
                            help='window for the front speed [s]')
         group.add_argument('--back-wall', default='symmetric',
@@ -88,14 +85,9 @@ class BinghamCollapse(ISPHApp):
     def consume_user_options(self):
         o = self.options
         self.a, self.b, self.W = o.column_width, o.column_height, o.tank_width
-        self.g, self.window = o.g, o.speed_window
+        self.window = o.speed_window
         self.symmetric = o.back_wall == 'symmetric'
-        if not self.g > 0:
-            raise InputError('--g = %r m/s^2 must be > 0' % self.g)
         self._front = getattr(self, '_front', [])
-
-    def scheme_overrides(self):
-        return dict(gy=-self.g)
 
     def create_particles(self):
         if self.symmetric:

@@ -14,8 +14,9 @@ Cost:      defaults (20 particles across H, 480 fluid particles, semi-
            The density part of the PPE source is weighted 0.01 here: in a
            shear flow the lattice's number density flickers as layers slide
            past each other, and a stronger density correction turns that
-           into velocity noise (measured: 1.1 % error at 0.01, 1.75 % at
-           0.3; 2.0 % against 10.5 % for beta = 0.01 at 10 s).
+           into velocity noise; Fickian particle shifting (--shift 2) keeps
+           the lattice regular (without it the velocity noise grows and the
+           error at 5 s doubles). Measured in docs/validation.md.
 Run:       isph-bingham run bingham_poiseuille [--beta 0.01] [--viscous-step explicit]
 Results:   results.json (profile_error_biviscosity, profile_error_bingham,
            yield_surface, yield_surface_exact, ...) and
@@ -56,8 +57,10 @@ def yield_surface(ay, yielded):
 
 class BinghamPoiseuille(ISPHApp):
     periodic = True
+    uses_gravity = False
     scheme_defaults = dict(dx=0.0025, rho0=2300.0, tau_y=20.0, eta_p=5.0,
-                           beta=0.5, viscous_step='implicit', ppe_relax=0.01)
+                           beta=0.5, viscous_step='implicit', ppe_relax=0.01,
+                           shift=2.0)
     solver_defaults = dict(dt=0.01, tf=5.0, pfreq=100)
 
     def add_user_options(self, group):

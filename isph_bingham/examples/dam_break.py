@@ -22,7 +22,6 @@ import numpy as np
 
 from isph_bingham.app import ISPHApp, main
 from isph_bingham.dambreak import experiment, front, rms_difference
-from isph_bingham.errors import InputError
 from isph_bingham.geometry import tank
 
 REFERENCE = os.path.join(os.path.dirname(os.path.dirname(__file__)), 'data',
@@ -42,20 +41,13 @@ class DamBreak(ISPHApp):
                            help='tank width [m]')
         group.add_argument('--tank-height', type=float, default=4.0,
                            help='tank wall height [m]')
-        group.add_argument('--g', type=float, default=9.81,
-                           help='gravity [m/s^2]')
 
     def consume_user_options(self):
         o = self.options
         self.L, self.Hc = o.column_width, o.column_height
-        self.tank_w, self.tank_h, self.g = o.tank_width, o.tank_height, o.g
-        if not self.g > 0:
-            raise InputError('--g = %r m/s^2 must be > 0' % self.g)
+        self.tank_w, self.tank_h = o.tank_width, o.tank_height
         # (post_process re-reads the options: keep a front recorded so far)
         self._front = getattr(self, '_front', [])
-
-    def scheme_overrides(self):
-        return dict(gy=-self.g)
 
     def create_particles(self):
         arrays = list(tank(self.L, self.Hc, self.tank_w, self.tank_h,

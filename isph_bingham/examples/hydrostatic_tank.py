@@ -20,7 +20,6 @@ import os
 import numpy as np
 
 from isph_bingham.app import ISPHApp, main
-from isph_bingham.errors import InputError
 from isph_bingham.geometry import tank
 
 
@@ -33,17 +32,10 @@ class HydrostaticTank(ISPHApp):
                            help='water depth H [m]')
         group.add_argument('--width', type=float, default=1.0,
                            help='tank (and water) width W [m]')
-        group.add_argument('--g', type=float, default=9.81,
-                           help='gravity [m/s^2]')
 
     def consume_user_options(self):
         o = self.options
-        self.H, self.W, self.g = o.height, o.width, o.g
-        if not self.g > 0:
-            raise InputError('--g = %r m/s^2 must be > 0' % self.g)
-
-    def scheme_overrides(self):
-        return dict(gy=-self.g)
+        self.H, self.W = o.height, o.width
 
     def create_particles(self):
         fluid, boundary, wall = tank(self.W, self.H, self.W, 1.2 * self.H,

@@ -20,7 +20,8 @@ Results:   results.json (l_flow_final, stop_time, l_flow series, layer
            (coloured by layer, like the paper's Fig. 11),
            l_flow_pathlines.png (tracers of the upper, middle and lower
            layers, like Fig. 13), l_flow_value.png (L-flow value in time),
-           tracers.npz (tracer positions, every --tracer-every steps).
+           tracers.npz and tracer_pathlines.vtp (tracer positions, every
+           --tracer-every steps; polylines for ParaView).
 
 The L-flow value is the front (max x + dx/2 of the bulk concrete: particles
 with n > n0/2, so a lone splash particle does not count) minus the gate
@@ -54,7 +55,6 @@ class LFlow(ISPHApp):
         add('--hopper-height', type=float, default=0.6, help='hopper wall height [m]')
         add('--channel-height', type=float, default=0.15, help='channel height [m]')
         add('--channel-length', type=float, default=0.7, help='channel length from the gate [m]')
-        add('--g', type=float, default=9.81, help='gravity [m/s^2]')
         add('--tracers', type=int, default=4, help='tracer columns per layer')
         add('--tracer-every', type=int, default=100, help='record tracers every N steps')
         add('--speed-window', type=float, default=0.2, help='window for the front speed [s]')
@@ -62,10 +62,8 @@ class LFlow(ISPHApp):
     def consume_user_options(self):
         o = self.options
         self.wh, self.hf, self.hh = o.hopper_width, o.fill_height, o.hopper_height
-        self.hc, self.lc, self.g = o.channel_height, o.channel_length, o.g
+        self.hc, self.lc = o.channel_height, o.channel_length
         self.ntr, self.tr_every, self.window = o.tracers, o.tracer_every, o.speed_window
-        if not self.g > 0:
-            raise InputError('--g = %r m/s^2 must be > 0' % self.g)
         if self.hf > self.hh:
             raise InputError('--fill-height %g m is above the hopper wall '
                              '(--hopper-height %g m)' % (self.hf, self.hh))
@@ -76,9 +74,6 @@ class LFlow(ISPHApp):
             raise InputError('--tracer-every = %r must be >= 1' % self.tr_every)
         self._front = getattr(self, '_front', [])
         self._tracers = getattr(self, '_tracers', [])
-
-    def scheme_overrides(self):
-        return dict(gy=-self.g)
 
     def create_particles(self):
         dx = self.dx
@@ -185,8 +180,14 @@ class LFlow(ISPHApp):
                    lubrication_l_flow=float(xN - self.wh),
                    time=t[::50], l_flow=lf[::50], ppe=self.ppe_stats())
         self.write_results(res)
+        tr_layer = last.layer[np.searchsorted(last.pid, trid)]
         np.savez(os.path.join(self.output_dir, 'tracers.npz'), t=trt, x=trx,
-                 y=try_, pid=trid, layer=last.layer[np.searchsorted(last.pid, trid)])
+                 y=try_, pid=trid, layer=tr_layer)
+        if len(trid) and len(trt) > 1:
+            from isph_bingham.output import write_pathlines
+            write_pathlines(os.path.join(self.output_dir,
+                                         'tracer_pathlines.vtp'),
+                            trx, try_, trid, layer=tr_layer)
         self._plots(data, times, t, lf, trx, try_, trid, last, res)
 
     def _initial_positions(self, arr):
