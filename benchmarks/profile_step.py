@@ -38,9 +38,9 @@ def main(args):
     top = {r['function']: float(r['time']) for r in rows if r['level'] == '0'}
     groups = {re.sub('^AccelerationEval.', '', r['function']): float(r['time'])
               for r in rows if r['level'] == '1'}
-    run_time = float(re.search(r'Run took: ([0-9.]+)', open(
-        os.path.join(d, [f for f in os.listdir(d) if f.endswith('.log')][0])
-    ).read()).group(1))
+    log = open(os.path.join(d, [f for f in os.listdir(d)
+                                if f.endswith('.log')][0])).read()
+    run_time = float(re.findall(r'Run took: ([0-9.]+)', log)[-1])
     parts = {'neighbour search (nnps.update)': top.get('nnps.update', 0.0)}
     parts.update({'group %s' % k: v for k, v in groups.items()})
     parts['PPE assembly + solve (Python, ppe_solve)'] = top.get('ppe_solve', 0.0)

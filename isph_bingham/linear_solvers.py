@@ -105,8 +105,15 @@ class LinearSolver:
 
 
 class ICCG(LinearSolver):
-    """CG preconditioned by IC(0), the paper's solver."""
+    """CG preconditioned by IC(0), the paper's solver.
+
+    If IC(0) breaks down (a non-positive pivot, e.g. two particles that
+    coincide give two equal rows), the factorisation is retried on
+    ``A + s diag(A)`` for s = 1e-3, 1e-2, 1e-1 (Manteuffel's shifted
+    incomplete Cholesky); CG still solves the unshifted system.
+    """
     name = 'iccg'
+    shifts = (0.0, 1e-3, 1e-2, 1e-1)
 
     def setup(self, A):
         from ._ichol import ichol0, FactorizationError
@@ -115,11 +122,19 @@ class ICCG(LinearSolver):
         Lw.sort_indices()
         self._ip = Lw.indptr.astype(np.int32)
         self._ix = Lw.indices.astype(np.int32)
-        try:
-            self._L = ichol0(A.shape[0], self._ip, self._ix,
-                             Lw.data.astype(np.float64))
-        except FactorizationError as e:
-            raise PPESolverError('iccg: incomplete Cholesky failed: %s' % e)
+        data = Lw.data.astype(np.float64)
+        diag_pos = self._ip[1:] - 1
+        self.shift = None
+        for s in self.shifts:
+            d = data.copy()
+            d[diag_pos] *= 1.0 + s
+            try:
+                self._L = ichol0(A.shape[0], self._ip, self._ix, d)
+                self.shift = s
+                return
+            except FactorizationError as e:
+                err = e
+        raise PPESolverError('iccg: incomplete Cholesky failed: %s' % err)
 
     def _prec(self, r):
         from ._ichol import ichol_solve

@@ -84,7 +84,9 @@ class PPESystem:
         rows, cols, vals, diag, counts = gather_rows(arrays, self.stride)
         rhs = np.concatenate([pa.ppe_rhs[:n] for pa, n in zip(arrays, counts)])
         surf = np.concatenate([pa.surf[:n] for pa, n in zip(arrays, counts)])
-        unknown = surf < 0.5
+        # a particle with no PPE neighbour (one inside the wall layers sees
+        # only dummy walls) has an empty row: p = 0 there, not a zero pivot
+        unknown = (surf < 0.5) & (diag > 0.0)
         if len(unknown) and unknown.all():
             # A closed domain (no free surface, every wall wet): the
             # pressure is fixed up to a constant; p = 0 at particle 0.

@@ -23,7 +23,7 @@ Results:   results.json (l_flow_final, stop_time, l_flow series, layer
            tracers.npz and tracer_pathlines.vtp (tracer positions, every
            --tracer-every steps; polylines for ParaView).
 
-The L-flow value is the front (max x + dx/2 of the bulk concrete: particles
+The L-flow value is the front (max x + dx/2 of the bulk concrete: particles in the box
 with n > n0/2, so a lone splash particle does not count) minus the gate
 position; the front has stopped when its speed, the slope of a
 least-squares line over the last --speed-window seconds, is below 1 mm/s.
@@ -111,9 +111,13 @@ class LFlow(ISPHApp):
     def observe(self, solver):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
-        # the bulk: particles with at least half the lattice number density
-        # (a lone splash particle has about a quarter)
-        bulk = np.where(f.n[:n] > 0.5 * f.n0[0])[0]
+        # the bulk: particles inside the channel with at least half the
+        # lattice number density (a lone splash particle has about a
+        # quarter; particles thrown over the walls do not count)
+        x, y = f.x[:n], f.y[:n]
+        inside = (x > 0) & (x < self.wh + self.lc) & (y > 0) & \
+            ((x < self.wh) | (y < self.hc))
+        bulk = np.where(inside & (f.n[:n] > 0.5 * f.n0[0]))[0]
         k = bulk[np.argmax(f.x[bulk])] if len(bulk) else int(np.argmax(f.x[:n]))
         self._front.append((solver.t, float(f.x[k]) + 0.5 * self.dx,
                             int(f.layer[k])))
