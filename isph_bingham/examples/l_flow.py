@@ -23,8 +23,9 @@ Results:   results.json (l_flow_final, stop_time, l_flow series, layer
            tracers.npz and tracer_pathlines.vtp (tracer positions, every
            --tracer-every steps; polylines for ParaView).
 
-The L-flow value is the front (max x + dx/2 of the bulk concrete: particles in the box
-with n > n0/2, so a lone splash particle does not count) minus the gate
+The L-flow value is the front of the main body (walking along x from the
+back wall, the body ends at the first gap wider than 2 dx, so splashes and
+particles thrown over the walls do not count), plus dx/2, minus the gate
 position; the front has stopped when its speed, the slope of a
 least-squares line over the last --speed-window seconds, is below 1 mm/s.
 """
@@ -44,8 +45,14 @@ LAYERS = ('lower', 'middle', 'upper')
 
 
 class LFlow(ISPHApp):
+    # gamma = 0.015: at the paper's dt = 1e-4 s the density part of the PPE
+    # source, gamma rho0/dt^2 (n* - n0)/n0, is 2.3e11 gamma Pa per unit
+    # density error; with the tank's gamma = 0.3 it made pressure spikes of
+    # 0.2-0.6 MPa near the hopper walls that threw particles out of the box
+    # (8.8 m/s at t = 0.09 s). 0.015 keeps the tank's correction time
+    # dt / gamma = 6.7 ms (max speed 1.1 m/s over the first 0.25 s).
     scheme_defaults = dict(dx=0.00625, rho0=2300.0, tau_y=150.0, eta_p=50.0,
-                           beta=0.5)
+                           beta=0.5, ppe_relax=0.015)
     solver_defaults = dict(dt=1e-4, tf=3.0, pfreq=2000)
 
     def add_user_options(self, group):
@@ -111,14 +118,15 @@ class LFlow(ISPHApp):
     def observe(self, solver):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
-        # the bulk: particles inside the channel with at least half the
-        # lattice number density (a lone splash particle has about a
-        # quarter; particles thrown over the walls do not count)
+        # the front of the main body: walking along x from the back wall,
+        # the body ends at the first gap wider than 2 dx, so splashes and
+        # particles thrown over the walls do not count
         x, y = f.x[:n], f.y[:n]
-        inside = (x > 0) & (x < self.wh + self.lc) & (y > 0) & \
-            ((x < self.wh) | (y < self.hc))
-        bulk = np.where(inside & (f.n[:n] > 0.5 * f.n0[0]))[0]
-        k = bulk[np.argmax(f.x[bulk])] if len(bulk) else int(np.argmax(f.x[:n]))
+        inside = np.where((x > 0) & (x < self.wh + self.lc) & (y > 0) &
+                          ((x < self.wh) | (y < self.hc)))[0]
+        order = inside[np.argsort(x[inside])]
+        gaps = np.where(np.diff(x[order]) > 2 * self.dx)[0]
+        k = order[gaps[0]] if len(gaps) else order[-1]
         self._front.append((solver.t, float(f.x[k]) + 0.5 * self.dx,
                             int(f.layer[k])))
         if solver.count % self.tr_every == 0 or not self._tracers:
@@ -244,7 +252,13 @@ class LFlow(ISPHApp):
                 ax.plot(trx[0, i], try_[0, i], 'k.', ms=4)
             self._outline(ax)
             ax.set_aspect('equal')
+            ax.set_xlim(-0.02, self.wh + self.lc + 0.02)
+            ax.set_ylim(-0.02, self.hh + 0.02)
             ax.set_title(['(a) upper', '(b) middle', '(c) lower', '(d) all'][j])
+        out = ((trx < -self.dx) | (try_ < -self.dx)).any(axis=0).sum() \
+            if len(trid) else 0
+        fig.suptitle('tracer pathlines (%d of %d tracers left the box)'
+                     % (out, len(trid)))
         fig.tight_layout()
         fig.savefig(os.path.join(self.output_dir, 'l_flow_pathlines.png'), dpi=90)
         plt.close(fig)
