@@ -170,17 +170,52 @@ class StressDivergence(Equation):
 
 
 class StridedRows(Equation):
-    """Base of the equations that write matrix rows into the strided
+    r"""Base of the equations that write matrix rows into the strided
     properties ``ppe_col``/``ppe_val`` (``stride`` entries per row),
-    ``ppe_diag`` and the neighbour count ``ppe_nnz``."""
+    ``ppe_diag`` and the neighbour count ``ppe_nnz``.
 
-    def __init__(self, dest, sources, stride=64):
+    The coefficient of neighbour j is
+
+    .. math::
+        c_{ij} = w_{ij}\,V_j \frac{|\mathbf{x}_{ij}\cdot\nabla_i W_{ij}|}
+                 {|\mathbf{x}_{ij}|^2 + \epsilon^2},\qquad \epsilon = 0.01 h
+
+    with ``w = 2`` for the PPE (eq. (13)) and
+    ``w = 4 eta_i eta_j / ((eta_i + eta_j) rho_i)`` for the viscous rows
+    (``viscous = 1``).
+    """
+
+    def __init__(self, dest, sources, stride=64, viscous=0):
         self.stride = stride
+        self.viscous = viscous
         super().__init__(dest, sources)
 
     def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag):
         d_ppe_nnz[d_idx] = 0
         d_ppe_diag[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_eta_eff, s_eta_eff,
+             s_pid, s_ppe_off, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
+             XIJ, DWIJ, R2IJ, HIJ):
+        k = declare('int')
+        if R2IJ > 1e-24:
+            xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
+            w = 2.0
+            if self.viscous == 1:
+                # 2 x the harmonic mean of the viscosities: the stress, not
+                # the viscosity, is continuous where eta jumps at a yield
+                # surface
+                ei = d_eta_eff[d_idx]
+                ej = s_eta_eff[s_idx]
+                w = 4.0 * ei * ej / ((ei + ej) * d_rho[d_idx])
+            c = w * s_m[s_idx] / s_rho[s_idx] * fabs(xdw) / (
+                R2IJ + 1e-4 * HIJ * HIJ)
+            d_ppe_diag[d_idx] += c
+            k = d_ppe_nnz[d_idx]
+            if k < self.stride:
+                d_ppe_col[d_idx * self.stride + k] = s_ppe_off[0] + s_pid[s_idx]
+                d_ppe_val[d_idx * self.stride + k] = c
+            d_ppe_nnz[d_idx] = k + 1
 
 
 class ViscousRows(StridedRows):
@@ -201,24 +236,8 @@ class ViscousRows(StridedRows):
     are global numbers over fluid, boundary and wall arrays.
     """
 
-    def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_eta_eff, s_eta_eff,
-             s_pid, s_ppe_off, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
-             XIJ, DWIJ, R2IJ, HIJ):
-        k = declare('int')
-        if R2IJ > 1e-24:
-            xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
-            # 2 x the harmonic mean of the viscosities: the stress, not the
-            # viscosity, is continuous where eta jumps at a yield surface
-            ei = d_eta_eff[d_idx]
-            ej = s_eta_eff[s_idx]
-            c = s_m[s_idx] / s_rho[s_idx] * 4.0 * ei * ej / (ei + ej) / \
-                d_rho[d_idx] * fabs(xdw) / (R2IJ + 1e-4 * HIJ * HIJ)
-            d_ppe_diag[d_idx] += c
-            k = d_ppe_nnz[d_idx]
-            if k < self.stride:
-                d_ppe_col[d_idx * self.stride + k] = s_ppe_off[0] + s_pid[s_idx]
-                d_ppe_val[d_idx * self.stride + k] = c
-            d_ppe_nnz[d_idx] = k + 1
+    def __init__(self, dest, sources, stride=64):
+        super().__init__(dest, sources, stride, viscous=1)
 
 
 class BodyForce(Equation):
@@ -341,21 +360,6 @@ class PPERows(StridedRows):
         self.relax = relax
         self.mixed = mixed
         super().__init__(dest, sources, stride)
-
-    def loop(self, d_idx, s_idx, s_m, s_rho, s_pid, s_ppe_off, d_ppe_nnz,
-             d_ppe_diag, d_ppe_col, d_ppe_val, XIJ, DWIJ, R2IJ, HIJ):
-        k = declare('int')
-        if R2IJ > 1e-24:
-            xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
-            # Eq. (13): eps^2 = (0.01 h)^2 keeps close pairs finite.
-            c = 2.0 * s_m[s_idx] / s_rho[s_idx] * fabs(xdw) / (
-                R2IJ + 1e-4 * HIJ * HIJ)
-            d_ppe_diag[d_idx] += c
-            k = d_ppe_nnz[d_idx]
-            if k < self.stride:
-                d_ppe_col[d_idx * self.stride + k] = s_ppe_off[0] + s_pid[s_idx]
-                d_ppe_val[d_idx * self.stride + k] = c
-            d_ppe_nnz[d_idx] = k + 1
 
     def post_loop(self, d_idx, d_n, d_n0, d_n_ref, d_nf, d_surf, d_ppe_rhs,
                   d_divu, dt):

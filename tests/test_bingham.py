@@ -47,3 +47,22 @@ def test_explicit_step_refuses_the_stiff_plug_at_that_time_step(tmp_path):
     assert p.returncode == 2
     assert 'exceeds the explicit viscous limit' in p.stderr
     assert 'eta_max = 2.55e+03 Pa s' in p.stderr
+
+
+def test_l_flow_start_is_clean_and_led_by_the_lower_layer(tmp_path):
+    run_example('l_flow', tmp_path, '--tf', 0.3, '--no-vtk', '--pfreq', 1000)
+    r = results(tmp_path)
+    assert r['n_fluid'] == 1280
+    assert r['escaped'] == 0
+    assert r['arrival_order'][0] == 'lower'
+    assert 0.05 < r['l_flow_final'] < r['lubrication_l_flow']
+
+
+@pytest.mark.slow
+def test_l_flow_paper_settings_three_seconds(tmp_path):
+    run_example('l_flow', tmp_path, '--no-vtk')
+    r = results(tmp_path)
+    assert r['escaped'] == 0
+    assert r['arrival_order'][:2] == ['lower', 'middle']
+    # measured 0.548 m (docs/validation.md); the front still creeps
+    assert 0.45 < r['l_flow_final'] < r['lubrication_l_flow']
