@@ -66,13 +66,17 @@ def test_conversion_of_existing_output_gives_the_same_files(run, tmp_path):
         assert np.array_equal(ma.point_data['p'], mb.point_data['p'])
 
 
+def not_background(png):
+    """Fraction of pixels that differ from the top-left (background) one."""
+    img = pv.read(png).point_data.active_scalars
+    img = np.asarray(img).reshape(-1, img.shape[-1] if img.ndim > 1 else 1)
+    return float((np.abs(img - img[0]).sum(axis=1) > 0).mean())
+
+
 def test_offscreen_snapshot_is_a_real_render(run, tmp_path):
     png = viewer.snapshot(os.path.join(run, 'vtk', 'dam_break.pvd'),
                           str(tmp_path / 's.png'), scalar='p')
-    img = pv.read(png).point_data.active_scalars
-    img = np.asarray(img).reshape(-1, img.shape[-1] if img.ndim > 1 else 1)
-    background = img[0]
-    assert (np.abs(img - background).sum(axis=1) > 0).mean() > 0.05
+    assert not_background(png) > 0.05
 
 
 def test_pathlines_are_polylines(tmp_path):
@@ -85,6 +89,8 @@ def test_pathlines_are_polylines(tmp_path):
     assert mesh.n_cells == 2 and mesh.n_points == 10
     assert list(mesh.cell_data['tracer']) == [7, 9]
     assert np.allclose(mesh.points[:5, 1], t ** 2)
+    png = viewer.pathlines(path, str(tmp_path / 'p.png'))
+    assert not_background(png) > 0.001
 
 
 def test_view_command_writes_pictures(run):
