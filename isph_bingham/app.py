@@ -12,7 +12,7 @@ import sys
 import numpy as np
 from pysph.solver.application import Application
 
-from .errors import InputError, ISPHError
+from .errors import InputError, ISPHError, SimulationFault
 from .scheme import ISPHBinghamScheme
 
 
@@ -93,11 +93,49 @@ class ISPHApp(Application):
         solver.dump_output = dump_with_vtk
 
     # Per-step monitor ----------------------------------------------------
+    def domain_bounds(self):
+        """(lo, hi) that no fluid particle may leave: the box of the solid
+        particles grown by 2h, open at the top (a splash may rise)."""
+        if getattr(self, '_bounds', None) is None:
+            solids = [pa for pa in self.particles if pa.name != 'fluid']
+            x = np.concatenate([pa.x for pa in solids] or [np.zeros(1)])
+            y = np.concatenate([pa.y for pa in solids] or [np.zeros(1)])
+            pad = 2 * self.hdx * self.dx
+            self._bounds = (np.array([x.min() - pad, y.min() - pad]),
+                            np.array([x.max() + pad, np.inf]))
+        return self._bounds
+
+    def check_particles(self, solver, f, n):
+        """Stop with SimulationFault on a NaN or a particle out of the
+        domain, naming the particles and the step; the output files
+        written so far stay as they are."""
+        bad = ~(np.isfinite(f.x[:n]) & np.isfinite(f.y[:n]) &
+                np.isfinite(f.u[:n]) & np.isfinite(f.v[:n]) &
+                np.isfinite(f.p[:n]))
+        step, t = solver.count + 1, solver.t + solver.dt   # the step just done
+        if bad.any():
+            ids = np.where(bad)[0]
+            raise SimulationFault(
+                'NaN in fluid particle(s) %s at step %d (t = %.6g s)'
+                % (list(f.pid[ids[:5]]), step, t))
+        lo, hi = self.domain_bounds()
+        out = (f.x[:n] < lo[0]) | (f.x[:n] > hi[0]) | (f.y[:n] < lo[1])
+        if out.any():
+            ids = np.where(out)[0]
+            raise SimulationFault(
+                '%d fluid particle(s) left the domain at step %d (t = %.6g '
+                's), first: pid %d at (%.4g, %.4g) m; domain x in [%.4g, '
+                '%.4g], y >= %.4g' % (len(ids), step, t,
+                                      f.pid[ids[0]], f.x[ids[0]],
+                                      f.y[ids[0]], lo[0], hi[0], lo[1]))
+
     def post_step(self, solver):
-        """Record t, dt and max|u| of the fluid every step, then
-        :meth:`observe` (the example's own per-step observables)."""
+        """Check for NaN and escaped particles, record t, dt and max|u| of
+        the fluid every step, then :meth:`observe` (the example's own
+        per-step observables)."""
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
+        self.check_particles(solver, f, n)
         u2 = f.u[:n] ** 2 + f.v[:n] ** 2 + f.w[:n] ** 2
         mon = self.__dict__.setdefault('monitor', [])
         mon.append((solver.t, solver.dt, float(np.sqrt(u2.max())) if n else 0.0))

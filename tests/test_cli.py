@@ -66,3 +66,16 @@ def test_unknown_example_is_refused():
     p = subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'run',
                         'nope'], capture_output=True, text=True)
     assert p.returncode == 2 and 'no example' in p.stderr
+
+
+def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path):
+    # dt = 50 s at rest: the fluid falls through the floor in the first step
+    p = run_example('hydrostatic_tank', tmp_path, '--timestep', 50, '--tf',
+                    1000, check=False)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1, p.stderr
+    assert 'fluid particle(s) left the domain at step 1 (t = 50 s)' in lines[0]
+    from pysph.solver.utils import get_files, load
+    files = get_files(str(tmp_path))
+    assert files and load(files[0])['solver_data']['count'] == 0
