@@ -6,7 +6,7 @@ given. This subclass builds the particles itself (h = hdx dx, m = rho dx^2,
 the same fluid lattice as isph_bingham's dam_break: cell centres in
 [0, 1] x [0, 2]), gives SISPH dt = 0.125 h / sqrt(2 g H) as its example
 intends, and records the surge front every step (front.json), with the same
-definition as isph_bingham.dambreak.front.
+definition as isph_bingham.observables.front.
 
     python benchmarks/pysph_dam_break.py --scheme edac --dx 0.02 --tf 0.64 \
         -d out/edac_dx0.02
@@ -20,7 +20,7 @@ from pysph.base.utils import get_particle_array
 from pysph.examples import dam_break_2d as db
 from pysph.tools.geometry import get_2d_tank
 
-from isph_bingham.dambreak import front
+from isph_bingham.observables import front
 from isph_bingham.geometry import lattice
 
 

@@ -6,7 +6,7 @@ stiff plug and with beta = 0.5, and the paper's L-flow test; writes
 benchmarks/results/validation_bingham.json and the figures in docs/figures
 that docs/validation.md shows.
 
-    python benchmarks/validation_bingham.py          # ~20 min on 2 cores
+    python benchmarks/validation_bingham.py          # ~25 min on 2 cores
 """
 import json
 import os

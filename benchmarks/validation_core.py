@@ -21,7 +21,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
-from isph_bingham.dambreak import experiment, rms_difference  # noqa: E402
+from isph_bingham.observables import experiment, rms_difference  # noqa: E402
 
 FIG = os.path.join(ROOT, 'docs', 'figures')
 RES = os.path.join(HERE, 'results')

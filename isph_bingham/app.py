@@ -16,6 +16,15 @@ from .errors import InputError, ISPHError, SimulationFault
 from .scheme import ISPHBinghamScheme
 
 
+def require_min(flag, value, lo, unit='', strict=True):
+    """InputError unless ``value`` > lo (``strict``) or >= lo, and finite."""
+    ok = np.isfinite(value) and (value > lo if strict else value >= lo)
+    if not ok:
+        raise InputError('%s = %r%s is outside the allowed range %s%s, inf)'
+                         % (flag, value, ' ' + unit if unit else '',
+                            '(' if strict else '[', lo))
+
+
 class ISPHApp(Application):
     """Base Application. Subclasses set ``dim``, ``scheme_defaults`` and
     ``solver_defaults`` and implement ``create_particles``."""
@@ -34,9 +43,7 @@ class ISPHApp(Application):
     def configure_scheme(self):
         if self.uses_gravity:
             self.g = self.options.g
-            if not (self.g > 0 and np.isfinite(self.g)):
-                raise InputError('--g = %r m/s^2 is outside the allowed range '
-                                 '(0, inf)' % self.g)
+            require_min('--g', self.g, 0, 'm/s^2')
             self.scheme.configure(gy=-self.g)
         self.scheme.configure(**self.scheme_overrides())
         self.scheme.configure_solver(**self.solver_kwargs())

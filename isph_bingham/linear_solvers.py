@@ -72,7 +72,6 @@ def pcg(A, b, x0, apply_prec, tol, maxiter):
 class LinearSolver:
     """Base class: ``setup(A)`` once per matrix, then ``solve(b, x0)``."""
     name = 'base'
-    iterative = True
 
     def __init__(self, tol=1e-6, maxiter=2000):
         self.tol = float(tol)
@@ -181,7 +180,6 @@ class AMGCG(LinearSolver):
 class Direct(LinearSolver):
     """Sparse LU (SuperLU) with a symmetric ordering; exact up to round-off."""
     name = 'direct'
-    iterative = False
 
     def setup(self, A):
         from scipy.sparse.linalg import splu

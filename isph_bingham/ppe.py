@@ -138,6 +138,12 @@ class PPESystem:
         return {k: list(map(float, c)) for k, c in zip(keys, cols)}
 
 
+def velocities(pa):
+    """(n, 3) velocities of the real particles of ``pa``."""
+    n = pa.get_number_of_particles(real=True)
+    return np.column_stack([pa.u[:n], pa.v[:n], pa.w[:n]])
+
+
 class ViscousSystem:
     """Semi-implicit viscous step: ``(I - dt L_eta) u* = u + dt g + ...``.
 
@@ -156,16 +162,12 @@ class ViscousSystem:
         rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
         nf = len(diag)
         ghost = np.concatenate(
-            [np.column_stack([s.u[:s.get_number_of_particles(real=True)],
-                              s.v[:s.get_number_of_particles(real=True)],
-                              s.w[:s.get_number_of_particles(real=True)]])
-             for s in solids] or [np.zeros((0, 3))])
+            [velocities(s) for s in solids] or [np.zeros((0, 3))])
         inner = cols < nf
         A = sp.csr_matrix((-dt * vals[inner], (rows[inner], cols[inner])),
                           shape=(nf, nf))
         A = A + sp.diags(1.0 + dt * diag, format='csr')
-        un = np.concatenate([np.column_stack([f.u[:n], f.v[:n], f.w[:n]])
-                             for f, n in zip(fluids, counts)])
+        un = np.concatenate([velocities(f) for f in fluids])
         acc = np.concatenate([np.column_stack([f.au[:n], f.av[:n], f.aw[:n]])
                               for f, n in zip(fluids, counts)])
         rhs = un + dt * acc

@@ -79,3 +79,22 @@ def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path)
     from pysph.solver.utils import get_files, load
     files = get_files(str(tmp_path))
     assert files and load(files[0])['solver_data']['count'] == 0
+
+
+@pytest.mark.parametrize('name, args, message', [
+    ('bingham_poiseuille', ['--fx', '0'], '--fx = 0.0 m/s^2 is outside'),
+    ('bingham_poiseuille', ['--length-cells', '1'],
+     '--length-cells = 1 is outside the allowed range [6, inf)'),
+    ('bingham_collapse', ['--column-width', '1'],
+     '--column-width 1 m must be smaller than --tank-width 0.6 m'),
+    ('bingham_collapse', ['--speed-window', '0'], '--speed-window = 0.0 s'),
+    ('l_flow', ['--fill-height', '0.7'], '--fill-height 0.7 m is above'),
+    ('l_flow', ['--tracers', '-1'], '--tracers = -1 is outside'),
+    ('dam_break', ['--tank-width', '0.5'], 'does not fit in the tank'),
+])
+def test_bad_example_input_is_one_line_and_exit_2(name, args, message,
+                                                  tmp_path):
+    p = run_example(name, tmp_path, *args, check=False)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], p.stderr

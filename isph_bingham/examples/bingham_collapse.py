@@ -10,8 +10,7 @@ Reference: 2D lubrication theory of an arrested yield-stress layer:
            (isph_bingham.exact).
            By default the back wall is a symmetry plane, as the theory has
            it: a column twice as wide on an open floor (--back-wall no-slip
-           for a solid wall, which holds a film of material and shortens
-           the runout).
+           for a solid wall, which holds a film of material up the wall).
            Defaults: tau_y 50 Pa, eta_p 2 Pa s, beta 0.0002 (plug viscosity
            eta_0 = 2501 eta_p = 5000 Pa s), so that the creep of the
            bi-viscosity plug, at most 2 beta tau_y h / eta_p, is below
@@ -31,34 +30,11 @@ import os
 
 import numpy as np
 
-from isph_bingham.app import ISPHApp, main
+from isph_bingham.app import ISPHApp, main, require_min
+from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_profile, lubrication_runout
 from isph_bingham.geometry import tank
-
-STOP_SPEED = 1e-3      # m/s
-
-
-def front_speed(t, z, window):
-    """Least-squares slope of z(t) over the last ``window`` seconds."""
-    t, z = np.asarray(t), np.asarray(z)
-    sel = t >= t[-1] - window
-    if sel.sum() < 3:
-        return float('nan')
-    return float(np.polyfit(t[sel], z[sel], 1)[0])
-
-
-def stop_time(t, z, window, speed=STOP_SPEED):
-    """First time after which the windowed front speed stays below ``speed``."""
-    t, z = np.asarray(t), np.asarray(z)
-    stops = None
-    for k in range(len(t) - 1, -1, -1):
-        if t[k] - t[0] < window:
-            break
-        v = front_speed(t[:k + 1], z[:k + 1], window)
-        if abs(v) >= speed:
-            break
-        stops = t[k]
-    return stops
+from isph_bingham.observables import STOP_SPEED, front_speed, stop_time
 
 
 class BinghamCollapse(ISPHApp):
@@ -86,6 +62,10 @@ class BinghamCollapse(ISPHApp):
         o = self.options
         self.a, self.b, self.W = o.column_width, o.column_height, o.tank_width
         self.window = o.speed_window
+        require_min('--speed-window', self.window, 0, 's')
+        if not self.a < self.W:
+            raise InputError('--column-width %g m must be smaller than '
+                             '--tank-width %g m' % (self.a, self.W))
         self.symmetric = o.back_wall == 'symmetric'
         self._front = getattr(self, '_front', [])
 

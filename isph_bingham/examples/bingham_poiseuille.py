@@ -31,7 +31,7 @@ import os
 import numpy as np
 from pysph.base.nnps import DomainManager
 
-from isph_bingham.app import ISPHApp, main
+from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.exact import (bingham_poiseuille, biviscosity_poiseuille,
                                 biviscosity_yield_surface)
 from isph_bingham.geometry import check_fits, lattice, make_array, wall_layers
@@ -74,6 +74,10 @@ class BinghamPoiseuille(ISPHApp):
     def consume_user_options(self):
         o = self.options
         self.H, self.fx, self.ncell = o.half_width, o.fx, o.length_cells
+        require_min('--fx', self.fx, 0, 'm/s^2')
+        # the periodic length must hold two kernel supports
+        require_min('--length-cells', self.ncell,
+                    2 * wall_layers(self.hdx), strict=False)
 
     def scheme_overrides(self):
         return dict(gx=self.fx)

@@ -7,7 +7,7 @@ Reference: surge front Z/L against T = t sqrt(2 g / L): Martin & Moyce (1952,
            pysph.examples.db_exp_data; and the converged front of PySPH's
            EDAC scheme (isph_bingham/data/dam_break_reference.json, made by
            benchmarks/pysph_dam_break.py, command inside the file).
-Cost:      defaults (dx = 0.03, 2178 fluid particles, T <= 3, about 400
+Cost:      defaults (dx = 0.03, 2178 fluid particles, T <= 3, about 330
            steps) take well under a minute on one core after compiling.
 Run:       isph-bingham run dam_break [--dx 0.03 --tf 0.7]
            python -m isph_bingham.examples.dam_break
@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from isph_bingham.app import ISPHApp, main
-from isph_bingham.dambreak import experiment, front, rms_difference
+from isph_bingham.observables import experiment, front, rms_difference
 from isph_bingham.geometry import tank
 
 REFERENCE = os.path.join(os.path.dirname(os.path.dirname(__file__)), 'data',

@@ -33,13 +33,12 @@ import os
 
 import numpy as np
 
-from isph_bingham.app import ISPHApp, main
+from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_runout
 from isph_bingham.geometry import (check_fits, lattice, make_array,
                                    solid_layers, wall_layers)
-from isph_bingham.examples.bingham_collapse import (STOP_SPEED, front_speed,
-                                                    stop_time)
+from isph_bingham.observables import STOP_SPEED, front_speed, stop_time
 
 LAYERS = ('lower', 'middle', 'upper')
 
@@ -77,8 +76,9 @@ class LFlow(ISPHApp):
         if self.hc >= self.hh:
             raise InputError('--channel-height %g m must be below the hopper '
                              'height %g m' % (self.hc, self.hh))
-        if self.tr_every < 1:
-            raise InputError('--tracer-every = %r must be >= 1' % self.tr_every)
+        require_min('--tracer-every', self.tr_every, 1, strict=False)
+        require_min('--tracers', self.ntr, 0, strict=False)
+        require_min('--speed-window', self.window, 0, 's')
         self._front = getattr(self, '_front', [])
         self._tracers = getattr(self, '_tracers', [])
 

@@ -1,8 +1,10 @@
-"""Dam-break observables shared by the example, the tests and benchmarks.
+"""Reduced observables shared by the examples and the benchmarks.
 
-Front Z: the largest x of a fluid particle plus dx/2 (the particle's own
-extent), measured from the inner face of the left wall, so that Z/L = 1 at
-T = 0. Time T = t sqrt(2 g / L).
+Dam break: front Z, the largest x of a fluid particle plus dx/2 (the
+particle's own extent), measured from the inner face of the left wall, so
+that Z/L = 1 at T = 0; time T = t sqrt(2 g / L).
+Arrest (collapse, L-flow): the speed of a front history and the time it
+stops.
 """
 import numpy as np
 
@@ -33,3 +35,29 @@ def experiment():
     from pysph.examples import db_exp_data as dbd
     return dict(martin_moyce=dbd.get_martin_moyce_2(),
                 koshizuka_oka=dbd.get_koshizuka_oka_data())
+
+
+STOP_SPEED = 1e-3      # m/s
+
+
+def front_speed(t, z, window):
+    """Least-squares slope of z(t) over the last ``window`` seconds."""
+    t, z = np.asarray(t), np.asarray(z)
+    sel = t >= t[-1] - window
+    if sel.sum() < 3:
+        return float('nan')
+    return float(np.polyfit(t[sel], z[sel], 1)[0])
+
+
+def stop_time(t, z, window, speed=STOP_SPEED):
+    """First time after which the windowed front speed stays below ``speed``."""
+    t, z = np.asarray(t), np.asarray(z)
+    stops = None
+    for k in range(len(t) - 1, -1, -1):
+        if t[k] - t[0] < window:
+            break
+        v = front_speed(t[:k + 1], z[:k + 1], window)
+        if abs(v) >= speed:
+            break
+        stops = t[k]
+    return stops
