@@ -12,7 +12,8 @@ import sys
 import numpy as np
 from pysph.solver.application import Application
 
-from .errors import InputError, ISPHError, SimulationFault
+from .errors import (InputError, ISPHError, PPESolverError, SimulationFault,
+                     StrideOverflowError)
 from .scheme import ISPHBinghamScheme
 
 
@@ -60,6 +61,11 @@ class ISPHApp(Application):
     def rho0(self):
         return self.scheme.rho0
 
+    def velocity_scale(self):
+        """The scene's velocity scale U [m/s] for the CFL refusal
+        dt > h / U (None: no such check). Called after create_particles."""
+        return None
+
     def scheme_overrides(self):
         """Values the example derives from its own options (e.g. gy = -g)."""
         return {}
@@ -76,11 +82,68 @@ class ISPHApp(Application):
             '--no-vtk', action='store_false', dest='vtk', default=True,
             help='do not write VTK (.vtp per dump and a .pvd series) into '
             'OUTPUT_DIR/vtk during the run')
+        self.arg_parse.add_argument(
+            '--no-dt-check', action='store_false', dest='dt_check',
+            default=True, help='run a --timestep above the explicit viscous '
+            'or CFL limit instead of refusing it (stability studies)')
+
+    # Restart --------------------------------------------------------------
+    def _create_particles(self, particle_factory, *args, **kw):
+        """PySPH's own ``--restart-file`` loads only the dumped properties
+        (and is marked untested there); here the particles are made by
+        the example as usual and the dumped properties, time, dt and step
+        count of the file are then copied in, so the run continues
+        exactly where the file was written."""
+        restart = self.options.restart_file
+        if restart is None:
+            return super()._create_particles(particle_factory, *args, **kw)
+        self.options.restart_file = None
+        try:
+            super()._create_particles(particle_factory, *args, **kw)
+        finally:
+            self.options.restart_file = restart
+        self.restore(restart)
+
+    def restore(self, path):
+        """Copy the state dumped in ``path`` into the particles and solver."""
+        from pysph.solver.utils import load
+        if not os.path.isfile(path):
+            raise InputError('--restart-file %s: no such file' % path)
+        try:
+            data = load(path)
+        except Exception as e:
+            raise InputError('--restart-file %s is not a PySPH output file '
+                             '(%s)' % (path, e))
+        saved = data['arrays']
+        for pa in self.particles:
+            src = saved.get(pa.name)
+            n = pa.get_number_of_particles()
+            if src is None or len(src.x) != n:
+                raise InputError(
+                    '--restart-file %s does not match this run: array %r '
+                    'has %s particles there and %d here (same example and '
+                    'options needed)' % (path, pa.name, 'no' if src is None
+                                         else len(src.x), n))
+            # load() gives every property, zeros for those not dumped
+            for prop in src.output_property_arrays or src.properties:
+                if prop in pa.properties:
+                    pa.get(prop)[:] = src.get(prop)
+        sd = data['solver_data']
+        self.solver.t, self.solver.dt = float(sd['t']), float(sd['dt'])
+        self.solver.count = int(sd['count'])
+        self.restarted_from = (path, self.solver.t, self.solver.count)
 
     def _configure_solver(self):
         opts = self.options
-        dt = opts.time_step if opts.time_step is not None else self.solver.dt
-        self.scheme.check_time_step(dt)
+        # the example's dt (not the restored one, which a CFL may have cut)
+        dt = opts.time_step if opts.time_step is not None else \
+            self.solver_kwargs().get('dt', self.solver.dt)
+        cfl = opts.cfl if opts.cfl is not None else self.solver.cfl
+        if not (np.isfinite(cfl) and 0 < cfl <= 1):
+            raise InputError('--cfl = %r is outside the allowed range (0, 1]'
+                             % cfl)
+        self.scheme.check_time_step(dt, self.velocity_scale(),
+                                    check=opts.dt_check)
         super()._configure_solver()
         if opts.vtk and not opts.disable_output:
             self._hook_vtk()
@@ -90,7 +153,9 @@ class ISPHApp(Application):
         from .output import VTKWriter
         solver = self.solver
         stem = os.path.basename(self.fname)
-        self.vtk_writer = VTKWriter(self.output_dir, stem)
+        restart = getattr(self, 'restarted_from', None)
+        self.vtk_writer = VTKWriter(self.output_dir, stem,
+                                    keep_until=restart[1] if restart else None)
         dump = solver.dump_output
 
         def dump_with_vtk():
@@ -143,20 +208,69 @@ class ISPHApp(Application):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
         self.check_particles(solver, f, n)
+        self.keep_good_state(solver)
         u2 = f.u[:n] ** 2 + f.v[:n] ** 2 + f.w[:n] ** 2
         mon = self.__dict__.setdefault('monitor', [])
-        mon.append((solver.t, solver.dt, float(np.sqrt(u2.max())) if n else 0.0))
+        mon.append((solver.t + solver.dt, solver.dt,
+                    float(np.sqrt(u2.max())) if n else 0.0,
+                    volume_error(f, n)))
         self.observe(solver)
 
     def observe(self, solver):
         """Per-step hook for subclasses (called after every step)."""
 
-    def monitor_series(self):
-        """(t, dt, umax) arrays of this run's steps (empty if not run)."""
+    # Last good state -------------------------------------------------------
+    def keep_good_state(self, solver):
+        """Copy of the dumped properties after a step that passed the
+        checks (a few arrays of N numbers: small beside the step)."""
+        state = {}
+        for pa in self.particles:
+            n = pa.get_number_of_particles(real=True)
+            state[pa.name] = {k: pa.get(k)[:n].copy()
+                              for k in pa.output_property_arrays}
+        self._good = (solver.t + solver.dt, solver.dt, solver.count + 1,
+                      state)
+
+    def write_last_good(self):
+        """After a fault: put the last state that passed the checks back
+        into the particles and dump it like any output (npz and VTK), so a
+        run can be inspected and restarted from it. Returns the file name,
+        or None when no step passed (the initial dump is the last good)."""
+        good = getattr(self, '_good', None)
+        solver = self.solver
+        if good is None or solver is None or solver.disable_output:
+            return None
+        t, dt, count, state = good
+        for pa in self.particles:
+            for k, v in state[pa.name].items():
+                pa.get(k)[:len(v)] = v
+        solver.t, solver.dt, solver.count = t, dt, count
+        solver.dump_output()
+        import glob
+        found = glob.glob(os.path.join(solver.output_directory, '%s_%05d.*'
+                                       % (solver.fname, count)))
+        return found[0] if found else None
+
+    def monitor_series(self, volume=False):
+        """(t, dt, umax[, volume error]) arrays of this run's steps, t at
+        the end of each step (empty if not run here)."""
         mon = self.__dict__.get('monitor', [])
+        k = 4 if volume else 3
         if not mon:
-            return np.zeros(0), np.zeros(0), np.zeros(0)
-        return tuple(np.array(c) for c in zip(*mon))
+            return tuple(np.zeros(0) for _ in range(k))
+        return tuple(np.array(c) for c in list(zip(*mon))[:k])
+
+    def monitor_summary(self):
+        """Every step of this run in a few numbers (for results.json)."""
+        t, dt, umax, vol = self.monitor_series(volume=True)
+        if not len(t):
+            return {}
+        k = int(np.argmax(np.abs(vol)))
+        return dict(steps=len(t), t_end=float(t[-1]), dt_min=float(dt.min()),
+                    dt_max=float(dt.max()), u_max=float(umax.max()),
+                    volume_error_max=float(abs(vol[k])),
+                    volume_error_max_time=float(t[k]),
+                    volume_error_final=float(vol[-1]))
 
     # Results -------------------------------------------------------------
     def results_path(self):
@@ -165,6 +279,8 @@ class ISPHApp(Application):
     def write_results(self, results):
         """Write named observables to results.json (atomic rename)."""
         path = self.results_path()
+        results = dict(results)
+        results.setdefault('monitor', self.monitor_summary())
         tmp = path + '.tmp'
         with open(tmp, 'w') as f:
             json.dump(_jsonable(results), f, indent=2, sort_keys=True)
@@ -188,6 +304,20 @@ class ISPHApp(Application):
                     dt_max=float(np.max(s['dt'])))
 
 
+def volume_error(f, n):
+    """Volume error of the fluid array ``f`` (``n`` real particles):
+    n0 / mean(n*) - 1 over the particles not at the free surface, where
+    n* is the number density at the predicted positions (the quantity the
+    PPE drives to n0) and n0 the reference of each particle. 0 when every
+    particle is at the surface."""
+    if not n or 'surf' not in f.properties:
+        return 0.0
+    inner = f.surf[:n] < 0.5
+    if not inner.any():
+        return 0.0
+    return float(1.0 / np.mean(f.n[:n][inner] / f.n_ref[:n][inner]) - 1.0)
+
+
 def _jsonable(obj):
     if isinstance(obj, dict):
         return {str(k): _jsonable(v) for k, v in obj.items()}
@@ -204,11 +334,27 @@ def _jsonable(obj):
 
 def main(app_cls, argv=None, fname=None):
     """Run an example and its post_process; bad input -> one line, exit 2."""
+    app = None
     try:
         app = app_cls(fname=fname)
         app.run(argv)
         app.post_process(app.info_filename)
     except ISPHError as e:
-        print('error: %s' % e, file=sys.stderr)
+        msg = str(e)
+        solver = getattr(app, 'solver', None)
+        running = isinstance(e, (SimulationFault, PPESolverError,
+                                 StrideOverflowError)) and solver is not None
+        if running and not isinstance(e, SimulationFault):
+            msg = 'step %d (t = %.6g s): %s' % (solver.count + 1, solver.t,
+                                                msg)
+        if running:
+            try:
+                good = app.write_last_good()
+            except Exception as e2:      # never hide the first error
+                good, msg = None, msg + ' (last good state not written: %s)' % e2
+            if good:
+                msg += '; last good state (step %d) written to %s' % (
+                    app._good[2], good)
+        print('error: %s' % msg, file=sys.stderr)
         sys.exit(2)
     return app

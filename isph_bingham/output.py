@@ -66,11 +66,17 @@ class VTKWriter:
     """Writes the arrays of each dump into ``<output_dir>/vtk`` and keeps
     ``<stem>.pvd`` up to date after every dump."""
 
-    def __init__(self, output_dir, stem):
+    def __init__(self, output_dir, stem, keep_until=None):
+        """``keep_until``: a restart time; the entries of an existing
+        ``.pvd`` up to that time are kept (a fresh run replaces it)."""
         self.dir = os.path.join(output_dir, 'vtk')
         self.stem = stem
         self.entries = []
         os.makedirs(self.dir, exist_ok=True)
+        if keep_until is not None and os.path.exists(self.pvd_path):
+            self.entries = [(t, part, os.path.basename(f)) for t, part, f in
+                            read_pvd(self.pvd_path)
+                            if t <= keep_until * (1 + 1e-12)]
 
     @property
     def pvd_path(self):

@@ -196,14 +196,26 @@ class ISPHBinghamScheme(Scheme):
         integrator.dt_visc = self.viscous_dt_limit()
         integrator.dt_max = np.inf
 
-    def check_time_step(self, dt):
-        """Refuse an explicit dt above the viscous limit (named numbers)."""
+    def check_time_step(self, dt, u_scale=None, check=True):
+        """Refuse a dt above the explicit viscous limit or above the CFL
+        limit h / u_scale on the scene's velocity scale (named numbers);
+        ``check=False`` (``--no-dt-check``, for stability studies) only
+        warns by not refusing."""
+        if not np.isfinite(dt) or dt <= 0:
+            raise InputError('--timestep = %r s is outside the allowed range '
+                             '(0, inf)' % dt)
         lim = self.viscous_dt_limit()
-        if dt > lim:
+        if check and dt > lim:
             raise InputError(
                 'time step %.3g s exceeds the explicit viscous limit '
                 '0.125 rho0 dx^2 / eta_max = %.3g s (eta_max = %.3g Pa s); '
-                'lower --timestep' % (dt, lim, self.eta_max))
+                'lower --timestep, or use --viscous-step implicit'
+                % (dt, lim, self.eta_max))
+        if check and u_scale and dt > self.h / u_scale:
+            raise InputError(
+                'time step %.3g s exceeds the CFL limit h / U = %.3g s '
+                '(h = %.3g m, U = %.3g m/s, the scene\'s velocity scale); '
+                'lower --timestep' % (dt, self.h / u_scale, self.h, u_scale))
         self.integrator.dt_max = dt
 
     # Equations -------------------------------------------------------------

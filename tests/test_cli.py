@@ -53,6 +53,9 @@ def test_list_names_every_example():
      'exceeds the explicit viscous limit'),
     (['--ppe-solver', 'gauss'], "--ppe-solver 'gauss' is not one of"),
     (['--g', '-1'], '--g = -1.0 m/s^2 is outside the allowed range (0, inf)'),
+    (['--timestep', '0.02'], 'exceeds the CFL limit h / U = 0.00958 s'),
+    (['--timestep', '-1'], '--timestep = -1.0 s is outside the allowed range'),
+    (['--cfl', '0'], '--cfl = 0.0 is outside the allowed range (0, 1]'),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, message, tmp_path):
     p = run_example('hydrostatic_tank', tmp_path, *args, check=False)
@@ -71,7 +74,7 @@ def test_unknown_example_is_refused():
 def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path):
     # dt = 50 s at rest: the fluid falls through the floor in the first step
     p = run_example('hydrostatic_tank', tmp_path, '--timestep', 50, '--tf',
-                    1000, check=False)
+                    1000, '--no-dt-check', check=False)
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1, p.stderr

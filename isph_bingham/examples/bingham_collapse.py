@@ -69,6 +69,10 @@ class BinghamCollapse(ISPHApp):
         self.symmetric = o.back_wall == 'symmetric'
         self._front = getattr(self, '_front', [])
 
+    def velocity_scale(self):
+        """Free fall from the top of the column, sqrt(2 g b)."""
+        return float(np.sqrt(2 * self.g * self.b))
+
     def create_particles(self):
         if self.symmetric:
             arrays = list(tank(2 * self.a, self.b, 2 * self.W, 1.5 * self.b,

@@ -104,6 +104,12 @@ class BinghamPoiseuille(ISPHApp):
         self.scheme.setup_properties(arrays)
         return arrays
 
+    def velocity_scale(self):
+        """The exact centre-line speed of the steady flow."""
+        s = self.scheme
+        return float(biviscosity_poiseuille(0.0, self.H, s.rho0 * self.fx,
+                                            s.tau_y, s.eta_p, s.beta))
+
     def exact(self, y):
         s = self.scheme
         G = s.rho0 * self.fx

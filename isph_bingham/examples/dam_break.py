@@ -49,6 +49,10 @@ class DamBreak(ISPHApp):
         # (post_process re-reads the options: keep a front recorded so far)
         self._front = getattr(self, '_front', [])
 
+    def velocity_scale(self):
+        """Free fall from the top of the column, sqrt(2 g H)."""
+        return float(np.sqrt(2 * self.g * self.Hc))
+
     def create_particles(self):
         arrays = list(tank(self.L, self.Hc, self.tank_w, self.tank_h,
                            self.dx, self.rho0, self.hdx))

@@ -37,6 +37,11 @@ class HydrostaticTank(ISPHApp):
         o = self.options
         self.H, self.W = o.height, o.width
 
+    def velocity_scale(self):
+        """Long-wave speed sqrt(g H): what a disturbance of the rest state
+        travels at."""
+        return float(np.sqrt(self.g * self.H))
+
     def create_particles(self):
         fluid, boundary, wall = tank(self.W, self.H, self.W, 1.2 * self.H,
                                      self.dx, self.rho0, self.hdx)
@@ -59,15 +64,26 @@ class HydrostaticTank(ISPHApp):
                 umax_series.append(float(np.sqrt(
                     fluid.u ** 2 + fluid.v ** 2).max()))
             t_series, umax_series = np.array(t_series), np.array(umax_series)
+        h = self.hdx * self.dx
+        scale = rho * g * H
+
+        def p_errors(f):
+            p_ex = rho * g * (H - f.y)
+            interior = ((f.x > 2 * h) & (f.x < W - 2 * h) & (f.y > 2 * h) &
+                        (f.y < H - 2 * h))
+            return (p_ex, interior,
+                    np.sqrt(np.mean((f.p[interior] - p_ex[interior]) ** 2)),
+                    np.sqrt(np.mean((f.p - p_ex) ** 2)))
+
+        # the interior pressure error at every dump (long runs)
+        p_t, p_err = [], []
+        for sd, fl in iter_output(files[1:], 'fluid'):
+            p_t.append(sd['t'])
+            p_err.append(p_errors(fl)[2] / scale)
         data = load(files[-1])
         f = data['arrays']['fluid']
-        p_ex = rho * g * (H - f.y)
-        h = self.hdx * self.dx
-        interior = ((f.x > 2 * h) & (f.x < W - 2 * h) & (f.y > 2 * h) &
-                    (f.y < H - 2 * h))
-        scale = rho * g * H
-        err_int = np.sqrt(np.mean((f.p[interior] - p_ex[interior]) ** 2))
-        err_all = np.sqrt(np.mean((f.p - p_ex) ** 2))
+        p_ex, interior, err_int, err_all = p_errors(f)
+        _, _, _, vol = self.monitor_series(volume=True)
         tol = 1e-9
         escaped = int(np.sum((f.x < -tol) | (f.x > W + tol) | (f.y < -tol)))
         u_ref = np.sqrt(g * H)
@@ -79,8 +95,10 @@ class HydrostaticTank(ISPHApp):
             u_max=float(umax_series.max()),
             u_max_over_sqrt_gH=float(umax_series.max()) / u_ref,
             u_max_final=float(umax_series[-1]), escaped=escaped,
+            p_rms_error_max_over_dumps=float(max(p_err)) if p_err else None,
             time=t_series[::10], u_max_series=umax_series[::10],
-            ppe=self.ppe_stats())
+            volume_error_series=vol[::10], dump_time=p_t,
+            p_rms_error_series=p_err, ppe=self.ppe_stats())
         self.write_results(res)
         self._plot(f, p_ex, interior, t_series, umax_series, u_ref)
 

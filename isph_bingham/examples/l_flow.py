@@ -82,6 +82,10 @@ class LFlow(ISPHApp):
         self._front = getattr(self, '_front', [])
         self._tracers = getattr(self, '_tracers', [])
 
+    def velocity_scale(self):
+        """Free fall from the top of the fill, sqrt(2 g H_fill)."""
+        return float(np.sqrt(2 * self.g * self.hf))
+
     def create_particles(self):
         dx = self.dx
         for name, val in (('--hopper-width', self.wh), ('--fill-height', self.hf),
