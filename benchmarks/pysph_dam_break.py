@@ -26,7 +26,23 @@ from isph_bingham.geometry import lattice
 
 class PeerDamBreak(db.DamBreak2D):
 
+    def create_scheme(self):
+        # PySPH's ISPHScheme is not among dam_break_2d's choices; added here
+        # with the example's constants and a time step from the same
+        # velocity scale as SISPH's, to see whether it runs this scene.
+        from pysph.sph.isph.isph import ISPHScheme
+        s = super().create_scheme()
+        s.schemes['isph'] = ISPHScheme(
+            ['fluid'], ['boundary'], dim=2, nu=db.nu, rho0=db.ro, c0=db.co,
+            alpha=db.alpha, gy=-db.g)
+        return s
+
     def configure_scheme(self):
+        if self.options.scheme == 'isph':
+            self.scheme.configure_solver(dt=0.125 * self.h / db.vref, tf=2.5,
+                                         adaptive_timestep=False, pfreq=10)
+            self._front, self._t0 = [], None
+            return
         super().configure_scheme()
         if self.options.scheme == 'sisph':
             dt = 0.125 * self.h / db.vref
@@ -71,6 +87,7 @@ class PeerDamBreak(db.DamBreak2D):
                    h=self.h, n_fluid=int(self.particles[0].get_number_of_particles()),
                    steps=len(t), dt_mean=float(dt.mean()),
                    wall_time=time.perf_counter() - self._t0,
+                   fluid_y_min=float(self.particles[0].y.min()),
                    T=(t * np.sqrt(2 * g / L)).tolist(), Z_over_L=(z / L).tolist())
         with open(os.path.join(self.output_dir, 'front.json'), 'w') as fp:
             json.dump(out, fp)

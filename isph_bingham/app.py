@@ -219,6 +219,18 @@ class ISPHApp(Application):
     def observe(self, solver):
         """Per-step hook for subclasses (called after every step)."""
 
+    def end_if_stopped(self, solver, t, z, window):
+        """End the run after this step once the windowed speed of the
+        front z(t) is below STOP_SPEED (the examples' ``--until-stop``),
+        after at least one window."""
+        from .observables import STOP_SPEED, front_speed
+        if not len(t) or t[-1] - t[0] < window:
+            return False
+        if abs(front_speed(t, z, window)) < STOP_SPEED:
+            solver.tf = solver.t + solver.dt
+            return True
+        return False
+
     # Last good state -------------------------------------------------------
     def keep_good_state(self, solver):
         """Copy of the dumped properties after a step that passed the

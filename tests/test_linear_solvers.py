@@ -3,6 +3,7 @@ system, and the failure path."""
 import numpy as np
 import pytest
 import scipy.sparse as sp
+import scipy.sparse.linalg  # noqa: F401  (sp.linalg)
 
 from isph_bingham._ichol import ichol0
 from isph_bingham.errors import PPESolverError
@@ -73,3 +74,24 @@ def test_non_convergence_is_a_named_error_with_the_numbers():
 def test_unknown_solver_name_lists_the_choices():
     with pytest.raises(ValueError, match='amg, cg, direct, iccg'):
         get_solver('gauss')
+
+
+def real_ppe():
+    """The PPE of our dam break at dx = 0.06 (step 3), dumped by
+    ``python benchmarks/ppe_scaling.py --dx 0.06 --test-matrix``."""
+    import os
+    z = np.load(os.path.join(os.path.dirname(__file__), 'data',
+                             'ppe_dam_break.npz'))
+    A = sp.csr_matrix((z['data'], z['indices'], z['indptr']),
+                      shape=tuple(z['shape']))
+    return A, z['b']
+
+
+@pytest.mark.parametrize('name', sorted(SOLVERS))
+def test_every_solver_solves_a_real_ppe_matrix(name):
+    A, b = real_ppe()
+    assert A.shape[0] > 500 and abs(A - A.T).max() < 1e-9 * abs(A).max()
+    x_ref = sp.linalg.spsolve(A.tocsc(), b)
+    x, info = get_solver(name, tol=1e-8).solve(A, b)
+    assert info.residual <= 1e-8
+    assert np.abs(x - x_ref).max() <= 1e-6 * np.abs(x_ref).max()

@@ -51,6 +51,10 @@ class BinghamCollapse(ISPHApp):
                            help='floor length from the back wall [m]')
         group.add_argument('--speed-window', type=float, default=0.2,
                            help='window for the front speed [s]')
+        group.add_argument('--until-stop', action='store_true',
+                           default=False, help='end the run when the front '
+                           'has stopped (speed < 1 mm/s over --speed-window), '
+                           'at the latest at --tf')
         group.add_argument('--back-wall', default='symmetric',
                            choices=('symmetric', 'no-slip'),
                            help='symmetric: the back wall is a symmetry plane '
@@ -96,6 +100,9 @@ class BinghamCollapse(ISPHApp):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
         self._front.append((solver.t, self.runout_of(f.x[:n])))
+        if self.options.until_stop and solver.count % 100 == 0:
+            t, z = zip(*self._front)
+            self.end_if_stopped(solver, np.array(t), np.array(z), self.window)
 
     def post_process(self, info_fname):
         from pysph.solver.utils import load

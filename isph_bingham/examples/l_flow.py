@@ -64,6 +64,9 @@ class LFlow(ISPHApp):
         add('--tracers', type=int, default=4, help='tracer columns per layer')
         add('--tracer-every', type=int, default=100, help='record tracers every N steps')
         add('--speed-window', type=float, default=0.2, help='window for the front speed [s]')
+        add('--until-stop', action='store_true', default=False,
+            help='end the run when the front has stopped (speed < 1 mm/s '
+            'over --speed-window), at the latest at --tf')
 
     def consume_user_options(self):
         o = self.options
@@ -133,6 +136,9 @@ class LFlow(ISPHApp):
         k = order[gaps[0]] if len(gaps) else order[-1]
         self._front.append((solver.t, float(f.x[k]) + 0.5 * self.dx,
                             int(f.layer[k])))
+        if self.options.until_stop and solver.count % 100 == 0:
+            t, z, _ = zip(*self._front)
+            self.end_if_stopped(solver, np.array(t), np.array(z), self.window)
         if solver.count % self.tr_every == 0 or not self._tracers:
             sel = np.where(f.tracer[:n] > 0.5)[0]
             self._tracers.append((solver.t, f.pid[sel].copy(),

@@ -1,0 +1,191 @@
+"""Dam break: our scheme against PySPH's own, speed against accuracy.
+
+Runs isph_bingham's dam break (with and without the viscous operator) and
+PySPH's dam_break_2d with WCSPH, EDAC, IISPH, SISPH and ISPH, each at
+dx = 0.06, 0.03, 0.02 (L = 1) to the same physical time t = 0.64 s
+(T = t sqrt(2g/L) = 2.83), one run at a time, serial. The peers run through
+benchmarks/pysph_dam_break.py, which gives them h = 1.3 dx and m = rho dx^2
+at every dx and the time step their example intends (PySPH's example keeps
+h and m at their dx = 0.03 values and SISPH at dt = 1e-3 s).
+
+Per run: wall time of the time loop (compilation and set-up excluded, the
+same clock for every scheme), steps, mean dt, microseconds per fluid
+particle per step, and the RMS front error (Z/L for T <= 2.8) against
+Martin & Moyce (1952) and against the converged front (PySPH EDAC at
+dx = 0.015, isph_bingham/data). A run has failed when it stops with an
+error or its fluid ends more than 2 dx below the floor (through the wall).
+
+Writes benchmarks/results/speed_accuracy.json and
+docs/figures/speed_accuracy.png (front error against wall time, one line
+per scheme).
+
+    python benchmarks/speed_accuracy.py [--dx 0.06 0.03 0.02] [--schemes ...]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, ROOT)
+from isph_bingham.observables import experiment, rms_difference  # noqa: E402
+
+RES = os.path.join(HERE, 'results')
+FIG = os.path.join(ROOT, 'docs', 'figures')
+TF = 0.64
+OURS = {'isph_bingham': [],
+        'isph_bingham_inviscid': ['--viscous-step', 'none']}
+PEERS = ('wcsph', 'edac', 'iisph', 'sisph', 'isph')
+
+
+def run(cmd, out):
+    cmd = [sys.executable] + cmd + ['-d', out, '-q', '--tf', str(TF),
+                                    '--disable-output']
+    print('$', ' '.join(cmd[1:]), flush=True)
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    err = p.stderr.strip().splitlines()
+    return cmd, p.returncode, (err[-1] if err else '')
+
+
+def one(scheme, dx, tmp, ref, mm):
+    out = os.path.join(tmp, '%s_%g' % (scheme, dx))
+    if scheme in OURS:
+        cmd = ['-m', 'isph_bingham.cli', 'run', 'dam_break', '--dx', str(dx)] \
+            + OURS[scheme]
+        cmd, rc, err = run(cmd, out)
+        path = os.path.join(out, 'results.json')
+    else:
+        cmd = [os.path.join(HERE, 'pysph_dam_break.py'), '--scheme', scheme,
+               '--dx', str(dx)]
+        cmd, rc, err = run(cmd, out)
+        path = os.path.join(out, 'front.json')
+    row = dict(scheme=scheme, dx=dx, command=' '.join(cmd[1:-5]))
+    if rc != 0 or not os.path.exists(path):
+        row.update(failed=True, reason=err or 'exit %d' % rc)
+        return row
+    r = json.load(open(path))
+    T, Z = np.array(r['T']), np.array(r['Z_over_L'])
+    row.update(n_fluid=r['n_fluid'], steps=r['steps'], dt_mean=r['dt_mean'],
+               wall_time=r['wall_time'],
+               us_per_particle_step=1e6 * r['wall_time'] /
+               (r['steps'] * r['n_fluid']),
+               T_max=float(T.max()),
+               front_rms_vs_martin_moyce=rms_difference(T, Z, *mm),
+               front_rms_vs_reference=rms_difference(T, Z, ref['T'],
+                                                     ref['Z_over_L']))
+    ymin = r.get('fluid_y_min')
+    row['fluid_y_min'] = ymin
+    if ymin is not None and ymin < -2 * dx:
+        row.update(failed=True, reason='fluid fell through the floor: lowest '
+                   'particle at y = %.3f m at t = %.2f s' % (ymin, T.max() /
+                                                           np.sqrt(2 * 9.81)))
+    else:
+        row['failed'] = False
+    return row
+
+
+def ratios(rows, dxs):
+    """Per dx: our wall time against the fastest peer whose front error
+    (vs the converged front) is no better than ours; and, on the chart, the
+    time each peer needs to reach our error (log-log interpolation
+    between its resolutions) over ours."""
+    out = {}
+    ok = [r for r in rows if not r['failed']]
+    for dx in dxs:
+        mine = [r for r in ok if r['scheme'] == 'isph_bingham' and r['dx'] == dx]
+        if not mine:
+            continue
+        m = mine[0]
+        worse = [r for r in ok if r['scheme'] in PEERS and r['dx'] == dx and
+                 r['front_rms_vs_reference'] >= m['front_rms_vs_reference']]
+        entry = dict(ours_wall_time=m['wall_time'],
+                     ours_error=m['front_rms_vs_reference'])
+        if worse:
+            f = min(worse, key=lambda r: r['wall_time'])
+            entry.update(fastest_no_better_peer=f['scheme'],
+                         peer_wall_time=f['wall_time'],
+                         peer_error=f['front_rms_vs_reference'],
+                         ratio=f['wall_time'] / m['wall_time'])
+        eq = {}
+        for s in PEERS:
+            pts = sorted((r['front_rms_vs_reference'], r['wall_time'])
+                         for r in ok if r['scheme'] == s)
+            e = np.log([p[0] for p in pts]) if pts else []
+            if len(pts) >= 2 and e.min() <= np.log(m['front_rms_vs_reference']) <= e.max():
+                tt = np.log([p[1] for p in pts])
+                t_eq = float(np.exp(np.interp(np.log(m['front_rms_vs_reference']),
+                                              e, tt)))
+                eq[s] = dict(wall_time_at_our_error=t_eq,
+                             ratio=t_eq / m['wall_time'])
+            elif pts and e.min() > np.log(m['front_rms_vs_reference']):
+                eq[s] = dict(never_reached=True,
+                             best_error=float(np.exp(e.min())))
+        entry['at_equal_error'] = eq
+        out[str(dx)] = entry
+    return out
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    names = list(OURS) + list(PEERS)
+    marks = dict(zip(names, 'o^sDvP*'))
+    for ax, key, title in zip(axes, ('front_rms_vs_reference',
+                                     'front_rms_vs_martin_moyce'),
+                              ('against the converged front (EDAC dx 0.015)',
+                               'against Martin & Moyce (1952)')):
+        for s in names:
+            pts = sorted((r['wall_time'], r[key], r['dx']) for r in rows
+                         if r['scheme'] == s and not r['failed'])
+            if not pts:
+                continue
+            t, e, d = zip(*pts)
+            ax.loglog(t, e, '-' + marks[s], label=s, lw=2 if s in OURS else 1)
+            for ti, ei, di in pts:
+                ax.annotate('%g' % di, (ti, ei), fontsize=7,
+                            textcoords='offset points', xytext=(3, 3))
+        ax.set_xlabel('wall time of the time loop [s] (serial, this machine)')
+        ax.set_ylabel('RMS front error in Z/L (T <= 2.8)')
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3, which='both')
+    failed = sorted({r['scheme'] for r in rows if r['failed']})
+    axes[0].legend(fontsize=8, title='labels: dx [m]' + (
+        '; failed: ' + ', '.join(failed) if failed else ''), title_fontsize=7)
+    fig.suptitle('Dam break to t = %.2f s: speed against accuracy' % TF)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--dx', type=float, nargs='+', default=[0.06, 0.03, 0.02])
+    ap.add_argument('--schemes', nargs='+', default=list(OURS) + list(PEERS))
+    a = ap.parse_args()
+    ref = json.load(open(os.path.join(ROOT, 'isph_bingham', 'data',
+                                      'dam_break_reference.json')))
+    mm = experiment()['martin_moyce']
+    tmp = tempfile.mkdtemp(prefix='isph_speed_')
+    rows = []
+    for dx in a.dx:
+        for s in a.schemes:
+            rows.append(one(s, dx, tmp, ref, mm))
+            print(json.dumps(rows[-1]), flush=True)
+    res = dict(tf=TF, rows=rows, ratios=ratios(rows, a.dx),
+               reference=ref['label'])
+    os.makedirs(RES, exist_ok=True)
+    with open(os.path.join(RES, 'speed_accuracy.json'), 'w') as f:
+        json.dump(res, f, indent=2)
+    plot(rows, os.path.join(FIG, 'speed_accuracy.png'))
+    print(json.dumps(res['ratios'], indent=2))
+
+
+if __name__ == '__main__':
+    main()
