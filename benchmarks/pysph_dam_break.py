@@ -88,6 +88,13 @@ class PeerDamBreak(db.DamBreak2D):
                    steps=len(t), dt_mean=float(dt.mean()),
                    wall_time=time.perf_counter() - self._t0,
                    fluid_y_min=float(self.particles[0].y.min()),
+                   # fluid particles more than 2 dx into or through a wall
+                   # of the tank (inner box [0, 4] x [0, 4])
+                   n_outside=int(np.sum(
+                       (self.particles[0].y < -2 * self.dx) |
+                       (self.particles[0].x < -2 * self.dx) |
+                       (self.particles[0].x > db.container_width +
+                        2 * self.dx))),
                    T=(t * np.sqrt(2 * g / L)).tolist(), Z_over_L=(z / L).tolist())
         with open(os.path.join(self.output_dir, 'front.json'), 'w') as fp:
             json.dump(out, fp)

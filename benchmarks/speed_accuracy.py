@@ -78,14 +78,18 @@ def one(scheme, dx, tmp, ref, mm):
                front_rms_vs_martin_moyce=rms_difference(T, Z, *mm),
                front_rms_vs_reference=rms_difference(T, Z, ref['T'],
                                                      ref['Z_over_L']))
-    ymin = r.get('fluid_y_min')
-    row['fluid_y_min'] = ymin
-    if ymin is not None and ymin < -2 * dx:
-        row.update(failed=True, reason='fluid fell through the floor: lowest '
-                   'particle at y = %.3f m at t = %.2f s' % (ymin, T.max() /
-                                                           np.sqrt(2 * 9.81)))
-    else:
-        row['failed'] = False
+    # ours stop with an error on any particle out of the domain; the
+    # peers report how many fluid particles ended 2 dx or more into or
+    # through a wall
+    row['n_outside'] = n_out = r.get('n_outside', 0)
+    row['failed'] = False
+    if Z.max() > 4.0:
+        row.update(failed=True, reason='front beyond the far wall of the tank '
+                   '(Z/L = %.1f): particles thrown out' % Z.max())
+    elif n_out > 0.01 * r['n_fluid']:
+        row.update(failed=True, reason='%d of %d fluid particles through the '
+                   'walls (lowest at y = %.2f m)' % (n_out, r['n_fluid'],
+                                                    r['fluid_y_min']))
     return row
 
 
@@ -147,7 +151,12 @@ def plot(rows, path):
             if not pts:
                 continue
             t, e, d = zip(*pts)
-            ax.loglog(t, e, '-' + marks[s], label=s, lw=2 if s in OURS else 1)
+            line, = ax.loglog(t, e, '-' + marks[s], label=s,
+                              lw=2 if s in OURS else 1)
+            for r in rows:     # hollow: some particles leaked into a wall
+                if r['scheme'] == s and not r['failed'] and r.get('n_outside'):
+                    ax.plot(r['wall_time'], r[key], marks[s], ms=12,
+                            mfc='none', color=line.get_color())
             for ti, ei, di in pts:
                 ax.annotate('%g' % di, (ti, ei), fontsize=7,
                             textcoords='offset points', xytext=(3, 3))
@@ -156,7 +165,8 @@ def plot(rows, path):
         ax.set_title(title, fontsize=10)
         ax.grid(alpha=0.3, which='both')
     failed = sorted({r['scheme'] for r in rows if r['failed']})
-    axes[0].legend(fontsize=8, title='labels: dx [m]' + (
+    axes[0].legend(fontsize=8, title='labels: dx [m]; ringed: particles '
+                   'leaked into a wall' + (
         '; failed: ' + ', '.join(failed) if failed else ''), title_fontsize=7)
     fig.suptitle('Dam break to t = %.2f s: speed against accuracy' % TF)
     fig.tight_layout()

@@ -142,8 +142,14 @@ class ISPHApp(Application):
         if not (np.isfinite(cfl) and 0 < cfl <= 1):
             raise InputError('--cfl = %r is outside the allowed range (0, 1]'
                              % cfl)
-        self.scheme.check_time_step(dt, self.velocity_scale(),
-                                    check=opts.dt_check)
+        U = self.velocity_scale()
+        if opts.time_step is None:
+            # the example's default dt follows the limits of the chosen dx
+            # and material; a --timestep the user gives is checked instead
+            dt = min(dt, self.scheme.viscous_dt_limit(),
+                     self.scheme.h / U if U else np.inf)
+            self.solver.dt = dt
+        self.scheme.check_time_step(dt, U, check=opts.dt_check)
         super()._configure_solver()
         if opts.vtk and not opts.disable_output:
             self._hook_vtk()
@@ -278,8 +284,24 @@ class ISPHApp(Application):
         if not len(t):
             return {}
         k = int(np.argmax(np.abs(vol)))
-        return dict(steps=len(t), t_end=float(t[-1]), dt_min=float(dt.min()),
+        run_time = None
+        try:              # PySPH's info file: wall time of the time loop
+            with open(self.info_filename) as f:
+                run_time = json.load(f).get('cpu_time')
+        except (OSError, ValueError, TypeError):
+            pass
+        # max-pooled over at most 200 blocks of steps, so no spike is lost
+        blocks = np.array_split(np.arange(len(t)), min(200, len(t)))
+        pooled = [(float(t[b[-1]]), float(umax[b].max()),
+                   float(np.abs(vol[b]).max())) for b in blocks]
+        j = int(np.argmax(umax))
+        return dict(steps=len(t), t_end=float(t[-1]), run_time=run_time,
+                    dt_min=float(dt.min()),
                     dt_max=float(dt.max()), u_max=float(umax.max()),
+                    u_max_time=float(t[j]),
+                    pooled_time=[p[0] for p in pooled],
+                    pooled_u_max=[p[1] for p in pooled],
+                    pooled_volume_error=[p[2] for p in pooled],
                     volume_error_max=float(abs(vol[k])),
                     volume_error_max_time=float(t[k]),
                     volume_error_final=float(vol[-1]))

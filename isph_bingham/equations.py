@@ -438,7 +438,10 @@ class GradientCorrection(Equation):
     stored with stride 9 in ``gcm``; with it :math:`M_i \sum_j V_j
     (p_j - p_i)\nabla_i W_{ij}` is exact for a linear field even where the
     kernel support is cut by the free surface. Only the leading ``dim`` x
-    ``dim`` block is inverted (the rest is the identity).
+    ``dim`` block is inverted (the rest is the identity). Computed for the
+    free-surface particles only (``surf = 1``, set by the PPE rows of the
+    same step): the pressure gradient uses it nowhere else, and skipping
+    the others saves most of this group's time.
     """
 
     def __init__(self, dest, sources, dim=2):
@@ -450,14 +453,16 @@ class GradientCorrection(Equation):
         for i in range(9):
             d_gcm[9 * d_idx + i] = 0.0
 
-    def loop(self, d_idx, s_idx, s_m, s_rho, d_gcm, XIJ, DWIJ):
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_gcm, d_surf, XIJ, DWIJ):
         a, b = declare('int', 2)
-        Vj = s_m[s_idx] / s_rho[s_idx]
-        for a in range(3):
-            for b in range(3):
-                d_gcm[9 * d_idx + 3 * a + b] -= Vj * XIJ[a] * DWIJ[b]
+        if d_surf[d_idx] > 0.5:  # only free-surface particles use it
+            Vj = s_m[s_idx] / s_rho[s_idx]
+            for a in range(3):
+                for b in range(3):
+                    d_gcm[9 * d_idx + 3 * a + b] -= Vj * XIJ[a] * DWIJ[b]
 
     def post_loop(self, d_idx, d_gcm):
+        # (interior particles: gcm = 0, det = 0, so the identity, unused)
         a, b = declare('int', 2)
         m = declare('matrix(9)')
         for a in range(9):

@@ -12,9 +12,11 @@ Reference: the paper's qualitative findings (little vertical motion near the
            the front fed by the lower, then middle, then upper layer), and
            the 2D arrested runout of lubrication theory for the same tau_y
            and volume (isph_bingham.exact.lubrication_runout).
-Cost:      defaults (1280 particles, 3 s, 30 000 steps) a few minutes on one
-           core.
-Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 3]
+Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
+           (at the paper's settings it reaches the end of the channel at
+           about 7.4 s: some 76 000 steps, 12-15 minutes on one core);
+           --tf 3 --no-until-stop for a 5-minute look.
+Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 10]
 Results:   results.json (l_flow_final, stop_time, l_flow series, layer
            arrival order, stagnation_area, ...), l_flow_snapshots.png
            (coloured by layer, like the paper's Fig. 11),
@@ -28,10 +30,15 @@ back wall, the body ends at the first gap wider than 2 dx, so splashes and
 particles thrown over the walls do not count), plus dx/2, minus the gate
 position; the front has stopped when its speed, the slope of a
 least-squares line over the last --speed-window seconds, is below 1 mm/s.
+With --until-stop (the default) the run ends then, or once the front has
+been at the end wall of the channel for a whole window (it is blocked; its
+leading particle only jitters there by about 1 mm), or at --tf.
 """
 import os
 
 import numpy as np
+
+from pysph.sph.scheme import add_bool_argument
 
 from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
@@ -52,7 +59,7 @@ class LFlow(ISPHApp):
     # dt / gamma = 6.7 ms (max speed 1.1 m/s over the first 0.25 s).
     scheme_defaults = dict(dx=0.00625, rho0=2300.0, tau_y=150.0, eta_p=50.0,
                            beta=0.5, ppe_relax=0.015)
-    solver_defaults = dict(dt=1e-4, tf=3.0, pfreq=2000)
+    solver_defaults = dict(dt=1e-4, tf=10.0, pfreq=2000)
 
     def add_user_options(self, group):
         add = group.add_argument
@@ -64,9 +71,10 @@ class LFlow(ISPHApp):
         add('--tracers', type=int, default=4, help='tracer columns per layer')
         add('--tracer-every', type=int, default=100, help='record tracers every N steps')
         add('--speed-window', type=float, default=0.2, help='window for the front speed [s]')
-        add('--until-stop', action='store_true', default=False,
-            help='end the run when the front has stopped (speed < 1 mm/s '
-            'over --speed-window), at the latest at --tf')
+        add_bool_argument(group, 'until-stop', dest='until_stop', default=True,
+                          help='end the run when the front has stopped (speed '
+                          '< 1 mm/s over --speed-window) or has been at the '
+                          'end wall for that long, at the latest at --tf')
 
     def consume_user_options(self):
         o = self.options
@@ -138,7 +146,14 @@ class LFlow(ISPHApp):
                             int(f.layer[k])))
         if self.options.until_stop and solver.count % 100 == 0:
             t, z, _ = zip(*self._front)
-            self.end_if_stopped(solver, np.array(t), np.array(z), self.window)
+            t, z = np.array(t), np.array(z)
+            at_end = z >= self.wh + self.lc - 0.5 * self.dx
+            if at_end.any() and t[-1] - t[np.argmax(at_end)] >= self.window:
+                # blocked by the end wall for a whole window: there the
+                # front particle only jitters (+-1 mm) against the wall
+                solver.tf = solver.t + solver.dt
+            else:
+                self.end_if_stopped(solver, t, z, self.window)
         if solver.count % self.tr_every == 0 or not self._tracers:
             sel = np.where(f.tracer[:n] > 0.5)[0]
             self._tracers.append((solver.t, f.pid[sel].copy(),
@@ -158,6 +173,8 @@ class LFlow(ISPHApp):
         last = data[-1]
         v_end = front_speed(t, lf, self.window)
         ts = stop_time(t, lf, self.window)
+        at_end = lf >= self.lc - 0.5 * self.dx
+        t_end_wall = float(t[np.argmax(at_end)]) if at_end.any() else None
         # Layer arrival order: the layers of the front particle, in the
         # order in which each first leads the front after the gate.
         order, first_lead = [], {}
@@ -192,6 +209,7 @@ class LFlow(ISPHApp):
                    t_final=float(t[-1]), steps=len(t),
                    l_flow_final=float(lf[-1]), front_speed_final=v_end,
                    stopped=bool(abs(v_end) < STOP_SPEED), stop_time=ts,
+                   end_wall_reached_time=t_end_wall,
                    arrival_order=order, first_lead_time=first_lead,
                    front_lead_fraction=lead_fraction, escaped=escaped,
                    stagnation_area=area,
