@@ -6,7 +6,9 @@ step of each part -- neighbour search, each named equation Group, the PPE
 from the run's profile_info.csv. Writes benchmarks/results/profile_step.json
 and docs/figures/profile_step.png.
 
-    python benchmarks/profile_step.py [dam_break --dx 0.03 --tf 0.7]
+    python benchmarks/profile_step.py [--label NAME] [dam_break --dx 0.03 --tf 0.7]
+
+With --label NAME the files are profile_step_NAME.json / .png.
 """
 import csv
 import json
@@ -22,6 +24,9 @@ ROOT = os.path.dirname(HERE)
 
 
 def main(args):
+    label = ''
+    if args[:1] == ['--label']:
+        label, args = '_' + args[1], args[2:]
     args = args or ['dam_break', '--dx', '0.03', '--tf', '0.7']
     d = tempfile.mkdtemp(prefix='isph_profile_')
     cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run'] + args + \
@@ -51,13 +56,16 @@ def main(args):
         run_time - accounted
     n = res.get('n_fluid')
     per_step = {k: 1e3 * v / steps for k, v in parts.items()}
-    out = dict(command=' '.join(['python benchmarks/profile_step.py'] + args),
+    out = dict(command=' '.join(['python benchmarks/profile_step.py'] +
+                                (['--label', label[1:]] if label else []) +
+                                args),
                steps=steps, run_time=run_time, wall_time_process=wall,
                n_fluid=n, ms_per_step=per_step,
                ppe_fraction=top.get('ppe_solve', 0.0) / run_time,
                ppe=res.get('ppe'))
     os.makedirs(os.path.join(HERE, 'results'), exist_ok=True)
-    with open(os.path.join(HERE, 'results', 'profile_step.json'), 'w') as f:
+    with open(os.path.join(HERE, 'results', 'profile_step%s.json' % label),
+              'w') as f:
         json.dump(out, f, indent=2)
     print('%-55s %10s' % ('part', 'ms/step'))
     for k, v in sorted(per_step.items(), key=lambda kv: -kv[1]):
@@ -74,8 +82,8 @@ def main(args):
                                                  1e3 * run_time / steps),
                  fontsize=9)
     fig.tight_layout()
-    fig.savefig(os.path.join(ROOT, 'docs', 'figures', 'profile_step.png'),
-                dpi=100)
+    fig.savefig(os.path.join(ROOT, 'docs', 'figures',
+                             'profile_step%s.png' % label), dpi=100)
 
 
 if __name__ == '__main__':

@@ -58,7 +58,7 @@ def cell(scene, method, beta, dt, tmp):
     common = ['--timestep', str(dt), '--no-adaptive-timestep', '--tf',
               str(sc['tf']), '-d', out, '-q']
     row = dict(scene=scene, method=method, beta=beta, dt=dt,
-               eta_0=float(eta_0(sc['tau_y'], sc['eta_p'], beta)))
+               eta_0=float(eta_0(sc['eta_p'], beta)))
     if method in ('explicit', 'implicit'):
         cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', scene,
                '--beta', str(beta), '--viscous-step', method, '--no-dt-check',
@@ -103,8 +103,7 @@ def cell(scene, method, beta, dt, tmp):
 
 def limits(scene, beta):
     sc = SCENES[scene]
-    visc = 0.125 * sc['rho0'] * sc['dx'] ** 2 / eta_0(sc['tau_y'], sc['eta_p'],
-                                                      beta)
+    visc = 0.125 * sc['rho0'] * sc['dx'] ** 2 / eta_0(sc['eta_p'], beta)
     cfl = 1.2 * sc['dx'] / sc['U']
     acoustic = 0.25 * 1.2 * sc['dx'] / (10 * sc['U'])
     return float(visc), float(cfl), float(acoustic)

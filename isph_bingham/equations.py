@@ -333,8 +333,10 @@ class PPERows(StridedRows):
         A_{ii} = \sum_j c_{ij},\quad A_{ij} = -c_{ij}
 
     and the source :math:`b_i = \gamma\,(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0`
-    so that :math:`A p = b` is eq. (12) (``gamma`` = ``relax`` is 1 in the
-    paper). A solid (boundary) row, ``solid = 1``, is Dirichlet when it is
+    so that :math:`A p = b` is eq. (12) (``gamma`` is 1 in the paper; here
+    :math:`\gamma = \min(\text{relax}, \Delta t / t_c)` with
+    ``relax_time`` :math:`t_c`, so that a small step does not make the
+    density correction stiffer: its time scale stays :math:`\ge t_c`). A solid (boundary) row, ``solid = 1``, is Dirichlet when it is
     dry (``nf``, the fluid part of its number density, is zero). Its
     reference number density is its own initial value if the fluid touches
     it at the start (beside a free surface at rest its support is cut, and
@@ -353,11 +355,12 @@ class PPERows(StridedRows):
     """
 
     def __init__(self, dest, sources, rho0=1000.0, beta_s=0.97, relax=1.0,
-                 mixed=0, solid=0, stride=64):
+                 mixed=0, solid=0, stride=64, relax_time=0.0):
         self.solid = solid
         self.rho0 = rho0
         self.beta_s = beta_s
         self.relax = relax
+        self.relax_time = relax_time
         self.mixed = mixed
         super().__init__(dest, sources, stride)
 
@@ -379,8 +382,14 @@ class PPERows(StridedRows):
             d_surf[d_idx] = 1.0
         if self.solid == 1 and d_nf[d_idx] < 1e-6 * nref:
             d_surf[d_idx] = 1.0      # a dry solid particle: p = 0
-        # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>.
-        d_ppe_rhs[d_idx] = self.relax * self.rho0 / (dt * dt) * (
+        # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>;
+        # gamma = min(relax, dt / relax_time): the density error is
+        # corrected over at least relax_time whatever the step
+        g = self.relax
+        if self.relax_time > 0.0:
+            if dt < g * self.relax_time:
+                g = dt / self.relax_time
+        d_ppe_rhs[d_idx] = g * self.rho0 / (dt * dt) * (
             d_n[d_idx] - nref) / nref
         if self.mixed == 1:
             d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]

@@ -48,6 +48,10 @@ PARAMETERS = {
                    '(divergence + relaxed density)', ('density', 'mixed')),
     'ppe_relax': (float, 0.3, '-', 'weight gamma of the density source',
                   (0, 1, True)),
+    'ppe_relax_time': (float, 6.6e-3, 's',
+                       'density-error relaxation time t_c: the density source '
+                       'weight is min(ppe_relax, dt / t_c) (0: ppe_relax at '
+                       'any dt)', (0, None, False)),
     'ppe_stride': (int, 0, '-', 'PPE row storage per particle (0: auto)',
                    (0, None, False)),
     'surface_correction': (bool, True, '-',
@@ -269,7 +273,8 @@ class ISPHBinghamScheme(Scheme):
             rows.append(eq.PPERows(dest=d, sources=ppe_members,
                                    rho0=self.rho0, beta_s=self.beta_s,
                                    relax=self.ppe_relax, mixed=mixed,
-                                   solid=solid, stride=self.stride()))
+                                   solid=solid, stride=self.stride(),
+                                   relax_time=self.ppe_relax_time))
         ppe = [Group(name='ppe_rows', equations=rows)]
 
         correct = []
