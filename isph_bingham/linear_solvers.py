@@ -115,13 +115,13 @@ class ICCG(LinearSolver):
     shifts = (0.0, 1e-3, 1e-2, 1e-1)
 
     def setup(self, A):
-        from ._ichol import ichol0, FactorizationError
+        from ._ichol import ichol0, lower_triangle, FactorizationError
+        A = sp.csr_matrix(A)
+        A.sum_duplicates()                 # canonical: sorted, no repeats
         self.A = A
-        Lw = sp.tril(A, format='csr')
-        Lw.sort_indices()
-        self._ip = Lw.indptr.astype(np.int32)
-        self._ix = Lw.indices.astype(np.int32)
-        data = Lw.data.astype(np.float64)
+        self._a = (A.indptr.astype(np.int32), A.indices.astype(np.int32),
+                   np.ascontiguousarray(A.data, dtype=np.float64))
+        self._ip, self._ix, data = lower_triangle(A.shape[0], *self._a)
         diag_pos = self._ip[1:] - 1
         self.shift = None
         for s in self.shifts:
@@ -135,15 +135,14 @@ class ICCG(LinearSolver):
                 err = e
         raise PPESolverError('iccg: incomplete Cholesky failed: %s' % err)
 
-    def _prec(self, r):
-        from ._ichol import ichol_solve
-        z = np.empty_like(r)
-        ichol_solve(len(r), self._ip, self._ix, self._L,
-                    np.ascontiguousarray(r), z)
-        return z
-
     def _solve(self, b, x0):
-        return pcg(self.A, b, x0, self._prec, self.tol, self.maxiter)
+        # the loop of pcg() in compiled code (same algorithm and test)
+        from ._ichol import pcg_ic0
+        x = np.array(x0, dtype=np.float64, copy=True)
+        its, ok = pcg_ic0(len(b), *self._a, self._ip, self._ix, self._L,
+                          np.ascontiguousarray(b, dtype=np.float64), x,
+                          self.tol, self.maxiter)
+        return x, its, ok
 
 
 class JacobiCG(LinearSolver):

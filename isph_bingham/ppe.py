@@ -39,14 +39,12 @@ def set_offsets(arrays):
     return off
 
 
-def gather_rows(arrays, S):
-    """Strided rows of the real particles of ``arrays`` as COO triplets.
-
-    Returns ``(rows, cols, vals, diag, counts)``; row numbers follow the
-    order of ``arrays``, columns are the global numbers written by the
-    equations (``ppe_off`` + ``pid``). Raises StrideOverflowError when a
-    particle has more neighbours than the stride holds.
-    """
+def strided_rows(arrays, S):
+    """The strided rows of the real particles of ``arrays``, concatenated:
+    ``(col, val, nnz, diag, counts)`` with ``S`` slots per row in ``col``
+    (global column numbers written by the equations: ``ppe_off`` + ``pid``)
+    and ``val``. Raises StrideOverflowError when a particle has more
+    neighbours than the stride holds."""
     counts = [pa.get_number_of_particles(real=True) for pa in arrays]
     nnz = np.concatenate([pa.ppe_nnz[:n] for pa, n in zip(arrays, counts)])
     if len(nnz) and nnz.max() > S:
@@ -58,14 +56,24 @@ def gather_rows(arrays, S):
             'row stride %d: particles are clustering; reduce the time '
             'step or raise --ppe-stride'
             % (k - off[a], arrays[a].name, nnz[k], S))
-    col = np.concatenate([pa.ppe_col[:n * S].reshape(n, S)
-                          for pa, n in zip(arrays, counts)])
-    val = np.concatenate([pa.ppe_val[:n * S].reshape(n, S)
-                          for pa, n in zip(arrays, counts)])
+    col = np.concatenate([pa.ppe_col[:n * S] for pa, n in zip(arrays, counts)])
+    val = np.concatenate([pa.ppe_val[:n * S] for pa, n in zip(arrays, counts)])
     diag = np.concatenate([pa.ppe_diag[:n] for pa, n in zip(arrays, counts)])
+    return col, val, nnz, diag, counts
+
+
+def gather_rows(arrays, S):
+    """Strided rows of the real particles of ``arrays`` as COO triplets.
+
+    Returns ``(rows, cols, vals, diag, counts)``; row numbers follow the
+    order of ``arrays`` (see :func:`strided_rows`).
+    """
+    col, val, nnz, diag, counts = strided_rows(arrays, S)
+    N = len(diag)
     mask = np.arange(S)[None, :] < nnz[:, None]
-    rows = np.repeat(np.arange(len(diag)), nnz)
-    return rows, col[mask], val[mask], diag, counts
+    rows = np.repeat(np.arange(N), nnz)
+    return (rows, col.reshape(N, S)[mask], val.reshape(N, S)[mask], diag,
+            counts)
 
 
 class PPESystem:
@@ -80,8 +88,11 @@ class PPESystem:
         self.last_matrix = None
 
     def assemble(self, arrays):
-        """Return ``(A, b, unknown, counts)`` for the real particles."""
-        rows, cols, vals, diag, counts = gather_rows(arrays, self.stride)
+        """Return ``(A, b, unknown, counts)`` for the real particles; A in
+        CSR with sorted columns, built in compiled code
+        (:func:`isph_bingham._ichol.assemble_csr`)."""
+        from ._ichol import assemble_csr
+        col, val, nnz, diag, counts = strided_rows(arrays, self.stride)
         rhs = np.concatenate([pa.ppe_rhs[:n] for pa, n in zip(arrays, counts)])
         surf = np.concatenate([pa.surf[:n] for pa, n in zip(arrays, counts)])
         # a particle with no PPE neighbour (one inside the wall layers sees
@@ -93,14 +104,16 @@ class PPESystem:
             unknown[0] = False
         N = len(diag)
         nu = int(unknown.sum())
-        newidx = np.full(N, -1, dtype=np.int64)
-        newidx[unknown] = np.arange(nu)
-        keep = (cols < N)
-        keep[keep] &= unknown[rows[keep]] & unknown[cols[keep]]
-        A = sp.csr_matrix((-vals[keep], (newidx[rows[keep]],
-                                         newidx[cols[keep]])), shape=(nu, nu))
-        A = A + sp.diags(diag[unknown], format='csr')
-        return A.tocsr(), rhs[unknown], unknown, counts
+        newidx = np.full(N, -1, dtype=np.int32)
+        newidx[unknown] = np.arange(nu, dtype=np.int32)
+        ip, ix, data = assemble_csr(
+            np.ascontiguousarray(col, dtype=np.int32),
+            np.ascontiguousarray(val, dtype=np.float64),
+            np.ascontiguousarray(nnz, dtype=np.int32),
+            np.ascontiguousarray(diag, dtype=np.float64), self.stride, newidx)
+        A = sp.csr_matrix((data, ix, ip), shape=(nu, nu))
+        A.has_sorted_indices = True
+        return A, rhs[unknown], unknown, counts
 
     def solve(self, arrays, t=0.0, dt=0.0):
         """Assemble, solve and write ``p`` on every array (ghosts included)."""
