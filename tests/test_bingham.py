@@ -59,10 +59,14 @@ def test_l_flow_start_is_clean_and_led_by_the_lower_layer(tmp_path):
 
 
 @pytest.mark.slow
-def test_l_flow_paper_settings_three_seconds(tmp_path):
+def test_l_flow_paper_settings_run_to_the_stop(tmp_path):
+    # the default run: until the front stops (here: at the end wall)
     run_example('l_flow', tmp_path, '--no-vtk')
     r = results(tmp_path)
     assert r['escaped'] == 0
     assert r['arrival_order'][:2] == ['lower', 'middle']
-    # measured 0.548 m (docs/validation.md); the front still creeps
-    assert 0.45 < r['l_flow_final'] < r['lubrication_l_flow']
+    # measured: the front reaches the end of the 700 mm channel at 7.4 s
+    # (docs/validation.md), beyond the 651 mm arrested estimate
+    assert r['end_wall_reached_time'] is not None
+    assert r['l_flow_final'] > r['lubrication_l_flow']
+    assert r['t_final'] < 9.0

@@ -15,8 +15,9 @@ Reference: 2D lubrication theory of an arrested yield-stress layer:
            eta_0 = 2501 eta_p = 5000 Pa s), so that the creep of the
            bi-viscosity plug, at most 2 beta tau_y h / eta_p, is below
            1 mm/s, and the slump arrests within a second.
-Cost:      defaults (dx = 5 mm, 800 particles, 8 s at dt <= 1 ms) about
-           a minute on one core.
+Cost:      defaults (dx = 5 mm, 800 particles, dt <= 1 ms, until the
+           front stops (--until-stop, at most --tf 16 s): about 8 s, 8300
+           steps) under two minutes on one core.
 Run:       isph-bingham run bingham_collapse [--beta 0.5] [--tau-y 50]
 Results:   results.json (runout, runout_exact, runout_error, stopped,
            stop_time, front_speed_final, shape_rms, creep_speed) and
@@ -30,6 +31,8 @@ import os
 
 import numpy as np
 
+from pysph.sph.scheme import add_bool_argument
+
 from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_profile, lubrication_runout
@@ -40,7 +43,7 @@ from isph_bingham.observables import STOP_SPEED, front_speed, stop_time
 class BinghamCollapse(ISPHApp):
     scheme_defaults = dict(dx=0.005, rho0=2300.0, tau_y=50.0, eta_p=2.0,
                            beta=0.0002, viscous_step='implicit')
-    solver_defaults = dict(dt=1e-3, tf=8.0, pfreq=500)
+    solver_defaults = dict(dt=1e-3, tf=16.0, pfreq=500)
 
     def add_user_options(self, group):
         group.add_argument('--column-width', type=float, default=0.1,
@@ -51,10 +54,10 @@ class BinghamCollapse(ISPHApp):
                            help='floor length from the back wall [m]')
         group.add_argument('--speed-window', type=float, default=0.2,
                            help='window for the front speed [s]')
-        group.add_argument('--until-stop', action='store_true',
-                           default=False, help='end the run when the front '
-                           'has stopped (speed < 1 mm/s over --speed-window), '
-                           'at the latest at --tf')
+        add_bool_argument(group, 'until-stop', dest='until_stop',
+                          default=True, help='end the run when the front has '
+                          'stopped (speed < 1 mm/s over --speed-window), at '
+                          'the latest at --tf')
         group.add_argument('--back-wall', default='symmetric',
                            choices=('symmetric', 'no-slip'),
                            help='symmetric: the back wall is a symmetry plane '

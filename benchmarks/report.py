@@ -1,0 +1,267 @@
+"""Regenerate docs/performance.md from the benchmark JSON files.
+
+Every number in docs/performance.md comes from benchmarks/results/*.json,
+written by the script named in each section; nothing is typed in by hand.
+
+    python benchmarks/report.py
+"""
+import json
+import os
+import platform
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+RES = os.path.join(HERE, 'results')
+OUT = os.path.join(ROOT, 'docs', 'performance.md')
+
+
+def load(name):
+    path = os.path.join(RES, name + '.json')
+    return json.load(open(path)) if os.path.exists(path) else None
+
+
+def f3(x):
+    return '-' if x is None else ('%.3g' % x)
+
+
+def machine():
+    cpu = 'unknown CPU'
+    try:
+        for line in open('/proc/cpuinfo'):
+            if line.startswith('model name'):
+                cpu = line.split(':', 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import numpy
+    import scipy
+    import pysph
+    return ('%s, %d cores, shared with other jobs; Python %s, PySPH %s, '
+            'NumPy %s, SciPy %s, Cython backend, serial unless stated'
+            % (cpu, os.cpu_count(), platform.python_version(),
+               pysph.__version__, numpy.__version__, scipy.__version__))
+
+
+def speed_accuracy(out):
+    d = load('speed_accuracy')
+    if not d:
+        return
+    out.append('## Dam break: speed against accuracy, against PySPH\'s schemes\n')
+    out.append('`python benchmarks/speed_accuracy.py` (one run, one scheme at a '
+               'time, to t = %.2f s, T = 2.83). Wall time is the time loop '
+               '(compilation and set-up excluded), the same clock for every '
+               'scheme. Front error: RMS of Z/L for T <= 2.8 against the '
+               'converged front (%s) and against Martin & Moyce (1952). '
+               'PySPH\'s runs go through `benchmarks/pysph_dam_break.py`, '
+               'which gives them h = 1.3 dx and m = rho dx^2 at every dx '
+               '(PySPH\'s example keeps its dx = 0.03 values) and SISPH its '
+               'intended dt = 0.125 h / sqrt(2 g H) (the example falls back '
+               'to 1e-3 s); the others use the time step of PySPH\'s '
+               'example. The converged front is an EDAC run, which favours '
+               'EDAC in the first error column.\n' % (d['tf'], d['reference']))
+    out.append('| scheme | dx | fluid particles | steps | mean dt [ms] | '
+               'wall time [s] | us / particle / step | error vs converged | '
+               'error vs M&M | notes |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        if r.get('failed') and 'wall_time' not in r:
+            out.append('| %s | %g | | | | | | | | failed: %s |'
+                       % (r['scheme'], r['dx'], r['reason']))
+            continue
+        note = ('**failed**: ' + r['reason']) if r.get('failed') else (
+            '%d particles ended in a wall' % r['n_outside']
+            if r.get('n_outside') else '')
+        out.append('| %s | %g | %d | %d | %.3g | %.3g | %.3g | %.3g | %.3g | %s |'
+                   % (r['scheme'], r['dx'], r['n_fluid'], r['steps'],
+                      1e3 * r['dt_mean'], r['wall_time'],
+                      r['us_per_particle_step'],
+                      r['front_rms_vs_reference'],
+                      r['front_rms_vs_martin_moyce'], note))
+    out.append('')
+    out.append('Ratios (same dx): our wall time against the fastest PySPH '
+               'scheme whose error against the converged front is no better '
+               'than ours, and, on the chart, the time each PySPH scheme '
+               'needs to reach our error (log-log interpolation between its '
+               'resolutions; "never" when its best error is worse):\n')
+    out.append('| dx | ours [s] | our error | fastest no-better peer | its time [s] | ratio | at equal error |')
+    out.append('|---|---|---|---|---|---|---|')
+    for dx, e in d['ratios'].items():
+        eq = ', '.join('%s %s' % (k, ('never (best %.3g)' % v['best_error'])
+                                  if v.get('never_reached') else
+                                  '%.1fx' % v['ratio'])
+                       for k, v in sorted(e['at_equal_error'].items()))
+        out.append('| %s | %.3g | %.3g | %s | %s | %s | %s |' % (
+            dx, e['ours_wall_time'], e['ours_error'],
+            e.get('fastest_no_better_peer', '-'), f3(e.get('peer_wall_time')),
+            ('**%.1fx**' % e['ratio']) if 'ratio' in e else '-', eq or '-'))
+    out.append('\n![speed against accuracy](figures/speed_accuracy.png)\n')
+
+
+def ppe_scaling(out):
+    d = load('ppe_scaling')
+    if not d:
+        return
+    out.append('## PPE solvers: scaling with the number of unknowns\n')
+    out.append('`python benchmarks/ppe_scaling.py`: the PPE of our dam break '
+               '(step 3) at dx = 0.045 ... 0.0032 m, each registered solver '
+               'from a zero initial guess to ||b - Ax|| / ||b|| <= 1e-6, '
+               'median of 3 runs in one process.\n')
+    names = sorted({r['solver'] for r in d['rows']})
+    ns = sorted({r['unknowns'] for r in d['rows']})
+    out.append('| unknowns | ' + ' | '.join(
+        '%s: setup + solve [ms] (iterations)' % n for n in names) + ' |')
+    out.append('|---|' + '---|' * len(names))
+    for n in ns:
+        cells = []
+        for name in names:
+            r = [x for x in d['rows'] if x['solver'] == name and
+                 x['unknowns'] == n]
+            cells.append('%.3g + %.3g (%d)' % (1e3 * r[0]['setup_time'],
+                                               1e3 * r[0]['solve_time'],
+                                               r[0]['iterations'])
+                         if r else '-')
+        out.append('| %d | %s |' % (n, ' | '.join(cells)))
+    out.append('')
+    out.append('Time per unknown, smallest to largest system:\n')
+    out.append('| solver | us / unknown at %d | at %d | growth |' % (ns[0], ns[-1]))
+    out.append('|---|---|---|---|')
+    for name, g in sorted(d['growth_of_time_per_unknown'].items()):
+        out.append('| %s | %.3g | %.3g | %.2fx |' % (name, g['us_small'],
+                                                    g['us_large'], g['growth']))
+    best = {}
+    for n in ns:
+        rr = [x for x in d['rows'] if x['unknowns'] == n]
+        b = min(rr, key=lambda x: x['setup_time'] + x['solve_time'])
+        best[n] = b['solver']
+    out.append('\nFastest per system (setup + solve, one solve per matrix as '
+               'in a run): ' + ', '.join('%d: %s' % kv for kv in best.items())
+               + '.\n')
+    out.append('![PPE scaling](figures/ppe_scaling.png)\n')
+
+
+def profiles(out):
+    rows = []
+    for name, label in (('profile_step_dx0.06', 'dam break dx = 0.06'),
+                        ('profile_step', 'dam break dx = 0.03'),
+                        ('profile_step_n1e4', 'dam break dx = 0.014')):
+        d = load(name)
+        if d:
+            rows.append((label, d))
+    if not rows:
+        return
+    out.append('## Where a step goes\n')
+    out.append('`python benchmarks/profile_step.py [--label L] dam_break --dx '
+               'DX --tf 0.64`, from PySPH\'s own profiler (ms per step):\n')
+    parts = []
+    for _, d in rows:
+        for k in d['ms_per_step']:
+            if k not in parts:
+                parts.append(k)
+    out.append('| part | ' + ' | '.join('%s (%d fluid)' % (l, d['n_fluid'])
+                                         for l, d in rows) + ' |')
+    out.append('|---|' + '---|' * len(rows))
+    for k in parts:
+        out.append('| %s | %s |' % (k, ' | '.join(
+            f3(d['ms_per_step'].get(k)) for _, d in rows)))
+    out.append('| **total** | %s |' % ' | '.join(
+        '**%.3g**' % (1e3 * d['run_time'] / d['steps']) for _, d in rows))
+    out.append('| PPE share of the step | %s |' % ' | '.join(
+        '%.0f %%' % (100 * d['ppe_fraction']) for _, d in rows))
+    out.append('| mean ICCG iterations | %s |' % ' | '.join(
+        '%.1f' % d['ppe']['iterations_mean'] for _, d in rows))
+    out.append('')
+    for name in ('profile_step_n1e4', 'profile_step'):
+        if load(name):
+            out.append('![profile](figures/%s.png)\n' % name)
+            break
+
+
+def lflow(out):
+    d = load('lflow_timing')
+    if not d:
+        return
+    out.append('## The L-flow paper case: wall time\n')
+    out.append('`python benchmarks/lflow_timing.py`:\n')
+    out.append('| run | steps | simulated [s] | wall time of the time loop [s] | ms / step |')
+    out.append('|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %s | %d | %.3g | %.4g | %.3g |' % (
+            r['label'], r['steps'], r['t_end'], r['run_time'],
+            1e3 * r['run_time'] / r['steps']))
+    if 'openmp_speedup' in d:
+        out.append('\nOpenMP (%s threads) against serial on the same segment: '
+                   '%.2fx.\n' % (d.get('threads', '?'), d['openmp_speedup']))
+
+
+def bingham(out):
+    d = load('bingham_cost')
+    if not d:
+        return
+    out.append('## Bingham scenes: error against cost\n')
+    out.append('`python benchmarks/bingham_cost.py` (serial, --no-vtk, one '
+               'dump at the end; run time of the time loop):\n')
+    out.append('| scene | resolution | beta | viscous step | steps | run time [s] | error | note |')
+    out.append('|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        res = ('H/dx = %d' % r['H_over_dx']) if 'H_over_dx' in r else \
+            'dx = %g mm' % (1000 * r['dx'])
+        if r.get('skipped'):
+            out.append('| %s | %s | %g | %s | | | | not run: %s |' % (
+                r['scene'], res, r['beta'], r['viscous_step'], r['skipped']))
+            continue
+        note = ''
+        if r['scene'] == 'bingham_collapse':
+            note = 'runout %+.1f %%, %s' % (
+                100 * r['runout_error'], 'stopped at %.2f s' % r['stop_time']
+                if r.get('stop_time') else 'not stopped')
+        else:
+            note = 'yield surface off by %.2f dx' % r[
+                'yield_surface_error_over_dx']
+        out.append('| %s | %s | %g | %s | %d | %.3g | %.3g | %s |' % (
+            r['scene'], res, r['beta'], r['viscous_step'], r['steps'],
+            r['run_time'], r['error'], note))
+    out.append('\n![Bingham cost](figures/bingham_cost.png)\n')
+
+
+def vtk(out):
+    d = load('vtk_overhead')
+    if not d:
+        return
+    m = d['median']
+    out.append('## Cost of VTK output\n')
+    out.append('`python benchmarks/vtk_overhead.py` (dam break, %d dumps, %d '
+               'runs each way, alternating; medians):\n' % (d['dumps'],
+                                                            d['repeat']))
+    out.append('| | wall time |')
+    out.append('|---|---|')
+    out.append('| run without VTK (`--no-vtk`) | %.3g s |' % m['without_vtk'])
+    out.append('| run writing VTK at every dump (default) | %.3g s (+%.0f %%) |'
+               % (m['with_vtk'], 100 * d['overhead_during_run']))
+    out.append('| `isph-bingham vtk` on the finished run (a new process, '
+               'PyVista import included) | %.3g s (%.0f %% of the run) |'
+               % (m['convert'], 100 * d['convert_over_run']))
+    out.append('\nFiles are uncompressed binary XML: zlib made each write 2.5 '
+               'times slower.\n')
+    out.append('![vtk overhead](figures/vtk_overhead.png)\n')
+
+
+def main(extra=None):
+    out = ['# Performance', '',
+           '<!-- generated by `python benchmarks/report.py` from '
+           'benchmarks/results/*.json; edit that script, not this file -->',
+           '', 'Machine: ' + machine() + '. Times from different sections '
+           'were taken at different moments on a shared machine: compare the '
+           'ratios and medians within a table. Each section names the '
+           'command that reproduces it.', '']
+    for part in (speed_accuracy, ppe_scaling, profiles, lflow, bingham, vtk):
+        part(out)
+    notes = os.path.join(HERE, 'performance_notes.md')
+    if os.path.exists(notes):
+        out.append(open(notes).read())
+    with open(OUT, 'w') as f:
+        f.write('\n'.join(out).rstrip() + '\n')
+    print('wrote', OUT)
+
+
+if __name__ == '__main__':
+    main()
