@@ -165,8 +165,8 @@ def plot(rows, path):
         ax.set_title(title, fontsize=10)
         ax.grid(alpha=0.3, which='both')
     failed = sorted({r['scheme'] for r in rows if r['failed']})
-    axes[0].legend(fontsize=8, title='labels: dx [m]; ringed: particles '
-                   'leaked into a wall' + (
+    axes[0].legend(fontsize=8, loc='upper right', title='labels: dx [m]; '
+                   'ringed: particles leaked into a wall' + (
         '; failed: ' + ', '.join(failed) if failed else ''), title_fontsize=7)
     fig.suptitle('Dam break to t = %.2f s: speed against accuracy' % TF)
     fig.tight_layout()
@@ -178,7 +178,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--dx', type=float, nargs='+', default=[0.06, 0.03, 0.02])
     ap.add_argument('--schemes', nargs='+', default=list(OURS) + list(PEERS))
+    ap.add_argument('--merge', action='store_true',
+                    help='rerun only these cells and replace them in the '
+                    'existing JSON (e.g. a run that crashed)')
     a = ap.parse_args()
+    if a.schemes == ['plot']:
+        d = json.load(open(os.path.join(RES, 'speed_accuracy.json')))
+        return plot(d['rows'], os.path.join(FIG, 'speed_accuracy.png'))
     ref = json.load(open(os.path.join(ROOT, 'isph_bingham', 'data',
                                       'dam_break_reference.json')))
     mm = experiment()['martin_moyce']
@@ -188,10 +194,19 @@ def main():
         for s in a.schemes:
             rows.append(one(s, dx, tmp, ref, mm))
             print(json.dumps(rows[-1]), flush=True)
-    res = dict(tf=TF, rows=rows, ratios=ratios(rows, a.dx),
+    dxs = a.dx
+    path = os.path.join(RES, 'speed_accuracy.json')
+    if a.merge and os.path.exists(path):
+        old = json.load(open(path))['rows']
+        new = {(r['scheme'], r['dx']) for r in rows}
+        rows = [r for r in old if (r['scheme'], r['dx']) not in new] + rows
+        order = {s: k for k, s in enumerate(list(OURS) + list(PEERS))}
+        rows.sort(key=lambda r: (-r['dx'], order[r['scheme']]))
+        dxs = sorted({r['dx'] for r in rows}, reverse=True)
+    res = dict(tf=TF, rows=rows, ratios=ratios(rows, dxs),
                reference=ref['label'])
     os.makedirs(RES, exist_ok=True)
-    with open(os.path.join(RES, 'speed_accuracy.json'), 'w') as f:
+    with open(path, 'w') as f:
         json.dump(res, f, indent=2)
     plot(rows, os.path.join(FIG, 'speed_accuracy.png'))
     print(json.dumps(res['ratios'], indent=2))

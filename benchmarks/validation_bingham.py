@@ -30,8 +30,9 @@ KEYS = {
                          'runout_exact', 'runout_error', 'stopped',
                          'stop_time', 'front_speed_final', 'shape_rms',
                          'height_at_wall', 'height_at_wall_exact'),
-    'l_flow': ('n_fluid', 'tau_y', 'eta_p', 'beta', 'steps', 't_final',
-               'l_flow_final', 'stopped', 'stop_time', 'front_speed_final',
+    'l_flow': ('n_fluid', 'tau_y', 'eta_p', 'beta', 'viscous_step', 'steps',
+               't_final', 'l_flow_final', 'stopped', 'stop_time',
+               'end_wall_reached_time', 'front_speed_final',
                'arrival_order', 'first_lead_time', 'front_lead_fraction',
                'stagnation_area', 'stagnation_fraction_of_corner',
                'back_wall_mean_drop', 'mean_drop', 'escaped',
@@ -50,6 +51,8 @@ CASES = [
      ['bingham_collapse.png']),
     ('l_flow', 'l_flow', [], ['l_flow_snapshots.png', 'l_flow_pathlines.png',
                               'l_flow_value.png']),
+    ('l_flow_stiff', 'l_flow', ['--beta', '0.01', '--viscous-step',
+                                'implicit'], ['l_flow_value.png']),
 ]
 
 
@@ -64,10 +67,10 @@ def main(only=None):
             continue
         d = os.path.join(tmp, label)
         cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', name] + args
-        print('$', ' '.join(cmd[1:]), flush=True)
-        vtk = [] if name == 'l_flow' else ['--no-vtk']
+        print('$', ' '.join(cmd[1:]), '-d', d, flush=True)
+        vtk = [] if label == 'l_flow' else ['--no-vtk']
         subprocess.run(cmd + ['-d', d, '-q'] + vtk, check=True)
-        if name == 'l_flow':   # the README's picture, made by our viewer
+        if label == 'l_flow':   # the README's picture, made by our viewer
             subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'view',
                             d, '--scalar', 'layer'], check=True)
             shutil.copy(os.path.join(d, 'view_layer.png'),
@@ -76,6 +79,7 @@ def main(only=None):
             r = json.load(f)
         out[label] = dict(command='isph-bingham run %s %s' % (name, ' '.join(args)),
                           **{k: r.get(k) for k in KEYS[name]})
+        out[label]['run_time'] = r.get('monitor', {}).get('run_time')
         for fig in figs:
             root, ext = os.path.splitext(fig)
             dest = fig if label in ('l_flow',) else '%s_%s%s' % (root, label, ext)
@@ -83,7 +87,8 @@ def main(only=None):
         with open(path, 'w') as f:
             json.dump(out, f, indent=2)
     print(json.dumps(out, indent=2))
-    shutil.rmtree(tmp)
+    if os.environ.get('KEEP_RUNS') is None:
+        shutil.rmtree(tmp)
 
 
 if __name__ == '__main__':

@@ -329,7 +329,9 @@ class ISPHApp(Application):
             return {}
         s = integ.ppe.stats()
         it = np.array(s['iterations'])
-        return dict(solver=integ.ppe.solver.name, solves=len(it),
+        used = getattr(integ.ppe.solver, 'chosen', integ.ppe.solver).name
+        return dict(solver=integ.ppe.solver.name, solver_used_last=used,
+                    solves=len(it),
                     iterations_mean=float(it.mean()),
                     iterations_max=int(it.max()),
                     residual_max=float(np.max(s['residual'])),

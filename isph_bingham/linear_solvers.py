@@ -94,12 +94,13 @@ class LinearSolver:
         x, its, ok = self._solve(b, x0)
         t2 = time.perf_counter()
         res = relative_residual(A, x, b)
-        info = SolveInfo(self.name, its, float(res), t1 - t0, t2 - t1, len(b))
+        name = getattr(self, 'chosen', self).name    # auto: the one it chose
+        info = SolveInfo(name, its, float(res), t1 - t0, t2 - t1, len(b))
         if not ok or not np.isfinite(res) or res > max(self.tol, 1e-12) * 10:
             raise PPESolverError(
                 '%s did not converge: relative residual %.3e after %d '
                 'iterations (tolerance %.1e, %d unknowns)'
-                % (self.name, res, its, self.tol, len(b)), info=info)
+                % (name, res, its, self.tol, len(b)), info=info)
         return x, info
 
 
@@ -159,7 +160,14 @@ class JacobiCG(LinearSolver):
 
 
 class AMGCG(LinearSolver):
-    """CG preconditioned by one smoothed-aggregation AMG V-cycle (pyamg)."""
+    """CG preconditioned by one classical (Ruge-Stuben) AMG V-cycle (pyamg).
+
+    Classical AMG, not smoothed aggregation: the PPE matrix is an M-matrix
+    (positive diagonal, non-positive off-diagonals), for which Ruge-Stuben
+    coarsening is made. On the dam-break PPE from 1e3 to 2e5 unknowns it
+    took 5 CG iterations at every size, smoothed aggregation 10 to 20 and
+    four times the time (benchmarks/ppe_scaling.py).
+    """
     name = 'amg'
 
     def setup(self, A):
@@ -168,7 +176,7 @@ class AMGCG(LinearSolver):
         except ImportError:
             raise PPESolverError('amg needs pyamg: pip install pyamg')
         self.A = A
-        self._ml = pyamg.smoothed_aggregation_solver(A, symmetry='symmetric')
+        self._ml = pyamg.ruge_stuben_solver(sp.csr_matrix(A))
         self._M = self._ml.aspreconditioner(cycle='V')
 
     def _solve(self, b, x0):
@@ -190,7 +198,25 @@ class Direct(LinearSolver):
         return self._lu.solve(b), 1, True
 
 
-SOLVERS = {cls.name: cls for cls in (ICCG, JacobiCG, AMGCG, Direct)}
+class Auto(LinearSolver):
+    """The default, chosen by measurement (benchmarks/ppe_scaling.py):
+    ICCG below ``switch`` unknowns, AMG-CG from there on. On this machine
+    ICCG was the faster up to 3e4 unknowns (4.3 against 6.5 us per
+    unknown) and AMG from 1e5 (8.6 against 20)."""
+    name = 'auto'
+    switch = 50000
+
+    def setup(self, A):
+        cls = AMGCG if A.shape[0] >= self.switch else ICCG
+        self.chosen = cls(tol=self.tol, maxiter=self.maxiter)
+        self.chosen.setup(A)
+        self.A = A
+
+    def _solve(self, b, x0):
+        return self.chosen._solve(b, x0)
+
+
+SOLVERS = {cls.name: cls for cls in (ICCG, JacobiCG, AMGCG, Direct, Auto)}
 
 
 def get_solver(name, tol=1e-6, maxiter=2000):

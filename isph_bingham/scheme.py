@@ -39,7 +39,8 @@ PARAMETERS = {
                      ('explicit', 'implicit', 'none')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
-    'ppe_solver': (str, 'iccg', '-', 'PPE solver', None),
+    'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: iccg below 5e4 '
+                   'unknowns, amg above)', None),
     'ppe_tol': (float, 1e-6, '-', 'PPE relative residual tolerance',
                 (0, 1, True)),
     'ppe_maxiter': (int, 2000, '-', 'PPE iteration limit', (0, None, True)),

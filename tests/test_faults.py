@@ -4,17 +4,8 @@ import numpy as np
 import pytest
 from pysph.solver.utils import get_files, load
 
-from conftest import run_example
+from conftest import assert_same_state, run_example
 from isph_bingham.output import read_pvd
-
-
-def same_state(fa, fb):
-    da, db = load(fa), load(fb)
-    assert da['solver_data'] == db['solver_data']
-    for name, pa in da['arrays'].items():
-        pb = db['arrays'][name]
-        for prop in pa.output_property_arrays:
-            assert np.array_equal(pa.get(prop), pb.get(prop)), (name, prop)
 
 
 @pytest.mark.parametrize('name, args, at', [
@@ -31,7 +22,7 @@ def test_restart_gives_the_uninterrupted_result(name, args, at, tmp_path):
     run_example(name, b, *(args + ['--restart-file', start]))
     fb = get_files(str(b))
     assert load(fb[0])['solver_data']['count'] == at
-    same_state(files[-1], fb[-1])
+    assert_same_state(files[-1], fb[-1])
     # the restarted VTK series starts at the restart time
     times = sorted({t for t, _, _ in read_pvd(str(b / 'vtk' / (name + '.pvd')))})
     assert times[0] == pytest.approx(load(start)['solver_data']['t'])

@@ -46,7 +46,8 @@ def test_every_solver_solves_a_manufactured_system(name):
     assert info.residual == pytest.approx(relative_residual(A, x, b))
     assert info.residual <= 1e-8
     assert np.abs(x - x_true).max() < 1e-5
-    assert info.solver == name and info.n == len(b)
+    assert info.solver == (name if name != 'auto' else 'iccg')
+    assert info.n == len(b)
 
 
 def test_iccg_needs_fewer_iterations_than_jacobi_cg():
@@ -71,14 +72,24 @@ def test_non_convergence_is_a_named_error_with_the_numbers():
         get_solver('iccg', tol=1e-12, maxiter=2).solve(A, np.ones(900))
 
 
+def test_auto_picks_iccg_for_small_and_amg_for_large_systems():
+    s = get_solver('auto')
+    s.setup(poisson2d(10))
+    assert s.chosen.name == 'iccg'
+    s.switch = 50
+    s.setup(poisson2d(10))
+    assert s.chosen.name == 'amg'
+
+
 def test_unknown_solver_name_lists_the_choices():
-    with pytest.raises(ValueError, match='amg, cg, direct, iccg'):
+    with pytest.raises(ValueError, match='amg, auto, cg, direct, iccg'):
         get_solver('gauss')
 
 
 def real_ppe():
-    """The PPE of our dam break at dx = 0.06 (step 3), dumped by
-    ``python benchmarks/ppe_scaling.py --dx 0.06 --test-matrix``."""
+    """The PPE of our dam break at its third step (dx = 0.045, about 1000
+    unknowns), dumped by ``python benchmarks/ppe_scaling.py --test-matrix``
+    (the smallest system of that benchmark)."""
     import os
     z = np.load(os.path.join(os.path.dirname(__file__), 'data',
                              'ppe_dam_break.npz'))
