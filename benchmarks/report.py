@@ -223,6 +223,59 @@ def bingham(out):
     out.append('\n![Bingham cost](figures/bingham_cost.png)\n')
 
 
+def resolution(out):
+    """Each example's default resolution against its accuracy target, and
+    the work a scene skips, from the charts' JSON."""
+    sa, bc = load('speed_accuracy'), load('bingham_cost')
+    if not (sa and bc):
+        return
+    out.append('## Resolution and work per scene\n')
+    out.append('The default resolution of each example is the coarsest on its '
+               'chart whose error meets the scene\'s target:\n')
+    out.append('| example | target | resolution: error (chart) | default |')
+    out.append('|---|---|---|---|')
+    ours = sorted((r['dx'], r['front_rms_vs_reference']) for r in sa['rows']
+                  if r['scheme'] == 'isph_bingham' and not r.get('failed'))
+    out.append('| dam_break | front RMS vs converged <= 0.05 | %s | dx = 0.03 |'
+               % ', '.join('dx %g: %.3f' % p for p in sorted(ours, reverse=True)))
+    po = sorted((r['H_over_dx'], r['error']) for r in bc['rows']
+                if r['scene'] == 'bingham_poiseuille' and r['beta'] == 0.5
+                and r['viscous_step'] == 'implicit' and 'error' in r)
+    out.append('| bingham_poiseuille | profile L2 <= 2 %% with >= 20 particles '
+               'across H (the issue\'s floor) | %s | H/dx = 20 |'
+               % ', '.join('H/dx %d: %.2f %%' % (n, 100 * e) for n, e in po))
+    co = sorted(((r['dx'], r['error'], r['stopped']) for r in bc['rows']
+                 if r['scene'] == 'bingham_collapse'), reverse=True)
+    out.append('| bingham_collapse | runout within 10 %% and stopped | %s | dx = 5 mm |'
+               % ', '.join('dx %g mm: %.1f %%%s' % (1000 * d, 100 * e,
+                                                    '' if st else ' (not stopped)')
+                           for d, e, st in co))
+    out.append('| l_flow | the paper\'s 1280 particles | - | dx = 6.25 mm |')
+    out.append('| hydrostatic_tank | p RMS <= 1 %, max\|u\| <= 1 % sqrt(gH) | '
+               '(docs/validation.md) | H/dx = 40 |')
+    out.append('')
+    inv = {r['dx']: r['front_rms_vs_reference'] for r in sa['rows']
+           if r['scheme'] == 'isph_bingham_inviscid' and not r.get('failed')}
+    vis = {r['dx']: (r['front_rms_vs_reference'], r['wall_time'])
+           for r in sa['rows'] if r['scheme'] == 'isph_bingham'
+           and not r.get('failed')}
+    tinv = {r['dx']: r['wall_time'] for r in sa['rows']
+            if r['scheme'] == 'isph_bingham_inviscid' and not r.get('failed')}
+    out.append('Skipping the viscous operator for water (`--viscous-step '
+               'none`; Re ~ 1e6) on the dam break: ' + ', '.join(
+                   'dx %g: error %.3f instead of %.3f, %.2fx faster'
+                   % (d, inv[d], vis[d][0], vis[d][1] / tinv[d])
+                   for d in sorted(inv, reverse=True) if d in vis) +
+               '. The chart shows a loss against the converged front at the '
+               'finer resolutions, so the default keeps it; the option is '
+               'there for users who need the speed. Skipped where it costs '
+               'nothing: the yield-stress branch of the viscosity when '
+               'tau_y = 0 (the compiled function returns eta_p at once) and '
+               'the kernel-gradient correction on particles off the free '
+               'surface (only surface particles use it; bit-identical '
+               'output).\n')
+
+
 def vtk(out):
     d = load('vtk_overhead')
     if not d:
@@ -253,11 +306,9 @@ def main(extra=None):
            'were taken at different moments on a shared machine: compare the '
            'ratios and medians within a table. Each section names the '
            'command that reproduces it.', '']
-    for part in (speed_accuracy, ppe_scaling, profiles, lflow, bingham, vtk):
+    for part in (speed_accuracy, ppe_scaling, profiles, lflow, bingham,
+                 resolution, vtk):
         part(out)
-    notes = os.path.join(HERE, 'performance_notes.md')
-    if os.path.exists(notes):
-        out.append(open(notes).read())
     with open(OUT, 'w') as f:
         f.write('\n'.join(out).rstrip() + '\n')
     print('wrote', OUT)

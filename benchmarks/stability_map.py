@@ -42,7 +42,8 @@ VOLUME_LIMIT = 0.05
 METHODS = ('explicit', 'implicit', 'wcsph', 'edac')
 SCENES = {
     'bingham_collapse': dict(tf=0.2, dts=[3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2],
-                             betas=[0.5, 0.1, 0.01, 0.001], args=[],
+                             betas=[0.5, 0.1, 0.01, 0.001],
+                             args=['--dx', '0.005'],
                              tau_y=50.0, eta_p=2.0, rho0=2300.0, dx=0.005,
                              U=np.sqrt(2 * 9.81 * 0.1)),
     'l_flow': dict(tf=0.1, dts=[3e-5, 1e-4, 3e-4, 1e-3, 3e-3],
@@ -66,7 +67,8 @@ def cell(scene, method, beta, dt, tmp):
     else:
         cmd = [sys.executable, os.path.join(HERE, 'pysph_peer.py'),
                '--scene', scene, '--scheme', method, '--eta',
-               str(row['eta_0']), '--disable-output'] + common
+               str(row['eta_0']), '--scene-args=' + ' '.join(sc['args']),
+               '--disable-output'] + common
     p = subprocess.run(cmd, capture_output=True, text=True)
     err = p.stderr.strip().splitlines()
     row['command'] = ' '.join(cmd[1:])

@@ -1,5 +1,5 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True
-"""Zero fill-in incomplete Cholesky factorisation, IC(0), and its solves.
+"""Zero fill-in incomplete Cholesky factorisation, IC(0), and the ICCG loop.
 
 SciPy has no incomplete Cholesky, so the paper's ICCG preconditioner is
 written here. Everything works on the lower triangle of a symmetric matrix in
@@ -58,27 +58,6 @@ def ichol0(int n, int[::1] indptr, int[::1] indices, double[::1] data):
                 'non-positive pivot %.3e in row %d' % (piv, i))
         L[pe] = sqrt(piv)
     return np.asarray(L)
-
-
-def ichol_solve(int n, int[::1] indptr, int[::1] indices, double[::1] L,
-                double[::1] b, double[::1] x):
-    """Solve (L L^T) x = b in place of ``x`` (forward, then backward)."""
-    cdef int i, p, pe
-    cdef double s
-    # Forward: L y = b, y stored in x.
-    for i in range(n):
-        s = b[i]
-        pe = indptr[i + 1] - 1
-        for p in range(indptr[i], pe):
-            s -= L[p] * x[indices[p]]
-        x[i] = s / L[pe]
-    # Backward: L^T x = y, column-oriented sweep over the rows of L.
-    for i in range(n - 1, -1, -1):
-        pe = indptr[i + 1] - 1
-        x[i] = x[i] / L[pe]
-        s = x[i]
-        for p in range(indptr[i], pe):
-            x[indices[p]] -= L[p] * s
 
 
 # ---------------------------------------------------------------------------
