@@ -42,6 +42,43 @@ def machine():
                pysph.__version__, numpy.__version__, scipy.__version__))
 
 
+def summary(out):
+    sa, pp = load('speed_accuracy'), load('ppe_scaling')
+    prof = load('profile_step_n1e4')
+    if not (sa and pp and prof):
+        return
+    out.append('## Against the targets\n')
+    out.append('| target | measured |')
+    out.append('|---|---|')
+    cells = []
+    for dx, e in sa['ratios'].items():
+        if 'ratio' in e:
+            cells.append('dx %s: %.1fx (against %s)' % (
+                dx, e['ratio'], e['fastest_no_better_peer']))
+        else:
+            cells.append('dx %s: no PySPH run with an error no better than '
+                         'ours finished' % dx)
+    out.append('| dam break, same dx: our wall time >= 3x shorter than the '
+               'fastest PySPH scheme with an error no better than ours | %s |'
+               % '; '.join(cells))
+    eq = []
+    for dx, e in sa['ratios'].items():
+        for k, v in sorted(e['at_equal_error'].items()):
+            eq.append('dx %s: %s %s' % (dx, k, 'never reaches it' if
+                                         v.get('never_reached') else
+                                         '%.1fx' % v['ratio']))
+    out.append('| at equal front error on the chart, same ratio or better | '
+               '%s |' % '; '.join(eq))
+    g = pp['growth_of_time_per_unknown']
+    out.append('| AMG time per unknown grows < 2x from 1e3 to 2e5 unknowns '
+               '(ICCG beside it) | amg %.2fx (%d to %d unknowns); iccg %.1fx; '
+               'auto (the default) %.1fx |' % (
+                   g['amg']['growth'], g['amg']['n_small'], g['amg']['n_large'],
+                   g['iccg']['growth'], g['auto']['growth']))
+    out.append('| PPE under half the step at 1e4 particles | %.0f %% (%d fluid '
+               'particles) |\n' % (100 * prof['ppe_fraction'], prof['n_fluid']))
+
+
 def speed_accuracy(out):
     d = load('speed_accuracy')
     if not d:
@@ -236,20 +273,30 @@ def resolution(out):
     out.append('|---|---|---|---|')
     ours = sorted((r['dx'], r['front_rms_vs_reference']) for r in sa['rows']
                   if r['scheme'] == 'isph_bingham' and not r.get('failed'))
-    out.append('| dam_break | front RMS vs converged <= 0.05 | %s | dx = 0.03 |'
-               % ', '.join('dx %g: %.3f' % p for p in sorted(ours, reverse=True)))
+    from isph_bingham.examples import (bingham_collapse, bingham_poiseuille,
+                                       dam_break)
+    dflt = {m.__name__.rsplit('.', 1)[1]: [c for c in vars(m).values()
+                                           if isinstance(c, type) and
+                                           c.__module__ == m.__name__][0]
+            for m in (dam_break, bingham_poiseuille, bingham_collapse)}
+    dx_of = {k: c.scheme_defaults['dx'] for k, c in dflt.items()}
+    out.append('| dam_break | front RMS vs converged <= 0.05 | %s | dx = %g |'
+               % (', '.join('dx %g: %.3f' % p for p in sorted(ours, reverse=True)),
+                  dx_of['dam_break']))
     po = sorted((r['H_over_dx'], r['error']) for r in bc['rows']
                 if r['scene'] == 'bingham_poiseuille' and r['beta'] == 0.5
                 and r['viscous_step'] == 'implicit' and 'error' in r)
     out.append('| bingham_poiseuille | profile L2 <= 2 %% with >= 20 particles '
-               'across H (the issue\'s floor) | %s | H/dx = 20 |'
-               % ', '.join('H/dx %d: %.2f %%' % (n, 100 * e) for n, e in po))
+               'across H (the issue\'s floor) | %s | H/dx = %g |'
+               % (', '.join('H/dx %d: %.2f %%' % (n, 100 * e) for n, e in po),
+                  0.05 / dx_of['bingham_poiseuille']))
     co = sorted(((r['dx'], r['error'], r['stopped']) for r in bc['rows']
                  if r['scene'] == 'bingham_collapse'), reverse=True)
-    out.append('| bingham_collapse | runout within 10 %% and stopped | %s | dx = 5 mm |'
-               % ', '.join('dx %g mm: %.1f %%%s' % (1000 * d, 100 * e,
-                                                    '' if st else ' (not stopped)')
-                           for d, e, st in co))
+    out.append('| bingham_collapse | runout within 10 %% and stopped | %s | dx = %g mm |'
+               % (', '.join('dx %g mm: %.1f %%%s' % (1000 * d, 100 * e,
+                                                     '' if st else ' (not stopped)')
+                            for d, e, st in co),
+                  1000 * dx_of['bingham_collapse']))
     out.append('| l_flow | the paper\'s 1280 particles | - | dx = 6.25 mm |')
     out.append('| hydrostatic_tank | p RMS <= 1 %, max\|u\| <= 1 % sqrt(gH) | '
                '(docs/validation.md) | H/dx = 40 |')
@@ -306,8 +353,8 @@ def main(extra=None):
            'were taken at different moments on a shared machine: compare the '
            'ratios and medians within a table. Each section names the '
            'command that reproduces it.', '']
-    for part in (speed_accuracy, ppe_scaling, profiles, lflow, bingham,
-                 resolution, vtk):
+    for part in (summary, speed_accuracy, ppe_scaling, profiles, lflow,
+                 bingham, resolution, vtk):
         part(out)
     with open(OUT, 'w') as f:
         f.write('\n'.join(out).rstrip() + '\n')
