@@ -128,7 +128,22 @@ class StrainRateStress(Equation):
                     d_gradv[9 * d_idx + 3 * b + a])
 
 
-class StressDivergence(Equation):
+class BodyForce(Equation):
+    """**Gravity only**: ``au = gx`` etc., for runs without a viscous term."""
+
+    def __init__(self, dest, sources=None, gx=0.0, gy=0.0, gz=0.0):
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] = self.gx
+        d_av[d_idx] = self.gy
+        d_aw[d_idx] = self.gz
+
+
+class StressDivergence(BodyForce):
     r"""**Divergence of the deviatoric stress, plus gravity**
 
     Momentum-conserving symmetric first derivative of the stress (the
@@ -139,19 +154,9 @@ class StressDivergence(Equation):
         \left(\frac{\tau_i}{\rho_i^2} + \frac{\tau_j}{\rho_j^2}\right)
         \cdot\nabla_i W_{ij}
 
-    Sets ``au, av, aw`` to this plus the body force ``(gx, gy, gz)``.
+    Sets ``au, av, aw`` to this plus the body force ``(gx, gy, gz)``
+    (``__init__`` and ``initialize`` from :class:`BodyForce`).
     """
-
-    def __init__(self, dest, sources, gx=0.0, gy=0.0, gz=0.0):
-        self.gx = gx
-        self.gy = gy
-        self.gz = gz
-        super().__init__(dest, sources)
-
-    def initialize(self, d_idx, d_au, d_av, d_aw):
-        d_au[d_idx] = self.gx
-        d_av[d_idx] = self.gy
-        d_aw[d_idx] = self.gz
 
     def loop(self, d_idx, s_idx, d_rho, s_rho, s_m, d_tau, s_tau, d_au, d_av,
              d_aw, DWIJ):
@@ -238,21 +243,6 @@ class ViscousRows(StridedRows):
 
     def __init__(self, dest, sources, stride=64):
         super().__init__(dest, sources, stride, viscous=1)
-
-
-class BodyForce(Equation):
-    """**Gravity only**: ``au = gx`` etc., for runs without a viscous term."""
-
-    def __init__(self, dest, sources=None, gx=0.0, gy=0.0, gz=0.0):
-        self.gx = gx
-        self.gy = gy
-        self.gz = gz
-        super().__init__(dest, sources)
-
-    def initialize(self, d_idx, d_au, d_av, d_aw):
-        d_au[d_idx] = self.gx
-        d_av[d_idx] = self.gy
-        d_aw[d_idx] = self.gz
 
 
 # ---------------------------------------------------------------------------
