@@ -15,7 +15,7 @@ Reference: the paper's qualitative findings (little vertical motion near the
 Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
            (at the paper's settings it reaches the end of the channel at
            about 7.4 s: some 76 000 steps, 12-15 minutes on one core);
-           --tf 3 --no-until-stop for a 5-minute look.
+           --tf 3 --no-until-stop for a 6-minute look.
 Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 10]
 Results:   results.json (l_flow_final, stop_time, l_flow series, layer
            arrival order, stagnation_area, ...), l_flow_snapshots.png
