@@ -52,7 +52,8 @@ CASES = [
     ('l_flow', 'l_flow', [], ['l_flow_snapshots.png', 'l_flow_pathlines.png',
                               'l_flow_value.png']),
     ('l_flow_stiff', 'l_flow', ['--beta', '0.01', '--viscous-step',
-                                'implicit'], ['l_flow_value.png']),
+                                'implicit'], ['l_flow_value.png',
+                                              'l_flow_snapshots.png']),
 ]
 
 

@@ -225,17 +225,53 @@ class ISPHApp(Application):
     def observe(self, solver):
         """Per-step hook for subclasses (called after every step)."""
 
-    def end_if_stopped(self, solver, t, z, window):
-        """End the run after this step once the windowed speed of the
-        front z(t) is below STOP_SPEED (the examples' ``--until-stop``),
-        after at least one window."""
+    # Runs that end when a front stops ------------------------------------
+    def add_front_options(self, group, end_wall=False):
+        """``--speed-window`` and ``--until-stop`` of the scenes with a
+        front (the collapse, the L-flow)."""
+        from pysph.sph.scheme import add_bool_argument
+        group.add_argument('--speed-window', type=float, default=0.2,
+                           help='window for the front speed [s]')
+        add_bool_argument(
+            group, 'until-stop', dest='until_stop', default=True,
+            help='end the run when the front has stopped (speed < 1 mm/s '
+            'over --speed-window)%s, at the latest at --tf'
+            % (' or has been at the end wall for that long' if end_wall
+               else ''))
+
+    def consume_front_options(self):
+        self.window = self.options.speed_window
+        require_min('--speed-window', self.window, 0, 's')
+        self._front = getattr(self, '_front', [])
+
+    def end_if_stopped(self, solver, end=None):
+        """With ``--until-stop``, end the run after this step once the front
+        (``self._front``: one (t, z, ...) per step) has moved slower than
+        STOP_SPEED over the last window, or, with ``end`` (the position of
+        an end wall), has been at that wall for a whole window. Called
+        every step; the speed is fitted every 100 steps, on the last window
+        only."""
         from .observables import STOP_SPEED, front_speed
-        if not len(t) or t[-1] - t[0] < window:
-            return False
-        if abs(front_speed(t, z, window)) < STOP_SPEED:
+        front = self._front
+        t, z = front[-1][0], front[-1][1]
+        if end is not None and z >= end and \
+                self.__dict__.get('_t_at_end') is None:
+            self._t_at_end = t
+        if not self.options.until_stop or solver.count % 100 or \
+                t - front[0][0] < self.window:
+            return
+        t_end = self.__dict__.get('_t_at_end')
+        if t_end is not None and t - t_end >= self.window:
+            # blocked by the end wall: its leading particle only jitters
             solver.tf = solver.t + solver.dt
-            return True
-        return False
+            return
+        k = len(front) - 1
+        while k > 0 and front[k - 1][0] >= t - self.window:
+            k -= 1
+        tt = np.array([r[0] for r in front[k:]])
+        zz = np.array([r[1] for r in front[k:]])
+        if abs(front_speed(tt, zz, self.window)) < STOP_SPEED:
+            solver.tf = solver.t + solver.dt
 
     # Last good state -------------------------------------------------------
     def keep_good_state(self, solver):

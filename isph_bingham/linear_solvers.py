@@ -120,7 +120,9 @@ class ICCG(LinearSolver):
         A = sp.csr_matrix(A)
         A.sum_duplicates()                 # canonical: sorted, no repeats
         self.A = A
-        self._a = (A.indptr.astype(np.int32), A.indices.astype(np.int32),
+        # no copies for the PPE's own matrix (int32, float64 already)
+        self._a = (A.indptr.astype(np.int32, copy=False),
+                   A.indices.astype(np.int32, copy=False),
                    np.ascontiguousarray(A.data, dtype=np.float64))
         self._ip, self._ix, data = lower_triangle(A.shape[0], *self._a)
         diag_pos = self._ip[1:] - 1
@@ -165,8 +167,9 @@ class AMGCG(LinearSolver):
     Classical AMG, not smoothed aggregation: the PPE matrix is an M-matrix
     (positive diagonal, non-positive off-diagonals), for which Ruge-Stuben
     coarsening is made. On the dam-break PPE from 1e3 to 2e5 unknowns it
-    took 5 CG iterations at every size, smoothed aggregation 10 to 20 and
-    four times the time (benchmarks/ppe_scaling.py).
+    takes 5 CG iterations at every size (benchmarks/ppe_scaling.py);
+    smoothed aggregation, this class up to commit 313285a, took 10 to 20
+    there (the same script at that commit).
     """
     name = 'amg'
 
@@ -199,10 +202,11 @@ class Direct(LinearSolver):
 
 
 class Auto(LinearSolver):
-    """The default, chosen by measurement (benchmarks/ppe_scaling.py):
-    ICCG below ``switch`` unknowns, AMG-CG from there on. On this machine
-    ICCG was the faster up to 3e4 unknowns (4.3 against 6.5 us per
-    unknown) and AMG from 1e5 (8.6 against 20)."""
+    """The default, chosen by measurement (benchmarks/ppe_scaling.py,
+    benchmarks/results/ppe_scaling.json): ICCG below ``switch`` unknowns,
+    AMG-CG from there on. There ICCG was the faster up to 29 409 unknowns
+    (6.5 against 10.0 us per unknown) and AMG from 98 574 (5.8 against
+    12.8)."""
     name = 'auto'
     switch = 50000
 

@@ -204,8 +204,8 @@ class ISPHBinghamScheme(Scheme):
     def check_time_step(self, dt, u_scale=None, check=True):
         """Refuse a dt above the explicit viscous limit or above the CFL
         limit h / u_scale on the scene's velocity scale (named numbers);
-        ``check=False`` (``--no-dt-check``, for stability studies) only
-        warns by not refusing."""
+        ``check=False`` (``--no-dt-check``, for stability studies) lets
+        such a dt run. A dt <= 0 is always refused."""
         if not np.isfinite(dt) or dt <= 0:
             raise InputError('--timestep = %r s is outside the allowed range '
                              '(0, inf)' % dt)

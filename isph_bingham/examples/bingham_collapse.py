@@ -36,9 +36,7 @@ import os
 
 import numpy as np
 
-from pysph.sph.scheme import add_bool_argument
-
-from isph_bingham.app import ISPHApp, main, require_min
+from isph_bingham.app import ISPHApp, main
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_profile, lubrication_runout
 from isph_bingham.geometry import tank
@@ -57,12 +55,7 @@ class BinghamCollapse(ISPHApp):
                            help='column height [m]')
         group.add_argument('--tank-width', type=float, default=0.6,
                            help='floor length from the back wall [m]')
-        group.add_argument('--speed-window', type=float, default=0.2,
-                           help='window for the front speed [s]')
-        add_bool_argument(group, 'until-stop', dest='until_stop',
-                          default=True, help='end the run when the front has '
-                          'stopped (speed < 1 mm/s over --speed-window), at '
-                          'the latest at --tf')
+        self.add_front_options(group)
         group.add_argument('--back-wall', default='symmetric',
                            choices=('symmetric', 'no-slip'),
                            help='symmetric: the back wall is a symmetry plane '
@@ -73,13 +66,11 @@ class BinghamCollapse(ISPHApp):
     def consume_user_options(self):
         o = self.options
         self.a, self.b, self.W = o.column_width, o.column_height, o.tank_width
-        self.window = o.speed_window
-        require_min('--speed-window', self.window, 0, 's')
+        self.consume_front_options()
         if not self.a < self.W:
             raise InputError('--column-width %g m must be smaller than '
                              '--tank-width %g m' % (self.a, self.W))
         self.symmetric = o.back_wall == 'symmetric'
-        self._front = getattr(self, '_front', [])
 
     def velocity_scale(self):
         """Free fall from the top of the column, sqrt(2 g b)."""
@@ -108,9 +99,7 @@ class BinghamCollapse(ISPHApp):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
         self._front.append((solver.t, self.runout_of(f.x[:n])))
-        if self.options.until_stop and solver.count % 100 == 0:
-            t, z = zip(*self._front)
-            self.end_if_stopped(solver, np.array(t), np.array(z), self.window)
+        self.end_if_stopped(solver)
 
     def post_process(self, info_fname):
         from pysph.solver.utils import load

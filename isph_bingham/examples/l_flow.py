@@ -38,8 +38,6 @@ import os
 
 import numpy as np
 
-from pysph.sph.scheme import add_bool_argument
-
 from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_runout
@@ -70,17 +68,14 @@ class LFlow(ISPHApp):
         add('--channel-length', type=float, default=0.7, help='channel length from the gate [m]')
         add('--tracers', type=int, default=4, help='tracer columns per layer')
         add('--tracer-every', type=int, default=100, help='record tracers every N steps')
-        add('--speed-window', type=float, default=0.2, help='window for the front speed [s]')
-        add_bool_argument(group, 'until-stop', dest='until_stop', default=True,
-                          help='end the run when the front has stopped (speed '
-                          '< 1 mm/s over --speed-window) or has been at the '
-                          'end wall for that long, at the latest at --tf')
+        self.add_front_options(group, end_wall=True)
 
     def consume_user_options(self):
         o = self.options
         self.wh, self.hf, self.hh = o.hopper_width, o.fill_height, o.hopper_height
         self.hc, self.lc = o.channel_height, o.channel_length
-        self.ntr, self.tr_every, self.window = o.tracers, o.tracer_every, o.speed_window
+        self.ntr, self.tr_every = o.tracers, o.tracer_every
+        self.consume_front_options()
         if self.hf > self.hh:
             raise InputError('--fill-height %g m is above the hopper wall '
                              '(--hopper-height %g m)' % (self.hf, self.hh))
@@ -89,8 +84,6 @@ class LFlow(ISPHApp):
                              'height %g m' % (self.hc, self.hh))
         require_min('--tracer-every', self.tr_every, 1, strict=False)
         require_min('--tracers', self.ntr, 0, strict=False)
-        require_min('--speed-window', self.window, 0, 's')
-        self._front = getattr(self, '_front', [])
         self._tracers = getattr(self, '_tracers', [])
 
     def velocity_scale(self):
@@ -144,16 +137,7 @@ class LFlow(ISPHApp):
         k = order[gaps[0]] if len(gaps) else order[-1]
         self._front.append((solver.t, float(f.x[k]) + 0.5 * self.dx,
                             int(f.layer[k])))
-        if self.options.until_stop and solver.count % 100 == 0:
-            t, z, _ = zip(*self._front)
-            t, z = np.array(t), np.array(z)
-            at_end = z >= self.wh + self.lc - 0.5 * self.dx
-            if at_end.any() and t[-1] - t[np.argmax(at_end)] >= self.window:
-                # blocked by the end wall for a whole window: there the
-                # front particle only jitters (+-1 mm) against the wall
-                solver.tf = solver.t + solver.dt
-            else:
-                self.end_if_stopped(solver, t, z, self.window)
+        self.end_if_stopped(solver, end=self.wh + self.lc - 0.5 * self.dx)
         if solver.count % self.tr_every == 0 or not self._tracers:
             sel = np.where(f.tracer[:n] > 0.5)[0]
             self._tracers.append((solver.t, f.pid[sel].copy(),
