@@ -86,6 +86,14 @@ class ISPHApp(Application):
             '--no-dt-check', action='store_false', dest='dt_check',
             default=True, help='run a --timestep above the explicit viscous '
             'or CFL limit instead of refusing it (stability studies)')
+        # A step runs 6 neighbour loops at 2 sets of positions: PySPH's
+        # neighbour cache finds each pair's neighbours once per set
+        # (benchmarks/profile_step.py: 1.3x faster, bit-identical output).
+        self.arg_parse.set_defaults(cache_nnps=True)
+        self.arg_parse.add_argument(
+            '--no-cache-nnps', action='store_false', dest='cache_nnps',
+            help='do not cache the neighbours (PySPH\'s own default): '
+            'search them again in every equation group; less memory')
 
     # Restart --------------------------------------------------------------
     def _create_particles(self, particle_factory, *args, **kw):

@@ -79,7 +79,8 @@ class StrainRateStress(Equation):
     """
 
     def __init__(self, dest, sources, tau_y=0.0, eta_p=1e-3, beta=0.5,
-                 law=0, m_reg=1000.0):
+                 law=0, m_reg=1000.0, dim=3):
+        self.dim = dim
         self.tau_y = tau_y
         self.eta_p = eta_p
         self.beta = beta
@@ -103,8 +104,9 @@ class StrainRateStress(Equation):
         uji[0] = s_u[s_idx] - d_u[d_idx]
         uji[1] = s_v[s_idx] - d_v[d_idx]
         uji[2] = s_w[s_idx] - d_w[d_idx]
-        for a in range(3):
-            for b in range(3):
+        # the leading dim x dim block only: the rest is zero in 2D
+        for a in range(self.dim):
+            for b in range(self.dim):
                 d_gradv[9 * d_idx + 3 * a + b] += Vj * uji[a] * DWIJ[b]
 
     def post_loop(self, d_idx, d_gradv, d_tau, d_Pi, d_eta_eff, d_yielded):
@@ -155,8 +157,13 @@ class StressDivergence(BodyForce):
         \cdot\nabla_i W_{ij}
 
     Sets ``au, av, aw`` to this plus the body force ``(gx, gy, gz)``
-    (``__init__`` and ``initialize`` from :class:`BodyForce`).
+    (``initialize`` from :class:`BodyForce`). Only the leading ``dim``
+    components are summed (the others are zero in 2D).
     """
+
+    def __init__(self, dest, sources=None, gx=0.0, gy=0.0, gz=0.0, dim=3):
+        self.dim = dim
+        super().__init__(dest, sources, gx, gy, gz)
 
     def loop(self, d_idx, s_idx, d_rho, s_rho, s_m, d_tau, s_tau, d_au, d_av,
              d_aw, DWIJ):
@@ -166,7 +173,8 @@ class StressDivergence(BodyForce):
         rj = 1.0 / (s_rho[s_idx] * s_rho[s_idx])
         for a in range(3):
             acc[a] = 0.0
-            for b in range(3):
+        for a in range(self.dim):
+            for b in range(self.dim):
                 acc[a] += (d_tau[9 * d_idx + 3 * a + b] * ri +
                            s_tau[9 * s_idx + 3 * a + b] * rj) * DWIJ[b]
         d_au[d_idx] += s_m[s_idx] * acc[0]
@@ -427,69 +435,6 @@ class WallPressure(Equation):
             d_p[d_idx] = 0.0
 
 
-class GradientCorrection(Equation):
-    r"""**Kernel gradient correction matrix** (Bonet & Lok 1999)
-
-    .. math::
-        M_i = \left(\sum_j V_j (\mathbf{x}_j - \mathbf{x}_i)\otimes
-        \nabla_i W_{ij}\right)^{-1}
-
-    stored with stride 9 in ``gcm``; with it :math:`M_i \sum_j V_j
-    (p_j - p_i)\nabla_i W_{ij}` is exact for a linear field even where the
-    kernel support is cut by the free surface. Only the leading ``dim`` x
-    ``dim`` block is inverted (the rest is the identity). Computed for the
-    free-surface particles only (``surf = 1``, set by the PPE rows of the
-    same step): the pressure gradient uses it nowhere else, and skipping
-    the others saves most of this group's time.
-    """
-
-    def __init__(self, dest, sources, dim=2):
-        self.dim = dim
-        super().__init__(dest, sources)
-
-    def initialize(self, d_idx, d_gcm):
-        i = declare('int')
-        for i in range(9):
-            d_gcm[9 * d_idx + i] = 0.0
-
-    def loop(self, d_idx, s_idx, s_m, s_rho, d_gcm, d_surf, XIJ, DWIJ):
-        a, b = declare('int', 2)
-        if d_surf[d_idx] > 0.5:  # only free-surface particles use it
-            Vj = s_m[s_idx] / s_rho[s_idx]
-            for a in range(3):
-                for b in range(3):
-                    d_gcm[9 * d_idx + 3 * a + b] -= Vj * XIJ[a] * DWIJ[b]
-
-    def post_loop(self, d_idx, d_gcm):
-        # (interior particles: gcm = 0, det = 0, so the identity, unused)
-        a, b = declare('int', 2)
-        m = declare('matrix(9)')
-        for a in range(9):
-            m[a] = d_gcm[9 * d_idx + a]
-        for a in range(3):
-            for b in range(3):
-                if a >= self.dim or b >= self.dim:
-                    m[3 * a + b] = 1.0 if a == b else 0.0
-        det = (m[0] * (m[4] * m[8] - m[5] * m[7]) -
-               m[1] * (m[3] * m[8] - m[5] * m[6]) +
-               m[2] * (m[3] * m[7] - m[4] * m[6]))
-        if fabs(det) < 1e-6:
-            # too few neighbours to correct: leave the identity
-            for a in range(3):
-                for b in range(3):
-                    d_gcm[9 * d_idx + 3 * a + b] = 1.0 if a == b else 0.0
-        else:
-            d_gcm[9 * d_idx + 0] = (m[4] * m[8] - m[5] * m[7]) / det
-            d_gcm[9 * d_idx + 1] = (m[2] * m[7] - m[1] * m[8]) / det
-            d_gcm[9 * d_idx + 2] = (m[1] * m[5] - m[2] * m[4]) / det
-            d_gcm[9 * d_idx + 3] = (m[5] * m[6] - m[3] * m[8]) / det
-            d_gcm[9 * d_idx + 4] = (m[0] * m[8] - m[2] * m[6]) / det
-            d_gcm[9 * d_idx + 5] = (m[2] * m[3] - m[0] * m[5]) / det
-            d_gcm[9 * d_idx + 6] = (m[3] * m[7] - m[4] * m[6]) / det
-            d_gcm[9 * d_idx + 7] = (m[1] * m[6] - m[0] * m[7]) / det
-            d_gcm[9 * d_idx + 8] = (m[0] * m[4] - m[1] * m[3]) / det
-
-
 class PressureGradient(Equation):
     r"""**Pressure gradient of the correction step**
 
@@ -505,28 +450,44 @@ class PressureGradient(Equation):
     cut and this sum gives only about half of the true gradient, so the
     surface layer is not held up against gravity and falls into the fluid.
     With ``surface_correction = 1`` a surface particle uses instead the
-    corrected form :math:`M_i\sum_j V_j (p_j - p_i)\nabla_i W_{ij}/\rho_i`
-    (:class:`GradientCorrection`), exact for a linear pressure.
+    kernel-corrected form (Bonet & Lok 1999)
+
+    .. math::
+        \left(\frac{\nabla p}{\rho}\right)_i = \frac{M_i}{\rho_i}
+        \sum_j V_j (p_j - p_i)\nabla_i W_{ij},\qquad
+        M_i = \left(\sum_j V_j (\mathbf{x}_j - \mathbf{x}_i)\otimes
+        \nabla_i W_{ij}\right)^{-1},
+
+    exact for a linear pressure even where the support is cut. Both sums
+    are taken in the same neighbour loop (the sum of :math:`M_i^{-1}` goes
+    to ``gcm``, stride 9); only the leading ``dim`` x ``dim`` block of
+    :math:`M_i^{-1}` is inverted (the rest is the identity), and a
+    particle with too few neighbours for an invertible block keeps the
+    uncorrected sum.
 
     Sets ``au, av, aw`` to :math:`-(\nabla p/\rho)_i`, and ``gc`` (stride 3)
     to :math:`\sum_j V_j\nabla_i W_{ij}`, the gradient of the particle
     concentration that :class:`integrator.ProjectionStep` shifts along.
     """
 
-    def __init__(self, dest, sources, surface_correction=0):
+    def __init__(self, dest, sources, surface_correction=0, dim=3):
         self.surface_correction = surface_correction
+        self.dim = dim
         super().__init__(dest, sources)
 
-    def initialize(self, d_idx, d_au, d_av, d_aw, d_gc):
+    def initialize(self, d_idx, d_au, d_av, d_aw, d_gc, d_gcm):
         i = declare('int')
         d_au[d_idx] = 0.0
         d_av[d_idx] = 0.0
         d_aw[d_idx] = 0.0
         for i in range(3):
             d_gc[3 * d_idx + i] = 0.0
+        for i in range(9):
+            d_gcm[9 * d_idx + i] = 0.0
 
     def loop(self, d_idx, s_idx, d_p, s_p, d_rho, s_rho, s_m, d_au, d_av,
-             d_aw, d_surf, d_gc, DWIJ):
+             d_aw, d_surf, d_gc, d_gcm, XIJ, DWIJ):
+        a, b = declare('int', 2)
         Vj = s_m[s_idx] / s_rho[s_idx]
         # concentration gradient sum_j V_j grad W_ij, for particle shifting
         d_gc[3 * d_idx] += Vj * DWIJ[0]
@@ -535,6 +496,9 @@ class PressureGradient(Equation):
         if self.surface_correction == 1 and d_surf[d_idx] > 0.5:
             fac = -s_m[s_idx] / s_rho[s_idx] * (s_p[s_idx] - d_p[d_idx]) / \
                 d_rho[d_idx]
+            for a in range(self.dim):
+                for b in range(self.dim):
+                    d_gcm[9 * d_idx + 3 * a + b] -= Vj * XIJ[a] * DWIJ[b]
         else:
             fac = -s_m[s_idx] * (
                 d_p[d_idx] / (d_rho[d_idx] * d_rho[d_idx]) +
@@ -544,16 +508,34 @@ class PressureGradient(Equation):
         d_aw[d_idx] += fac * DWIJ[2]
 
     def post_loop(self, d_idx, d_au, d_av, d_aw, d_surf, d_gcm):
-        a = declare('int')
+        a, b = declare('int', 2)
+        m = declare('matrix(9)')
+        inv = declare('matrix(9)')
         g = declare('matrix(3)')
         if self.surface_correction == 1 and d_surf[d_idx] > 0.5:
-            g[0] = d_au[d_idx]
-            g[1] = d_av[d_idx]
-            g[2] = d_aw[d_idx]
-            a = 9 * d_idx
-            d_au[d_idx] = d_gcm[a] * g[0] + d_gcm[a + 1] * g[1] + \
-                d_gcm[a + 2] * g[2]
-            d_av[d_idx] = d_gcm[a + 3] * g[0] + d_gcm[a + 4] * g[1] + \
-                d_gcm[a + 5] * g[2]
-            d_aw[d_idx] = d_gcm[a + 6] * g[0] + d_gcm[a + 7] * g[1] + \
-                d_gcm[a + 8] * g[2]
+            for a in range(3):
+                for b in range(3):
+                    if a >= self.dim or b >= self.dim:
+                        m[3 * a + b] = 1.0 if a == b else 0.0
+                    else:
+                        m[3 * a + b] = d_gcm[9 * d_idx + 3 * a + b]
+            det = (m[0] * (m[4] * m[8] - m[5] * m[7]) -
+                   m[1] * (m[3] * m[8] - m[5] * m[6]) +
+                   m[2] * (m[3] * m[7] - m[4] * m[6]))
+            # too few neighbours to correct: keep the uncorrected sum
+            if fabs(det) >= 1e-6:
+                inv[0] = (m[4] * m[8] - m[5] * m[7]) / det
+                inv[1] = (m[2] * m[7] - m[1] * m[8]) / det
+                inv[2] = (m[1] * m[5] - m[2] * m[4]) / det
+                inv[3] = (m[5] * m[6] - m[3] * m[8]) / det
+                inv[4] = (m[0] * m[8] - m[2] * m[6]) / det
+                inv[5] = (m[2] * m[3] - m[0] * m[5]) / det
+                inv[6] = (m[3] * m[7] - m[4] * m[6]) / det
+                inv[7] = (m[1] * m[6] - m[0] * m[7]) / det
+                inv[8] = (m[0] * m[4] - m[1] * m[3]) / det
+                g[0] = d_au[d_idx]
+                g[1] = d_av[d_idx]
+                g[2] = d_aw[d_idx]
+                d_au[d_idx] = inv[0] * g[0] + inv[1] * g[1] + inv[2] * g[2]
+                d_av[d_idx] = inv[3] * g[0] + inv[4] * g[1] + inv[5] * g[2]
+                d_aw[d_idx] = inv[6] * g[0] + inv[7] * g[1] + inv[8] * g[2]

@@ -241,10 +241,11 @@ class ISPHBinghamScheme(Scheme):
                 equations=[eq.StrainRateStress(
                     dest=d, sources=everything, tau_y=self.tau_y,
                     eta_p=self.eta_p, beta=self.beta, law=law,
-                    m_reg=self.m_reg) for d in everything]))
+                    m_reg=self.m_reg, dim=self.dim) for d in everything]))
         if self.viscous_step == 'explicit':
             viscous.append(Group(name='stress_divergence', equations=[
-                eq.StressDivergence(dest=f, sources=everything, **g)
+                eq.StressDivergence(dest=f, sources=everything, dim=self.dim,
+                                    **g)
                 for f in self.fluids]))
         else:
             viscous.append(Group(name='body_force', equations=[
@@ -284,14 +285,10 @@ class ISPHBinghamScheme(Scheme):
                                  real=not self.periodic, equations=[
                 eq.WallPressure(dest=w, sources=ppe_members, **g)
                 for w in self.walls]))
-        sc = int(self.surface_correction)
-        if sc:
-            correct.append(Group(name='gradient_correction', equations=[
-                eq.GradientCorrection(dest=f, sources=everything,
-                                      dim=self.dim) for f in self.fluids]))
         correct.append(Group(name='pressure_gradient', equations=[
             eq.PressureGradient(dest=f, sources=everything,
-                                surface_correction=sc)
+                                surface_correction=int(
+                                    self.surface_correction), dim=self.dim)
             for f in self.fluids]))
         return MultiStageEquations([viscous, ppe, correct])
 

@@ -40,10 +40,9 @@ def block():
             eq.StressDivergence('fluid', ['fluid'])])],
         dim=2, kernel=kernel)
     second = SPHEvaluator([pa], [
-        Group(name='t_gcm', equations=[
-            eq.GradientCorrection('fluid', ['fluid'], dim=2)]),
         Group(name='t_gradp', equations=[
-            eq.PressureGradient('fluid', ['fluid'], surface_correction=1)])],
+            eq.PressureGradient('fluid', ['fluid'], surface_correction=1,
+                               dim=2)])],
         dim=2, kernel=kernel)
     return dict(pa=pa, inner=inner, first=first, second=second, scheme=scheme)
 
