@@ -65,65 +65,149 @@ def ichol0(int n, int[::1] indptr, int[::1] indices, double[::1] data):
 # per-call overhead of SciPy's sparse operations (a dozen per CG iteration,
 # a dozen more to assemble) was most of the solve time.
 # ---------------------------------------------------------------------------
-def assemble_csr(int[::1] col, double[::1] val, int[::1] nnz,
-                 double[::1] diag, int S, int[::1] newidx):
-    """CSR of the reduced PPE matrix from the strided rows.
+cdef void _transpose(int nr, int nc, int[::1] ip, int[::1] ix,
+                     double[::1] a, int[::1] tp, int[::1] tx,
+                     double[::1] ta) noexcept nogil:
+    """CSR transpose by counting (``tp`` has nc + 1 entries, zeroed):
+    the rows of the result have their column indices in increasing order."""
+    cdef int i, p, c, q
+    for p in range(ip[nr]):
+        tp[ix[p] + 1] += 1
+    for c in range(nc):
+        tp[c + 1] += tp[c]
+    for i in range(nr):
+        for p in range(ip[i], ip[i + 1]):
+            c = ix[p]
+            q = tp[c]
+            tx[q] = i
+            ta[q] = a[p]
+            tp[c] = q + 1
+    for c in range(nc, 0, -1):
+        tp[c] = tp[c - 1]
+    tp[0] = 0
 
-    Row ``i`` of the strided storage (``nnz[i]`` entries from ``i * S`` in
-    ``col``/``val``) becomes row ``newidx[i]`` when that is >= 0; entry
-    ``-val`` goes to column ``newidx[col]`` when the column is an unknown
-    (Dirichlet columns are eliminated, p = 0 there), the diagonal is
-    ``diag[i]``. Columns are sorted within each row and repeated columns
-    summed. Returns (indptr, indices, data) with int32 indices.
+
+def assemble_rows(list blocks, int S):
+    """CSR of the reduced PPE matrix, its source and the unknowns, straight
+    from the strided rows of each particle array (no concatenation).
+
+    ``blocks``: one ``(col, val, nnz, diag, rhs, surf)`` per array, real
+    particles only; rows are numbered in that order (global row ``k`` of
+    array ``a`` is ``offset_a + k``, the numbering of the ``col`` entries).
+    Row ``i`` holds ``nnz[i]`` entries from ``i * S``. A row is an unknown
+    when ``surf < 0.5`` and ``diag > 0`` (a particle with no PPE neighbour
+    has an empty row: p = 0 there, not a zero pivot); if every row is, the
+    domain is closed and row 0 is fixed (p = 0) to pin the constant.
+    Dirichlet columns (p = 0) and columns outside ``[0, N)`` (dummy walls)
+    are dropped, the entries are ``-val``, the diagonal ``diag``; columns
+    are sorted in each row (two counting transposes) and repeated columns
+    summed.
+
+    Returns ``(indptr, indices, data, b, unknown, overflow)``: int32
+    indices, ``b`` the source of the unknowns, ``unknown`` a bool mask over
+    all rows, ``overflow`` the first row with more than ``S`` neighbours
+    (-1 if none; the matrix is then not built).
     """
-    cdef Py_ssize_t N = diag.shape[0], i, k, m, r, nu = 0, pos, start, pos2
-    cdef int c, cj
-    for i in range(N):
-        if newidx[i] >= 0:
-            nu += 1
-    indptr_np = np.zeros(nu + 1, dtype=np.int32)
-    cdef int[::1] indptr = indptr_np
-    # upper bound of the storage: all entries plus the diagonals
-    cdef Py_ssize_t cap = nu
-    for i in range(N):
-        if newidx[i] >= 0:
-            cap += nnz[i]
-    indices_np = np.empty(cap, dtype=np.int32)
-    data_np = np.empty(cap, dtype=np.float64)
-    cdef int[::1] ind = indices_np
-    cdef double[::1] dat = data_np
+    cdef Py_ssize_t nb = len(blocks), a, i, k, N = 0, off, n
+    cdef int r, c, cj, nu = 0, pos, q, start, last
+    cdef int[::1] col, nnz
+    cdef double[::1] val, diag, rhs, surf
+    for a in range(nb):
+        N += blocks[a][2].shape[0]
+    newidx_np = np.full(N, -1, dtype=np.int32)
+    unknown_np = np.zeros(N, dtype=np.uint8)
+    cdef int[::1] newidx = newidx_np
+    cdef unsigned char[::1] unknown = unknown_np
+    cdef Py_ssize_t cap = 0
+    off = 0
+    for a in range(nb):
+        nnz = blocks[a][2]
+        diag = blocks[a][3]
+        surf = blocks[a][5]
+        n = nnz.shape[0]
+        for i in range(n):
+            if nnz[i] > S:
+                return None, None, None, None, None, off + i
+            if surf[i] < 0.5 and diag[i] > 0.0:
+                newidx[off + i] = nu
+                unknown[off + i] = 1
+                nu += 1
+                cap += nnz[i] + 1
+        off += n
+    if N > 0 and nu == N:
+        # closed domain (no free surface, every wall wet): p = 0 at row 0
+        unknown[0] = 0
+        newidx[0] = -1
+        for i in range(1, N):
+            newidx[i] -= 1
+        nu -= 1
+    ip_np = np.zeros(nu + 1, dtype=np.int32)
+    ix_np = np.empty(cap, dtype=np.int32)
+    a_np = np.empty(cap, dtype=np.float64)
+    b_np = np.empty(nu, dtype=np.float64)
+    cdef int[::1] ip = ip_np, ix = ix_np
+    cdef double[::1] dat = a_np, b = b_np
+    # rows in particle order, columns unsorted, the diagonal first
     pos = 0
-    for i in range(N):
-        r = newidx[i]
-        if r < 0:
-            continue
-        start = pos
-        ind[pos] = <int>r
-        dat[pos] = diag[i]
-        pos += 1
-        for k in range(i * S, i * S + nnz[i]):
-            c = col[k]
-            if c < 0 or c >= N:
-                continue                 # a dummy wall: not in the PPE
-            cj = newidx[c]
-            if cj < 0:
-                continue                 # Dirichlet column (p = 0)
-            # insertion into the sorted row, summing a repeated column
-            m = pos - 1
-            while m >= start and ind[m] > cj:
-                m -= 1
-            if m >= start and ind[m] == cj:
-                dat[m] -= val[k]
-                continue
-            m += 1
-            for pos2 in range(pos, m, -1):
-                ind[pos2] = ind[pos2 - 1]
-                dat[pos2] = dat[pos2 - 1]
-            ind[m] = <int>cj
-            dat[m] = -val[k]
-            pos += 1
-        indptr[r + 1] = <int>pos
-    return indptr_np, indices_np[:pos].copy(), data_np[:pos].copy()
+    off = 0
+    for a in range(nb):
+        col = blocks[a][0]
+        val = blocks[a][1]
+        nnz = blocks[a][2]
+        diag = blocks[a][3]
+        rhs = blocks[a][4]
+        n = nnz.shape[0]
+        with nogil:
+            for i in range(n):
+                r = newidx[off + i]
+                if r < 0:
+                    continue
+                b[r] = rhs[i]
+                ix[pos] = r
+                dat[pos] = diag[i]
+                pos += 1
+                for k in range(i * S, i * S + nnz[i]):
+                    c = col[k]
+                    if c < 0 or c >= N:
+                        continue         # a dummy wall: not in the PPE
+                    cj = newidx[c]
+                    if cj < 0:
+                        continue         # Dirichlet column (p = 0)
+                    ix[pos] = cj
+                    dat[pos] = -val[k]
+                    pos += 1
+                ip[r + 1] = pos
+        off += n
+    # sort the columns: transpose twice (each leaves its rows sorted; the
+    # neighbour lists come cell by cell, far from sorted)
+    tp_np = np.zeros(nu + 1, dtype=np.int32)
+    tx_np = np.empty(pos, dtype=np.int32)
+    ta_np = np.empty(pos, dtype=np.float64)
+    cdef int[::1] tp = tp_np, tx = tx_np
+    cdef double[::1] ta = ta_np
+    with nogil:
+        _transpose(nu, nu, ip, ix, dat, tp, tx, ta)
+        for r in range(nu + 1):
+            ip[r] = 0
+        _transpose(nu, nu, tp, tx, ta, ip, ix, dat)
+        # sum a repeated column (a neighbour seen twice, e.g. through a
+        # periodic image), compacting in place
+        q = 0
+        for r in range(nu):
+            start = ip[r]
+            last = -1
+            ip[r] = q
+            for k in range(start, ip[r + 1]):
+                if ix[k] == last:
+                    dat[q - 1] += dat[k]
+                else:
+                    ix[q] = ix[k]
+                    dat[q] = dat[k]
+                    last = ix[k]
+                    q += 1
+        ip[nu] = q
+    return (ip_np, ix_np[:q].copy(), a_np[:q].copy(), b_np,
+            unknown_np.view(np.bool_), -1)
 
 
 def lower_triangle(int n, int[::1] indptr, int[::1] indices,

@@ -89,31 +89,21 @@ class PPESystem:
 
     def assemble(self, arrays):
         """Return ``(A, b, unknown, counts)`` for the real particles; A in
-        CSR with sorted columns, built in compiled code
-        (:func:`isph_bingham._ichol.assemble_csr`)."""
-        from ._ichol import assemble_csr
-        col, val, nnz, diag, counts = strided_rows(arrays, self.stride)
-        rhs = np.concatenate([pa.ppe_rhs[:n] for pa, n in zip(arrays, counts)])
-        surf = np.concatenate([pa.surf[:n] for pa, n in zip(arrays, counts)])
-        # a particle with no PPE neighbour (one inside the wall layers sees
-        # only dummy walls) has an empty row: p = 0 there, not a zero pivot
-        unknown = (surf < 0.5) & (diag > 0.0)
-        if len(unknown) and unknown.all():
-            # A closed domain (no free surface, every wall wet): the
-            # pressure is fixed up to a constant; p = 0 at particle 0.
-            unknown[0] = False
-        N = len(diag)
-        nu = int(unknown.sum())
-        newidx = np.full(N, -1, dtype=np.int32)
-        newidx[unknown] = np.arange(nu, dtype=np.int32)
-        ip, ix, data = assemble_csr(
-            np.ascontiguousarray(col, dtype=np.int32),
-            np.ascontiguousarray(val, dtype=np.float64),
-            np.ascontiguousarray(nnz, dtype=np.int32),
-            np.ascontiguousarray(diag, dtype=np.float64), self.stride, newidx)
+        CSR with sorted columns, built in compiled code straight from the
+        strided rows (:func:`isph_bingham._ichol.assemble_rows`)."""
+        from ._ichol import assemble_rows
+        S = self.stride
+        counts = [pa.get_number_of_particles(real=True) for pa in arrays]
+        blocks = [(pa.ppe_col[:n * S], pa.ppe_val[:n * S], pa.ppe_nnz[:n],
+                   pa.ppe_diag[:n], pa.ppe_rhs[:n], pa.surf[:n])
+                  for pa, n in zip(arrays, counts)]
+        ip, ix, data, b, unknown, over = assemble_rows(blocks, S)
+        if over >= 0:
+            strided_rows(arrays, S)          # raises StrideOverflowError
+        nu = len(b)
         A = sp.csr_matrix((data, ix, ip), shape=(nu, nu))
         A.has_sorted_indices = True
-        return A, rhs[unknown], unknown, counts
+        return A, b, unknown, counts
 
     def solve(self, arrays, t=0.0, dt=0.0):
         """Assemble, solve and write ``p`` on every array (ghosts included)."""

@@ -1,0 +1,108 @@
+"""The compiled PPE assembly against a plain SciPy assembly of the same rows.
+
+Given strided rows of two particle arrays (scattered neighbours, repeated
+columns as a periodic image gives them, dummy-wall columns outside the PPE
+and free-surface rows), when :meth:`ppe.PPESystem.assemble` builds the
+reduced matrix, then it equals the matrix SciPy builds from COO triplets
+with the Dirichlet rows and columns removed, with sorted columns; a row
+with more neighbours than the stride raises StrideOverflowError.
+"""
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from isph_bingham.errors import StrideOverflowError
+from isph_bingham.ppe import PPESystem, gather_rows
+
+S = 8
+
+
+class Rows:
+    """The PPE properties of one particle array, as the equations leave
+    them (only what :class:`ppe.PPESystem` reads)."""
+
+    def __init__(self, name, n, N, first, seq):
+        self.name = name
+        self.n = n
+        self.ppe_col = np.full(n * S, -7, dtype=np.int32)
+        self.ppe_val = np.zeros(n * S)
+        self.ppe_nnz = np.zeros(n, dtype=np.int32)
+        for i in range(n):
+            k = 1 + int(S * seq(1)[0])
+            cols = (seq(k) * (N + 5)).astype(int)     # >= N: a dummy wall
+            if k > 2:
+                cols[1] = cols[0]                     # a periodic image
+            self.ppe_col[i * S:i * S + k] = cols
+            self.ppe_val[i * S:i * S + k] = 0.1 + 0.9 * seq(k)
+            self.ppe_nnz[i] = k
+        self.ppe_diag = 10.0 + seq(n)
+        self.ppe_rhs = 2.0 * seq(n) - 1.0
+        self.surf = (seq(n) < 0.2).astype(float)
+        self.ppe_diag[0] = 0.0 if first else self.ppe_diag[0]  # empty row
+        self.p = np.zeros(n)
+        self.pid = np.arange(n)
+
+    def get_number_of_particles(self, real=False):
+        return self.n
+
+
+def arrays(start=3):
+    """Two arrays of rows filled from the fractional parts of k x the golden
+    ratio (a fixed, evenly spread sequence: no random numbers)."""
+    state = [start]
+
+    def seq(k):
+        i = np.arange(state[0], state[0] + k)
+        state[0] += k
+        return np.modf(i * 0.6180339887498949)[0]
+    return [Rows('fluid', 37, 60, True, seq), Rows('boundary', 23, 60, False,
+                                                   seq)]
+
+
+def reference(arrs):
+    rows, cols, vals, diag, counts = gather_rows(arrs, S)
+    N = len(diag)
+    surf = np.concatenate([a.surf for a in arrs])
+    rhs = np.concatenate([a.ppe_rhs for a in arrs])
+    keep = cols < N
+    M = sp.csr_matrix((-vals[keep], (rows[keep], cols[keep])), shape=(N, N))
+    M = M + sp.diags(diag)
+    unknown = (surf < 0.5) & (diag > 0)
+    return M[unknown][:, unknown].tocsr(), rhs[unknown], unknown
+
+
+def test_compiled_assembly_equals_scipy():
+    arrs = arrays()
+    A, b, unknown, counts = PPESystem(stride=S).assemble(arrs)
+    R, rb, ru = reference(arrs)
+    assert counts == [37, 23]
+    assert np.array_equal(unknown, ru) and 0 < unknown.sum() < 60
+    assert np.array_equal(b, rb)
+    for i in range(A.shape[0]):          # sorted, no repeated column
+        cols = A.indices[A.indptr[i]:A.indptr[i + 1]]
+        assert np.all(np.diff(cols) > 0), i
+    assert abs(A - R).max() < 1e-14 and A.nnz == R.nnz
+    # the rows did hold repeated unknown columns (so summing them is tested)
+    rows, cols, _, diag, _ = gather_rows(arrs, S)
+    inner = (cols < len(diag))
+    inner[inner] &= unknown[cols[inner]] & unknown[rows[inner]]
+    pairs = rows[inner] * 1000 + cols[inner]
+    assert len(np.unique(pairs)) < len(pairs)
+
+
+def test_closed_domain_pins_row_zero():
+    arrs = arrays(5)
+    for a in arrs:
+        a.surf[:] = 0.0
+        a.ppe_diag[:] = 10.0
+    A, b, unknown, _ = PPESystem(stride=S).assemble(arrs)
+    assert not unknown[0] and unknown[1:].all() and A.shape == (59, 59)
+
+
+def test_stride_overflow_is_an_error_naming_the_particle():
+    arrs = arrays()
+    arrs[1].ppe_nnz[4] = S + 3
+    with pytest.raises(StrideOverflowError,
+                       match=r"particle 4 of array 'boundary' has 11 "
+                             r"neighbours, more than the row stride 8"):
+        PPESystem(stride=S).assemble(arrs)
