@@ -94,23 +94,32 @@ def speed_accuracy(out):
                '(PySPH\'s example keeps its dx = 0.03 values) and SISPH its '
                'intended dt = 0.125 h / sqrt(2 g H) (the example falls back '
                'to 1e-3 s); the others use the time step of PySPH\'s '
-               'example. The converged front is an EDAC run, which favours '
-               'EDAC in the first error column.\n' % (d['tf'], d['reference']))
+               'example. Every peer that runs is timed twice, with PySPH\'s '
+               'default neighbour search and with its neighbour cache '
+               '(`--cache-nnps`, on by default in isph_bingham), and its '
+               'row is the faster run (both times in the table). The '
+               'converged front is an EDAC run, which favours EDAC in the '
+               'first error column.\n' % (d['tf'], d['reference']))
     out.append('| scheme | dx | fluid particles | steps | mean dt [ms] | '
-               'wall time [s] | us / particle / step | error vs converged | '
+               'wall time [s] | peer: default / cached neighbours [s] | '
+               'us / particle / step | error vs converged | '
                'error vs M&M | notes |')
-    out.append('|---|---|---|---|---|---|---|---|---|---|')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|')
     for r in d['rows']:
         if r.get('failed') and 'wall_time' not in r:
-            out.append('| %s | %g | | | | | | | | failed: %s |'
+            out.append('| %s | %g | | | | | | | | | failed: %s |'
                        % (r['scheme'], r['dx'], r['reason']))
             continue
         note = ('**failed**: ' + r['reason']) if r.get('failed') else (
             '%d particles ended in a wall' % r['n_outside']
             if r.get('n_outside') else '')
-        out.append('| %s | %g | %d | %d | %.3g | %.3g | %.3g | %.3g | %.3g | %s |'
+        both = ('%s / %s' % (f3(r['wall_time_default_nnps']),
+                             f3(r['wall_time_cache_nnps']))
+                if 'wall_time_default_nnps' in r else '')
+        out.append('| %s | %g | %d | %d | %.3g | %.3g | %s | %.3g | %.3g | %.3g '
+                   '| %s |'
                    % (r['scheme'], r['dx'], r['n_fluid'], r['steps'],
-                      1e3 * r['dt_mean'], r['wall_time'],
+                      1e3 * r['dt_mean'], r['wall_time'], both,
                       r['us_per_particle_step'],
                       r['front_rms_vs_reference'],
                       r['front_rms_vs_martin_moyce'], note))

@@ -6,7 +6,10 @@ dx = 0.06, 0.03, 0.02 (L = 1) to the same physical time t = 0.64 s
 (T = t sqrt(2g/L) = 2.83), one run at a time, serial. The peers run through
 benchmarks/pysph_dam_break.py, which gives them h = 1.3 dx and m = rho dx^2
 at every dx and the time step their example intends (PySPH's example keeps
-h and m at their dx = 0.03 values and SISPH at dt = 1e-3 s).
+h and m at their dx = 0.03 values and SISPH at dt = 1e-3 s). Each peer
+that runs is timed with PySPH's default neighbour search and with its
+neighbour cache (--cache-nnps, our default), and keeps the faster. A run
+that takes under 5 s is repeated, and its time is the median of 5.
 
 Per run: wall time of the time loop (compilation and set-up excluded, the
 same clock for every scheme), steps, mean dt, microseconds per fluid
@@ -38,6 +41,7 @@ from isph_bingham.observables import experiment, rms_difference  # noqa: E402
 RES = os.path.join(HERE, 'results')
 FIG = os.path.join(ROOT, 'docs', 'figures')
 TF = 0.64
+QUICK, REPEAT = 5.0, 5     # runs under QUICK s: median of REPEAT runs
 OURS = {'isph_bingham': [],
         'isph_bingham_inviscid': ['--viscous-step', 'none']}
 PEERS = ('wcsph', 'edac', 'iisph', 'sisph', 'isph')
@@ -53,7 +57,40 @@ def run(cmd, out):
 
 
 def one(scheme, dx, tmp, ref, mm):
-    out = os.path.join(tmp, '%s_%g' % (scheme, dx))
+    """One cell of the table. A peer that runs is run with PySPH's default
+    neighbour search and with its neighbour cache (``--cache-nnps``, which
+    isph_bingham uses by default), and the faster of the two is its row
+    (the other time is kept in the row)."""
+    row = timed(scheme, dx, tmp, ref, mm)
+    if scheme in OURS or row['failed']:
+        return row
+    cached = timed(scheme, dx, tmp, ref, mm, ['--cache-nnps'])
+    times = dict(wall_time_default_nnps=row['wall_time'],
+                 wall_time_cache_nnps=cached.get('wall_time'))
+    if not cached['failed'] and cached['wall_time'] < row['wall_time']:
+        row = cached
+    row.update(times, nnps_cache=row is cached)
+    return row
+
+
+def timed(scheme, dx, tmp, ref, mm, extra=()):
+    """A run; one that takes under QUICK seconds is repeated to REPEAT runs
+    and its wall time is the median (short runs on a shared machine scatter
+    by tens of per cent)."""
+    row = one_run(scheme, dx, tmp, ref, mm, extra)
+    if row['failed'] or row['wall_time'] >= QUICK:
+        return row
+    times = [row['wall_time']] + [
+        one_run(scheme, dx, tmp, ref, mm, extra).get('wall_time', np.nan)
+        for _ in range(REPEAT - 1)]
+    row.update(wall_times=times, wall_time=float(np.median(times)))
+    row['us_per_particle_step'] = 1e6 * row['wall_time'] / (
+        row['steps'] * row['n_fluid'])
+    return row
+
+
+def one_run(scheme, dx, tmp, ref, mm, extra=()):
+    out = os.path.join(tmp, '%s_%g%s' % (scheme, dx, '_'.join(extra)))
     if scheme in OURS:
         cmd = ['-m', 'isph_bingham.cli', 'run', 'dam_break', '--dx', str(dx)] \
             + OURS[scheme]
@@ -61,10 +98,10 @@ def one(scheme, dx, tmp, ref, mm):
         path = os.path.join(out, 'results.json')
     else:
         cmd = [os.path.join(HERE, 'pysph_dam_break.py'), '--scheme', scheme,
-               '--dx', str(dx)]
+               '--dx', str(dx)] + list(extra)
         cmd, rc, err = run(cmd, out)
         path = os.path.join(out, 'front.json')
-    row = dict(scheme=scheme, dx=dx, command=' '.join(cmd[1:-5]))
+    row = dict(scheme=scheme, dx=dx, command=' '.join(cmd[1:-6]))
     if rc != 0 or not os.path.exists(path):
         row.update(failed=True, reason=err or 'exit %d' % rc)
         return row

@@ -288,8 +288,10 @@ class ISPHApp(Application):
         state = {}
         for pa in self.particles:
             n = pa.get_number_of_particles(real=True)
-            state[pa.name] = {k: pa.get(k)[:n].copy()
-                              for k in pa.output_property_arrays}
+            props = pa.output_property_arrays
+            # one get() for all: half the time of one call per property
+            vals = pa.get(*props) if len(props) > 1 else [pa.get(*props)]
+            state[pa.name] = dict(zip(props, [v[:n].copy() for v in vals]))
         self._good = (solver.t + solver.dt, solver.dt, solver.count + 1,
                       state)
 
