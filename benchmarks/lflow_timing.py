@@ -48,7 +48,9 @@ def main():
         r = json.load(open(os.path.join(a.serial_run, 'results.json')))
     else:
         r = run(['--no-vtk'], os.path.join(tmp, 'serial'))
-    rows.append(row('to the stop, serial', r, 'isph-bingham run l_flow'))
+    rows.append(row('to the stop, serial' + (
+        ' (the main job, writing VTK)' if a.serial_run else ', --no-vtk'), r,
+        'isph-bingham run l_flow' + ('' if a.serial_run else ' --no-vtk')))
     seg = ['--tf', str(a.segment), '--no-until-stop', '--no-vtk']
     s = run(seg, os.path.join(tmp, 'seg_serial'))
     rows.append(row('%g s segment, serial' % a.segment, s,

@@ -117,8 +117,9 @@ class ICCG(LinearSolver):
 
     def setup(self, A):
         from ._ichol import ichol0, lower_triangle, FactorizationError
-        A = sp.csr_matrix(A)
-        A.sum_duplicates()                 # canonical: sorted, no repeats
+        if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
+            A = sp.csr_matrix(A)
+            A.sum_duplicates()             # canonical: sorted, no repeats
         self.A = A
         # no copies for the PPE's own matrix (int32, float64 already)
         self._a = (A.indptr.astype(np.int32, copy=False),

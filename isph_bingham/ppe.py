@@ -102,7 +102,7 @@ class PPESystem:
             strided_rows(arrays, S)          # raises StrideOverflowError
         nu = len(b)
         A = sp.csr_matrix((data, ix, ip), shape=(nu, nu))
-        A.has_sorted_indices = True
+        A.has_canonical_format = True       # sorted, repeats summed
         return A, b, unknown, counts
 
     def solve(self, arrays, t=0.0, dt=0.0):
