@@ -97,7 +97,8 @@ def speed_accuracy(out):
                'example. Every peer that runs is timed twice, with PySPH\'s '
                'default neighbour search and with its neighbour cache '
                '(`--cache-nnps`, on by default in isph_bingham), and its '
-               'row is the faster run (both times in the table). The '
+               'row is the faster run (both times in the table). A run '
+               'under 5 s is repeated and its time is the median of 5. The '
                'converged front is an EDAC run, which favours EDAC in the '
                'first error column.\n' % (d['tf'], d['reference']))
     out.append('| scheme | dx | fluid particles | steps | mean dt [ms] | '
@@ -216,6 +217,34 @@ def profiles(out):
     out.append('| mean ICCG iterations | %s |' % ' | '.join(
         '%.1f' % d['ppe']['iterations_mean'] for _, d in rows))
     out.append('')
+    before = [(label, load(os.path.join('before', name)))
+              for label, name in (('dx = 0.06', 'profile_step_dx0.06'),
+                                  ('dx = 0.03', 'profile_step'),
+                                  ('dx = 0.014', 'profile_step_n1e4'))]
+    now = dict((label.split('dam break ')[1], d) for label, d in rows)
+    pairs = [(l, b, now.get(l)) for l, b in before if b and now.get(l)]
+    if pairs:
+        out.append('The same commands at commit e9939bc, before the changes '
+                   'below (benchmarks/results/before/, ms per step):\n')
+        out.append('| run | total then | total now | PPE then | PPE now |')
+        out.append('|---|---|---|---|---|')
+        key = 'PPE assembly + solve (Python, ppe_solve)'
+        for l, b, n in pairs:
+            out.append('| %s | %.3g | %.3g (%.2fx faster) | %.3g | %.3g |' % (
+                l, 1e3 * b['run_time'] / b['steps'],
+                1e3 * n['run_time'] / n['steps'],
+                (b['run_time'] / b['steps']) / (n['run_time'] / n['steps']),
+                b['ms_per_step'][key], n['ms_per_step'][key]))
+        out.append('\nWhat changed: PySPH\'s neighbour cache is on by default '
+                   '(each pair of arrays is searched once per set of '
+                   'positions instead of once per group), the kernel-gradient '
+                   'correction of the free-surface particles is summed in '
+                   'the pressure-gradient loop instead of a pass of its own, '
+                   'the stress loops run over dim x dim components, and the '
+                   'PPE matrix is assembled in compiled code straight from '
+                   'each array\'s rows. The output is the same to the last '
+                   'bit: a dam break at dx = 0.06 to t = 0.3 s, its last dump '
+                   'compared before and after each change.\n')
     for name in ('profile_step_n1e4', 'profile_step'):
         if load(name):
             out.append('![profile](figures/%s.png)\n' % name)
@@ -330,6 +359,18 @@ def resolution(out):
                'the kernel-gradient correction on particles off the free '
                'surface (only surface particles use it; bit-identical '
                'output).\n')
+    st = {r['dx']: (r['front_rms_vs_reference'], r['wall_time'])
+          for r in sa['rows'] if r['scheme'] == 'isph_bingham_stress'
+          and not r.get('failed')}
+    if st:
+        out.append('For water (tau_y = 0) the default explicit viscous term is '
+                   'the one-pass Laplacian (S4b) instead of the paper\'s '
+                   'two-pass stress operator (S3)-(S4) '
+                   '(`--viscous-operator stress`): ' + ', '.join(
+                       'dx %g: error %.4f instead of %.4f, %.2fx faster'
+                       % (d, vis[d][0], st[d][0], st[d][1] / vis[d][1])
+                       for d in sorted(st, reverse=True) if d in vis) +
+                   '. Bingham scenes (tau_y > 0) keep the stress operator.\n')
 
 
 def vtk(out):

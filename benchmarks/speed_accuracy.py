@@ -1,6 +1,8 @@
 """Dam break: our scheme against PySPH's own, speed against accuracy.
 
-Runs isph_bingham's dam break (with and without the viscous operator) and
+Runs isph_bingham's dam break (its default, with the paper's two-pass
+stress operator instead of the one-pass Newtonian Laplacian, and without a
+viscous term) and
 PySPH's dam_break_2d with WCSPH, EDAC, IISPH, SISPH and ISPH, each at
 dx = 0.06, 0.03, 0.02 (L = 1) to the same physical time t = 0.64 s
 (T = t sqrt(2g/L) = 2.83), one run at a time, serial. The peers run through
@@ -43,6 +45,7 @@ FIG = os.path.join(ROOT, 'docs', 'figures')
 TF = 0.64
 QUICK, REPEAT = 5.0, 5     # runs under QUICK s: median of REPEAT runs
 OURS = {'isph_bingham': [],
+        'isph_bingham_stress': ['--viscous-operator', 'stress'],
         'isph_bingham_inviscid': ['--viscous-step', 'none']}
 PEERS = ('wcsph', 'edac', 'iisph', 'sisph', 'isph')
 
@@ -177,7 +180,7 @@ def plot(rows, path):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
     names = list(OURS) + list(PEERS)
-    marks = dict(zip(names, 'o^sDvP*'))
+    marks = dict(zip(names, 'o<^sDvP*'))
     for ax, key, title in zip(axes, ('front_rms_vs_reference',
                                      'front_rms_vs_martin_moyce'),
                               ('against the converged front (EDAC dx 0.015)',

@@ -182,6 +182,50 @@ class StressDivergence(BodyForce):
         d_aw[d_idx] += s_m[s_idx] * acc[2]
 
 
+class ViscousLaplacian(BodyForce):
+    r"""**Viscous term of a Newtonian fluid in one pass, plus gravity**
+    (Morris et al. 1997)
+
+    For a constant viscosity :math:`\eta` (``tau_y = 0``) the divergence of
+    the stress is :math:`\eta\nabla^2\mathbf{u}` (incompressible flow),
+    taken with the Laplacian of the PPE (eq. (13)) in one neighbour loop:
+
+    .. math::
+        \left(\frac{\eta}{\rho}\nabla^2\mathbf{u}\right)_i = \sum_j
+        \frac{2\eta}{\rho_i} V_j \frac{|\mathbf{x}_{ij}\cdot\nabla_i
+        W_{ij}|}{|\mathbf{x}_{ij}|^2 + \epsilon^2}(\mathbf{u}_j -
+        \mathbf{u}_i),\qquad \epsilon = 0.01 h
+
+    the explicit form of the rows of the implicit step
+    (:class:`ViscousRows`, whose harmonic mean of equal viscosities is
+    :math:`\eta`). Solid neighbours enter with their no-slip ghost velocity.
+    Sets ``au, av, aw`` to this plus ``(gx, gy, gz)`` and ``eta_eff`` to
+    :math:`\eta`. Replaces :class:`StrainRateStress` +
+    :class:`StressDivergence` (two loops, the solids' strain rate included)
+    where the viscosity is constant.
+    """
+
+    def __init__(self, dest, sources=None, eta=1e-3, gx=0.0, gy=0.0, gz=0.0):
+        self.eta = eta
+        super().__init__(dest, sources, gx, gy, gz)
+
+    def initialize(self, d_idx, d_au, d_av, d_aw, d_eta_eff):
+        d_au[d_idx] = self.gx
+        d_av[d_idx] = self.gy
+        d_aw[d_idx] = self.gz
+        d_eta_eff[d_idx] = self.eta
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_u, d_v, d_w, s_u, s_v,
+             s_w, d_au, d_av, d_aw, XIJ, DWIJ, R2IJ, HIJ):
+        if R2IJ > 1e-24:
+            xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
+            c = 2.0 * self.eta / d_rho[d_idx] * s_m[s_idx] / s_rho[s_idx] * \
+                fabs(xdw) / (R2IJ + 1e-4 * HIJ * HIJ)
+            d_au[d_idx] += c * (s_u[s_idx] - d_u[d_idx])
+            d_av[d_idx] += c * (s_v[s_idx] - d_v[d_idx])
+            d_aw[d_idx] += c * (s_w[s_idx] - d_w[d_idx])
+
+
 class StridedRows(Equation):
     r"""Base of the equations that write matrix rows into the strided
     properties ``ppe_col``/``ppe_val`` (``stride`` entries per row),

@@ -37,6 +37,12 @@ PARAMETERS = {
                      'viscous operator: explicit (paper), implicit '
                      '(semi-implicit, no viscous dt limit), none (inviscid)',
                      ('explicit', 'implicit', 'none')),
+    'viscous_operator': (str, 'auto', '-',
+                         'form of the explicit viscous term: stress (the '
+                         'paper: strain rate, eta_eff, divergence of the '
+                         'stress, two passes), laplacian (Morris et al., one '
+                         'pass, constant viscosity only), auto (laplacian '
+                         'when tau_y = 0)', ('auto', 'stress', 'laplacian')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
     'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: iccg below 5e4 '
@@ -139,6 +145,10 @@ class ISPHBinghamScheme(Scheme):
             if name == 'dx' and self.dx == 0.0:
                 continue   # set by the example before particles are made
             _check(name, getattr(self, name))
+        if self.viscous_operator == 'laplacian' and self.tau_y > 0:
+            raise InputError('--viscous-operator laplacian holds for a '
+                             'constant viscosity only (--tau-y 0); with '
+                             'tau_y = %g Pa use stress or auto' % self.tau_y)
         from .linear_solvers import SOLVERS
         if self.ppe_solver not in SOLVERS:
             raise InputError('--ppe-solver %r is not one of %s' % (
@@ -153,6 +163,14 @@ class ISPHBinghamScheme(Scheme):
     def eta_max(self):
         return max_viscosity(self.tau_y, self.eta_p, self.beta, self.rheology,
                              self.m_reg)
+
+    @property
+    def laplacian(self):
+        """True when the explicit viscous term is the one-pass Laplacian
+        (eq. (S4b)): explicit step and a constant viscosity."""
+        return self.viscous_step == 'explicit' and (
+            self.viscous_operator == 'laplacian' or
+            (self.viscous_operator == 'auto' and self.tau_y == 0.0))
 
     def viscous_dt_limit(self):
         """Explicit viscous limit 0.125 rho0 dx^2 / eta_max (inf if off)."""
@@ -229,12 +247,19 @@ class ISPHBinghamScheme(Scheme):
         g = dict(gx=self.gx, gy=self.gy, gz=self.gz)
 
         viscous = []
+        lap = self.laplacian
         if self.viscous_step in ('explicit', 'implicit'):
             if self.solids:
                 viscous.append(Group(
                     name='ghost_velocity', real=not self.periodic,
                     equations=[eq.GhostVelocity(dest=s, sources=self.fluids)
                                for s in self.solids]))
+        if lap:
+            viscous.append(Group(name='viscous_laplacian', equations=[
+                eq.ViscousLaplacian(dest=f, sources=everything,
+                                    eta=self.eta_p, **g)
+                for f in self.fluids]))
+        elif self.viscous_step in ('explicit', 'implicit'):
             law = LAWS[self.rheology]
             viscous.append(Group(
                 name='strain_rate_stress', update_nnps=self.periodic,
@@ -242,12 +267,12 @@ class ISPHBinghamScheme(Scheme):
                     dest=d, sources=everything, tau_y=self.tau_y,
                     eta_p=self.eta_p, beta=self.beta, law=law,
                     m_reg=self.m_reg, dim=self.dim) for d in everything]))
-        if self.viscous_step == 'explicit':
+        if self.viscous_step == 'explicit' and not lap:
             viscous.append(Group(name='stress_divergence', equations=[
                 eq.StressDivergence(dest=f, sources=everything, dim=self.dim,
                                     **g)
                 for f in self.fluids]))
-        else:
+        elif not lap:
             viscous.append(Group(name='body_force', equations=[
                 eq.BodyForce(dest=f, sources=None, **g) for f in self.fluids]))
         if self.viscous_step == 'implicit':
@@ -320,6 +345,10 @@ class ISPHBinghamScheme(Scheme):
                   'tag', {'name': 'pid', 'type': 'int'}, 'n',
                   {'name': 'gradv', 'stride': 9}, {'name': 'tau', 'stride': 9},
                   'Pi', 'eta_eff', 'yielded', 'wsum']
+        if self.laplacian:     # no strain rate, no stress: less memory
+            common = [c for c in common if c not in ('Pi', 'yielded') and
+                      not (isinstance(c, dict) and c['name'] in ('gradv',
+                                                                 'tau'))]
         ppe_props = ['surf', 'ppe_diag', 'ppe_rhs', 'divu', 'n_ref', 'nf',
                      {'name': 'ppe_nnz', 'type': 'int'},
                      {'name': 'ppe_col', 'stride': S, 'type': 'int'},
@@ -347,7 +376,9 @@ class ISPHBinghamScheme(Scheme):
             if pa.name in self.boundaries:
                 out += ['n_ref', 'surf']
             if pa.name in self.fluids:
-                out += ['Pi', 'eta_eff', 'yielded', 'surf']
+                # (the one-pass Laplacian computes no strain rate)
+                out += (['eta_eff', 'surf'] if self.laplacian else
+                        ['Pi', 'eta_eff', 'yielded', 'surf'])
                 for extra in ('layer', 'tracer'):
                     if extra in pa.properties:
                         out.append(extra)

@@ -56,6 +56,8 @@ def test_list_names_every_example():
     (['--timestep', '0.02'], 'exceeds the CFL limit h / U = 0.00958 s'),
     (['--timestep', '-1'], '--timestep = -1.0 s is outside the allowed range'),
     (['--cfl', '0'], '--cfl = 0.0 is outside the allowed range (0, 1]'),
+    (['--viscous-operator', 'laplacian', '--tau-y', '10'],
+     '--viscous-operator laplacian holds for a constant viscosity only'),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, message, tmp_path):
     p = run_example('hydrostatic_tank', tmp_path, *args, check=False)

@@ -21,7 +21,7 @@ DX, HDX, RHO, N = 0.1, 1.2, 1000.0, 24
 @pytest.fixture(scope='module')
 def block():
     scheme = ISPHBinghamScheme(['fluid'], [], [], dim=2, dx=DX, hdx=HDX,
-                               rho0=RHO)
+                               rho0=RHO, viscous_operator='stress')
     x, y = lattice([0.0, 0.0], [N * DX, N * DX], DX)
     pa = make_array('fluid', [x, y], DX, RHO, HDX, 2)
     scheme.setup_properties([pa])
@@ -44,7 +44,12 @@ def block():
             eq.PressureGradient('fluid', ['fluid'], surface_correction=1,
                                dim=2)])],
         dim=2, kernel=kernel)
-    return dict(pa=pa, inner=inner, first=first, second=second, scheme=scheme)
+    laplacian = SPHEvaluator([pa], [
+        Group(name='t_lap', equations=[
+            eq.ViscousLaplacian('fluid', ['fluid'], eta=2.0)])],
+        dim=2, kernel=kernel)
+    return dict(pa=pa, inner=inner, first=first, second=second,
+                laplacian=laplacian, scheme=scheme)
 
 
 def test_number_density_interior_equals_lattice_n0(block):
@@ -149,3 +154,21 @@ def test_stress_divergence_of_poiseuille_field(block):
     assert np.allclose(pa.au[inner], exact, rtol=0.02), \
         np.abs(pa.au[inner] / exact - 1).max()
     assert np.abs(pa.av[inner]).max() < 1e-6 * abs(exact) + 1e-12
+
+
+def test_one_pass_laplacian_of_poiseuille_and_couette_fields(block):
+    """The Newtonian one-pass viscous term (eq. S4b) on the fields the
+    stress operator is tested on: the same exact values."""
+    pa, inner = block['pa'], block['inner']
+    U, Hc, eta = 0.8, N * DX / 2, 2.0
+    pa.u[:] = U * (1 - ((pa.y - Hc) / Hc) ** 2)
+    pa.v[:] = 0.0
+    block['laplacian'].evaluate(0.0, 1e-3)
+    exact = -2 * eta * U / (RHO * Hc ** 2)
+    assert np.allclose(pa.au[inner], exact, rtol=0.02), \
+        np.abs(pa.au[inner] / exact - 1).max()
+    assert np.abs(pa.av[inner]).max() < 1e-6 * abs(exact) + 1e-12
+    assert np.all(pa.eta_eff == eta)
+    pa.u[:] = 1.5 * pa.y                    # Couette: no net force
+    block['laplacian'].evaluate(0.0, 1e-3)
+    assert np.abs(pa.au[inner]).max() < 1e-9

@@ -11,7 +11,7 @@ from pysph.solver.utils import get_files, load
 
 from conftest import run_example
 from isph_bingham import viewer
-from isph_bingham.output import convert, read_pvd, write_pathlines
+from isph_bingham.output import SCALARS, convert, read_pvd, write_pathlines
 
 
 @pytest.fixture(scope='module')
@@ -37,9 +37,13 @@ def test_every_dump_has_a_vtp_per_array_equal_to_the_pysph_output(run):
             assert np.array_equal(vel, np.column_stack([pa.u, pa.v, pa.w]))
             for prop in ('p', 'n', 'pid'):
                 assert np.array_equal(mesh.point_data[prop], pa.get(prop))
+            # every dumped scalar (water: eta_eff and surf; no strain rate,
+            # which the one-pass viscous term does not compute)
+            shared = [k for k in SCALARS if k in pa.output_property_arrays]
             if name == 'fluid':
-                for prop in ('eta_eff', 'Pi', 'yielded', 'surf'):
-                    assert np.array_equal(mesh.point_data[prop], pa.get(prop))
+                assert {'eta_eff', 'surf'} <= set(shared)
+            for prop in shared:
+                assert np.array_equal(mesh.point_data[prop], pa.get(prop))
 
 
 def test_pvd_lists_every_dump_in_time_order(run):
