@@ -50,9 +50,9 @@ OURS = {'isph_bingham': [],
 PEERS = ('wcsph', 'edac', 'iisph', 'sisph', 'isph')
 
 
-def run(cmd, out):
-    cmd = [sys.executable] + cmd + ['-d', out, '-q', '--tf', str(TF),
-                                    '--disable-output']
+def run(cmd, out, dumps=False):
+    cmd = [sys.executable] + cmd + ['-d', out, '-q', '--tf', str(TF)] + (
+        ['--pfreq', '500'] if dumps else ['--disable-output'])
     print('$', ' '.join(cmd[1:]), flush=True)
     p = subprocess.run(cmd, capture_output=True, text=True)
     err = p.stderr.strip().splitlines()
@@ -92,6 +92,24 @@ def timed(scheme, dx, tmp, ref, mm, extra=()):
     return row
 
 
+def crash_diagnosis(cmd, out, rc):
+    """A PySPH run killed by a signal prints nothing useful: run it again
+    with a dump every 500 steps and say what its last dump holds."""
+    from pysph.solver.utils import get_files, load
+    run(cmd, out + '_dumps', dumps=True)
+    text = 'killed by signal %d in PySPH%s' % (
+        -rc, ' (segmentation fault)' if rc == -11 else '')
+    files = get_files(out + '_dumps')
+    if not files:
+        return text
+    d = load(files[-1])
+    f, sd = d['arrays']['fluid'], d['solver_data']
+    return text + ('; a rerun with --pfreq 500: at its last dump, t = %.3g s '
+                   '(step %d), the density is down to %.0f kg/m^3 and %d h '
+                   'values are NaN' % (sd['t'], sd['count'], np.nanmin(f.rho),
+                                       int(np.isnan(f.h).sum())))
+
+
 def one_run(scheme, dx, tmp, ref, mm, extra=()):
     out = os.path.join(tmp, '%s_%g%s' % (scheme, dx, '_'.join(extra)))
     if scheme in OURS:
@@ -105,6 +123,9 @@ def one_run(scheme, dx, tmp, ref, mm, extra=()):
         cmd, rc, err = run(cmd, out)
         path = os.path.join(out, 'front.json')
     row = dict(scheme=scheme, dx=dx, command=' '.join(cmd[1:-6]))
+    if rc < 0 and scheme not in OURS:
+        row.update(failed=True, reason=crash_diagnosis(cmd[1:-6], out, rc))
+        return row
     if rc != 0 or not os.path.exists(path):
         row.update(failed=True, reason=err or 'exit %d' % rc)
         return row
