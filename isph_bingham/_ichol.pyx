@@ -60,6 +60,70 @@ def ichol0(int n, int[::1] indptr, int[::1] indices, double[::1] data):
     return np.asarray(L)
 
 
+def mic0(int n, int[::1] indptr, int[::1] indices, double[::1] data,
+         int[::1] lp, int[::1] lx, double omega):
+    """Modified incomplete Cholesky, MIC(0) (Gustafsson 1978), on the
+    lower-triangle pattern ``(lp, lx)`` of a symmetric CSR matrix with
+    sorted columns and a symmetric pattern.
+
+    Row by row (IKJ elimination on the upper factor U = D L^T), the fill-in
+    that IC(0) drops is summed, and ``omega`` times that sum is taken off the
+    row's pivot, so that the row sums of L L^T match those of A for
+    ``omega = 1``: on a Poisson matrix this takes the preconditioned
+    condition number from O(h^-2) to O(h^-1). Returns the values of L on the
+    ``(lp, lx)`` pattern (diagonal last), as :func:`ichol0` does.
+    Raises FactorizationError on a pivot <= 0 or an unsymmetric pattern.
+    """
+    cdef double[::1] w = np.zeros(n)
+    cdef int[::1] mark = np.full(n, -1, dtype=np.int32)
+    cdef int[::1] dpos = np.empty(n, dtype=np.int32)
+    cdef double[::1] u = np.zeros(indptr[n])      # U on A's upper positions
+    cdef double[::1] L = np.empty(lp[n])
+    cdef int[::1] nxt = np.array(lp[:n], dtype=np.int32)
+    cdef int i, k, p, q, j
+    cdef double l, dropped, piv, s
+    for i in range(n):
+        p = indptr[i]
+        while p < indptr[i + 1] and indices[p] < i:
+            p += 1
+        if p == indptr[i + 1] or indices[p] != i:
+            raise FactorizationError('row %d has no diagonal entry' % i)
+        dpos[i] = p
+    for i in range(n):
+        for p in range(indptr[i], indptr[i + 1]):
+            w[indices[p]] = data[p]
+            mark[indices[p]] = i
+        dropped = 0.0
+        for p in range(indptr[i], dpos[i]):
+            k = indices[p]
+            l = w[k] / u[dpos[k]]
+            for q in range(dpos[k] + 1, indptr[k + 1]):
+                j = indices[q]
+                if mark[j] == i:
+                    w[j] -= l * u[q]
+                else:
+                    dropped += l * u[q]
+        piv = w[i] - omega * dropped
+        if not piv > 0.0:
+            raise FactorizationError(
+                'non-positive pivot %.3e in row %d' % (piv, i))
+        for p in range(dpos[i], indptr[i + 1]):
+            u[p] = w[indices[p]]
+        u[dpos[i]] = piv
+    # L = U^T D^-1/2 on the lower pattern: row j of L is column j of U
+    for k in range(n):
+        s = sqrt(u[dpos[k]])
+        for q in range(dpos[k] + 1, indptr[k + 1]):
+            j = indices[q]
+            if nxt[j] >= lp[j + 1] - 1 or lx[nxt[j]] != k:
+                raise FactorizationError('pattern not symmetric at row %d'
+                                         % j)
+            L[nxt[j]] = u[q] / s
+            nxt[j] += 1
+        L[lp[k + 1] - 1] = s
+    return np.asarray(L)
+
+
 # ---------------------------------------------------------------------------
 # The rest of the PPE path in compiled code: at a few thousand unknowns the
 # per-call overhead of SciPy's sparse operations (a dozen per CG iteration,
@@ -206,8 +270,9 @@ def assemble_rows(list blocks, int S):
                     last = ix[k]
                     q += 1
         ip[nu] = q
-    return (ip_np, ix_np[:q].copy(), a_np[:q].copy(), b_np,
-            unknown_np.view(np.bool_), -1)
+    # views, not copies: the unused tail (Dirichlet and wall columns) is
+    # small beside a copy of the whole matrix
+    return (ip_np, ix_np[:q], a_np[:q], b_np, unknown_np.view(np.bool_), -1)
 
 
 def lower_triangle(int n, int[::1] indptr, int[::1] indices,

@@ -114,9 +114,21 @@ class ICCG(LinearSolver):
     """
     name = 'iccg'
     shifts = (0.0, 1e-3, 1e-2, 1e-1)
+    omega = None            # MIC(0) relaxation; None: plain IC(0)
+
+    def _factor(self, n, d, shift):
+        """L from the lower triangle ``d`` (diagonal already shifted)
+        or, for MIC(0), from all of A with the same shift."""
+        from ._ichol import ichol0, mic0
+        if self.omega is None:
+            return ichol0(n, self._ip, self._ix, d)
+        ip, ix, a = self._a
+        a = a.copy()
+        a[np.repeat(np.arange(n), np.diff(ip)) == ix] *= 1.0 + shift
+        return mic0(n, ip, ix, a, self._ip, self._ix, self.omega)
 
     def setup(self, A):
-        from ._ichol import ichol0, lower_triangle, FactorizationError
+        from ._ichol import lower_triangle, FactorizationError
         if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
             A = sp.csr_matrix(A)
             A.sum_duplicates()             # canonical: sorted, no repeats
@@ -129,10 +141,12 @@ class ICCG(LinearSolver):
         diag_pos = self._ip[1:] - 1
         self.shift = None
         for s in self.shifts:
-            d = data.copy()
-            d[diag_pos] *= 1.0 + s
+            d = data                       # ichol0 works on its own copy
+            if s:
+                d = data.copy()
+                d[diag_pos] *= 1.0 + s
             try:
-                self._L = ichol0(A.shape[0], self._ip, self._ix, d)
+                self._L = self._factor(A.shape[0], d, s)
                 self.shift = s
                 return
             except FactorizationError as e:
@@ -147,6 +161,16 @@ class ICCG(LinearSolver):
                           np.ascontiguousarray(b, dtype=np.float64), x,
                           self.tol, self.maxiter)
         return x, its, ok
+
+
+class MICCG(ICCG):
+    """CG preconditioned by modified incomplete Cholesky, MIC(0)
+    (Gustafsson 1978): the fill-in IC(0) drops is taken off the pivot
+    (times ``omega``), which keeps the row sums of the factorisation; on a
+    Poisson matrix that roughly halves the CG iterations at 1e4 unknowns
+    (benchmarks/ppe_scaling.py). Same shifted retries as :class:`ICCG`."""
+    name = 'miccg'
+    omega = 0.95
 
 
 class JacobiCG(LinearSolver):
@@ -221,7 +245,8 @@ class Auto(LinearSolver):
         return self.chosen._solve(b, x0)
 
 
-SOLVERS = {cls.name: cls for cls in (ICCG, JacobiCG, AMGCG, Direct, Auto)}
+SOLVERS = {cls.name: cls for cls in (ICCG, MICCG, JacobiCG, AMGCG, Direct,
+                                      Auto)}
 
 
 def get_solver(name, tol=1e-6, maxiter=2000):

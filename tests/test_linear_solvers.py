@@ -58,6 +58,29 @@ def test_iccg_needs_fewer_iterations_than_jacobi_cg():
     assert ic.iterations < 0.6 * jac.iterations, (ic, jac)
 
 
+def test_mic0_keeps_the_row_sums_and_needs_fewer_iterations_than_ic0():
+    # Given the 5-point Poisson matrix on 50 x 50 points
+    A = poisson2d(50)
+    b = A @ np.ones(A.shape[0])
+    mic = get_solver('miccg', tol=1e-8)
+    mic.omega = 1.0
+    mic.setup(A)
+    n = A.shape[0]
+    L = sp.csr_matrix((mic._L, mic._ix, mic._ip), shape=(n, n))
+    # Then with omega = 1 L L^T has the row sums of A (the fill IC(0)
+    # drops is moved to the diagonal), which IC(0) does not keep
+    e = np.ones(n)
+    assert np.allclose(L @ (L.T @ e), A @ e, atol=1e-12)
+    ic = get_solver('iccg', tol=1e-8)
+    ic.setup(A)
+    Lic = sp.csr_matrix((ic._L, ic._ix, ic._ip), shape=(n, n))
+    assert np.abs(Lic @ (Lic.T @ e) - A @ e).max() > 0.1
+    # And the default omega = 0.95 takes at most 0.7 x IC(0)'s iterations
+    _, im = get_solver('miccg', tol=1e-8).solve(A, b)
+    _, ii = get_solver('iccg', tol=1e-8).solve(A, b)
+    assert im.iterations <= 0.7 * ii.iterations, (im, ii)
+
+
 def test_warm_start_from_the_solution_takes_no_iteration():
     A = poisson2d(20)
     x_true = np.linspace(0, 1, A.shape[0])
