@@ -59,7 +59,9 @@ def main():
     o = run(seg + ['--openmp'], os.path.join(tmp, 'seg_omp'), env)
     rows.append(row('%g s segment, --openmp' % a.segment, o,
                     'isph-bingham run l_flow %s --openmp' % ' '.join(seg)))
-    res = dict(rows=rows, threads=os.cpu_count(),
+    res = dict(command=' '.join(['python benchmarks/lflow_timing.py'] +
+                                sys.argv[1:]), rows=rows,
+               threads=os.cpu_count(),
                openmp_speedup=s['monitor']['run_time'] / o['monitor']['run_time'])
     if a.full_openmp:
         f = run(['--no-vtk', '--openmp'], os.path.join(tmp, 'omp'), env)

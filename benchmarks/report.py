@@ -256,7 +256,11 @@ def lflow(out):
     if not d:
         return
     out.append('## The L-flow paper case: wall time\n')
-    out.append('`python benchmarks/lflow_timing.py`:\n')
+    out.append('`%s`%s:\n' % (
+        d.get('command', 'python benchmarks/lflow_timing.py'),
+        ' (the serial run to the stop is the main job, `bash run.sh main`, '
+        'read from its directory)' if '--serial-run' in d.get('command', '')
+        else ''))
     out.append('| run | steps | simulated [s] | wall time of the time loop [s] | ms / step |')
     out.append('|---|---|---|---|---|')
     for r in d['rows']:
