@@ -235,16 +235,20 @@ def profiles(out):
                 1e3 * n['run_time'] / n['steps'],
                 (b['run_time'] / b['steps']) / (n['run_time'] / n['steps']),
                 b['ms_per_step'][key], n['ms_per_step'][key]))
-        out.append('\nWhat changed: PySPH\'s neighbour cache is on by default '
+        out.append('\n"Then" was measured on an earlier day on this shared '
+                   'machine: compare the ratios with that in mind. What '
+                   'changed: PySPH\'s neighbour cache is on by default '
                    '(each pair of arrays is searched once per set of '
                    'positions instead of once per group), the kernel-gradient '
                    'correction of the free-surface particles is summed in '
                    'the pressure-gradient loop instead of a pass of its own, '
                    'the stress loops run over dim x dim components, and the '
                    'PPE matrix is assembled in compiled code straight from '
-                   'each array\'s rows. The output is the same to the last '
-                   'bit: a dam break at dx = 0.06 to t = 0.3 s, its last dump '
-                   'compared before and after each change.\n')
+                   'each array\'s rows; with these the output is the same to '
+                   'the last bit (a dam break at dx = 0.06 to t = 0.3 s, its '
+                   'last dump compared before and after each change). Then '
+                   'water\'s viscous term became the one-pass Laplacian '
+                   '(S4b), which changes the front slightly (below).\n')
     for name in ('profile_step_n1e4', 'profile_step'):
         if load(name):
             out.append('![profile](figures/%s.png)\n' % name)
