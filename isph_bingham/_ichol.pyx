@@ -61,7 +61,7 @@ def ichol0(int n, int[::1] indptr, int[::1] indices, double[::1] data):
 
 
 def mic0(int n, int[::1] indptr, int[::1] indices, double[::1] data,
-         int[::1] lp, int[::1] lx, double omega):
+         int[::1] lp, int[::1] lx, double omega, double shift=0.0):
     """Modified incomplete Cholesky, MIC(0) (Gustafsson 1978), on the
     lower-triangle pattern ``(lp, lx)`` of a symmetric CSR matrix with
     sorted columns and a symmetric pattern.
@@ -71,7 +71,8 @@ def mic0(int n, int[::1] indptr, int[::1] indices, double[::1] data,
     row's pivot, so that the row sums of L L^T match those of A for
     ``omega = 1``: on a Poisson matrix this takes the preconditioned
     condition number from O(h^-2) to O(h^-1). Returns the values of L on the
-    ``(lp, lx)`` pattern (diagonal last), as :func:`ichol0` does.
+    ``(lp, lx)`` pattern (diagonal last), as :func:`ichol0` does; with
+    ``shift`` s it factors A + s diag(A) (the retries of a breakdown).
     Raises FactorizationError on a pivot <= 0 or an unsymmetric pattern.
     """
     cdef double[::1] w = np.zeros(n)
@@ -93,6 +94,7 @@ def mic0(int n, int[::1] indptr, int[::1] indices, double[::1] data,
         for p in range(indptr[i], indptr[i + 1]):
             w[indices[p]] = data[p]
             mark[indices[p]] = i
+        w[i] *= 1.0 + shift
         dropped = 0.0
         for p in range(indptr[i], dpos[i]):
             k = indices[p]

@@ -122,10 +122,7 @@ class ICCG(LinearSolver):
         from ._ichol import ichol0, mic0
         if self.omega is None:
             return ichol0(n, self._ip, self._ix, d)
-        ip, ix, a = self._a
-        a = a.copy()
-        a[np.repeat(np.arange(n), np.diff(ip)) == ix] *= 1.0 + shift
-        return mic0(n, ip, ix, a, self._ip, self._ix, self.omega)
+        return mic0(n, *self._a, self._ip, self._ix, self.omega, shift)
 
     def setup(self, A):
         from ._ichol import lower_triangle, FactorizationError

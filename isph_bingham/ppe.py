@@ -39,6 +39,18 @@ def set_offsets(arrays):
     return off
 
 
+def overflow(arrays, counts, k, S):
+    """Raise StrideOverflowError for global row ``k`` (numbered over
+    ``arrays`` in order), naming the array, the particle and its count."""
+    off = np.cumsum([0] + counts)
+    a = int(np.searchsorted(off, k, side='right') - 1)
+    raise StrideOverflowError(
+        'particle %d of array %r has %d neighbours, more than the '
+        'row stride %d: particles are clustering; reduce the time '
+        'step or raise --ppe-stride'
+        % (k - off[a], arrays[a].name, arrays[a].ppe_nnz[k - off[a]], S))
+
+
 def strided_rows(arrays, S):
     """The strided rows of the real particles of ``arrays``, concatenated:
     ``(col, val, nnz, diag, counts)`` with ``S`` slots per row in ``col``
@@ -48,14 +60,7 @@ def strided_rows(arrays, S):
     counts = [pa.get_number_of_particles(real=True) for pa in arrays]
     nnz = np.concatenate([pa.ppe_nnz[:n] for pa, n in zip(arrays, counts)])
     if len(nnz) and nnz.max() > S:
-        k = int(np.argmax(nnz))
-        off = np.cumsum([0] + counts)
-        a = int(np.searchsorted(off, k, side='right') - 1)
-        raise StrideOverflowError(
-            'particle %d of array %r has %d neighbours, more than the '
-            'row stride %d: particles are clustering; reduce the time '
-            'step or raise --ppe-stride'
-            % (k - off[a], arrays[a].name, nnz[k], S))
+        overflow(arrays, counts, int(np.argmax(nnz)), S)
     col = np.concatenate([pa.ppe_col[:n * S] for pa, n in zip(arrays, counts)])
     val = np.concatenate([pa.ppe_val[:n * S] for pa, n in zip(arrays, counts)])
     diag = np.concatenate([pa.ppe_diag[:n] for pa, n in zip(arrays, counts)])
@@ -99,7 +104,7 @@ class PPESystem:
                   for pa, n in zip(arrays, counts)]
         ip, ix, data, b, unknown, over = assemble_rows(blocks, S)
         if over >= 0:
-            strided_rows(arrays, S)          # raises StrideOverflowError
+            overflow(arrays, counts, over, S)
         nu = len(b)
         A = sp.csr_matrix((data, ix, ip), shape=(nu, nu))
         A.has_canonical_format = True       # sorted, repeats summed
