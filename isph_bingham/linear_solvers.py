@@ -116,13 +116,16 @@ class ICCG(LinearSolver):
     shifts = (0.0, 1e-3, 1e-2, 1e-1)
     omega = None            # MIC(0) relaxation; None: plain IC(0)
 
-    def _factor(self, n, d, shift):
-        """L from the lower triangle ``d`` (diagonal already shifted)
-        or, for MIC(0), from all of A with the same shift."""
+    def _factor(self, n, lower, shift):
+        """L of A + shift diag(A): IC(0) from the lower triangle ``lower``
+        of A, or, with ``omega``, MIC(0) from all of A."""
         from ._ichol import ichol0, mic0
-        if self.omega is None:
-            return ichol0(n, self._ip, self._ix, d)
-        return mic0(n, *self._a, self._ip, self._ix, self.omega, shift)
+        if self.omega is not None:
+            return mic0(n, *self._a, self._ip, self._ix, self.omega, shift)
+        if shift:                          # (ichol0 works on its own copy)
+            lower = lower.copy()
+            lower[self._ip[1:] - 1] *= 1.0 + shift
+        return ichol0(n, self._ip, self._ix, lower)
 
     def setup(self, A):
         from ._ichol import lower_triangle, FactorizationError
@@ -134,16 +137,11 @@ class ICCG(LinearSolver):
         self._a = (A.indptr.astype(np.int32, copy=False),
                    A.indices.astype(np.int32, copy=False),
                    np.ascontiguousarray(A.data, dtype=np.float64))
-        self._ip, self._ix, data = lower_triangle(A.shape[0], *self._a)
-        diag_pos = self._ip[1:] - 1
+        self._ip, self._ix, lower = lower_triangle(A.shape[0], *self._a)
         self.shift = None
         for s in self.shifts:
-            d = data                       # ichol0 works on its own copy
-            if s:
-                d = data.copy()
-                d[diag_pos] *= 1.0 + s
             try:
-                self._L = self._factor(A.shape[0], d, s)
+                self._L = self._factor(A.shape[0], lower, s)
                 self.shift = s
                 return
             except FactorizationError as e:
@@ -163,9 +161,11 @@ class ICCG(LinearSolver):
 class MICCG(ICCG):
     """CG preconditioned by modified incomplete Cholesky, MIC(0)
     (Gustafsson 1978): the fill-in IC(0) drops is taken off the pivot
-    (times ``omega``), which keeps the row sums of the factorisation; on a
-    Poisson matrix that roughly halves the CG iterations at 1e4 unknowns
-    (benchmarks/ppe_scaling.py). Same shifted retries as :class:`ICCG`."""
+    (times ``omega``), which keeps the row sums of the factorisation. On
+    a 5-point Poisson matrix that roughly halves the CG iterations (tested
+    at 2500 unknowns); on the dam-break PPE it saves 10-15 % of them and is
+    no faster (benchmarks/ppe_scaling.py), so ``auto`` does not use it.
+    Same shifted retries as :class:`ICCG`."""
     name = 'miccg'
     omega = 0.95
 
@@ -226,9 +226,10 @@ class Direct(LinearSolver):
 class Auto(LinearSolver):
     """The default, chosen by measurement (benchmarks/ppe_scaling.py,
     benchmarks/results/ppe_scaling.json): ICCG below ``switch`` unknowns,
-    AMG-CG from there on. There ICCG was the faster up to 29 409 unknowns
-    (6.5 against 10.0 us per unknown) and AMG from 98 574 (5.8 against
-    12.8)."""
+    AMG-CG from there on. The switch was set where ICCG was the faster up
+    to 29 409 unknowns and AMG from 98 574 (commit e9939bc); the rerun of
+    the same script now in the JSON puts the crossover between 10 088 and
+    29 409 unknowns."""
     name = 'auto'
     switch = 50000
 

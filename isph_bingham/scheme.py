@@ -247,34 +247,35 @@ class ISPHBinghamScheme(Scheme):
         g = dict(gx=self.gx, gy=self.gy, gz=self.gz)
 
         viscous = []
-        lap = self.laplacian
-        if self.viscous_step in ('explicit', 'implicit'):
-            if self.solids:
-                viscous.append(Group(
-                    name='ghost_velocity', real=not self.periodic,
-                    equations=[eq.GhostVelocity(dest=s, sources=self.fluids)
-                               for s in self.solids]))
-        if lap:
+        if self.viscous_step != 'none' and self.solids:
+            viscous.append(Group(
+                name='ghost_velocity', real=not self.periodic,
+                equations=[eq.GhostVelocity(dest=s, sources=self.fluids)
+                           for s in self.solids]))
+        if self.laplacian:
+            # constant viscosity: one pass gives viscous term + gravity
             viscous.append(Group(name='viscous_laplacian', equations=[
                 eq.ViscousLaplacian(dest=f, sources=everything,
                                     eta=self.eta_p, **g)
                 for f in self.fluids]))
-        elif self.viscous_step in ('explicit', 'implicit'):
-            law = LAWS[self.rheology]
-            viscous.append(Group(
-                name='strain_rate_stress', update_nnps=self.periodic,
-                equations=[eq.StrainRateStress(
-                    dest=d, sources=everything, tau_y=self.tau_y,
-                    eta_p=self.eta_p, beta=self.beta, law=law,
-                    m_reg=self.m_reg, dim=self.dim) for d in everything]))
-        if self.viscous_step == 'explicit' and not lap:
-            viscous.append(Group(name='stress_divergence', equations=[
-                eq.StressDivergence(dest=f, sources=everything, dim=self.dim,
-                                    **g)
-                for f in self.fluids]))
-        elif not lap:
-            viscous.append(Group(name='body_force', equations=[
-                eq.BodyForce(dest=f, sources=None, **g) for f in self.fluids]))
+        else:
+            if self.viscous_step != 'none':
+                law = LAWS[self.rheology]
+                viscous.append(Group(
+                    name='strain_rate_stress', update_nnps=self.periodic,
+                    equations=[eq.StrainRateStress(
+                        dest=d, sources=everything, tau_y=self.tau_y,
+                        eta_p=self.eta_p, beta=self.beta, law=law,
+                        m_reg=self.m_reg, dim=self.dim) for d in everything]))
+            if self.viscous_step == 'explicit':
+                viscous.append(Group(name='stress_divergence', equations=[
+                    eq.StressDivergence(dest=f, sources=everything,
+                                        dim=self.dim, **g)
+                    for f in self.fluids]))
+            else:
+                viscous.append(Group(name='body_force', equations=[
+                    eq.BodyForce(dest=f, sources=None, **g)
+                    for f in self.fluids]))
         if self.viscous_step == 'implicit':
             viscous.append(Group(name='viscous_rows', equations=[
                 eq.ViscousRows(dest=f, sources=everything,
@@ -341,14 +342,13 @@ class ISPHBinghamScheme(Scheme):
     def setup_properties(self, particles, clean=False):
         n0 = self.lattice_n0()
         S = self.stride()
+        # the one-pass Laplacian computes no strain rate and no stress
+        strain = not self.laplacian
         common = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'rho', 'h', 'p', 'gid',
-                  'tag', {'name': 'pid', 'type': 'int'}, 'n',
-                  {'name': 'gradv', 'stride': 9}, {'name': 'tau', 'stride': 9},
-                  'Pi', 'eta_eff', 'yielded', 'wsum']
-        if self.laplacian:     # no strain rate, no stress: less memory
-            common = [c for c in common if c not in ('Pi', 'yielded') and
-                      not (isinstance(c, dict) and c['name'] in ('gradv',
-                                                                 'tau'))]
+                  'tag', {'name': 'pid', 'type': 'int'}, 'n'] + (
+            [{'name': 'gradv', 'stride': 9}, {'name': 'tau', 'stride': 9},
+             'Pi', 'eta_eff', 'yielded', 'wsum'] if strain else
+            ['eta_eff', 'wsum'])
         ppe_props = ['surf', 'ppe_diag', 'ppe_rhs', 'divu', 'n_ref', 'nf',
                      {'name': 'ppe_nnz', 'type': 'int'},
                      {'name': 'ppe_col', 'stride': S, 'type': 'int'},
@@ -376,9 +376,8 @@ class ISPHBinghamScheme(Scheme):
             if pa.name in self.boundaries:
                 out += ['n_ref', 'surf']
             if pa.name in self.fluids:
-                # (the one-pass Laplacian computes no strain rate)
-                out += (['eta_eff', 'surf'] if self.laplacian else
-                        ['Pi', 'eta_eff', 'yielded', 'surf'])
+                out += (['Pi', 'eta_eff', 'yielded', 'surf'] if strain else
+                        ['eta_eff', 'surf'])
                 for extra in ('layer', 'tracer'):
                     if extra in pa.properties:
                         out.append(extra)
