@@ -3,7 +3,8 @@
 The matrices are the pressure Poisson systems of our dam break (column
 L = 1 x 2L in a 4L tank, walls and free surface) at its third step,
 assembled by the scheme itself at dx from 0.045 to 0.0032 m, i.e. 1e3 to
-2e5 unknowns. Each solver (isph_bingham.linear_solvers.SOLVERS) solves each
+2e5 unknowns, in the order the scheme gives them to the solver (reverse
+Cuthill-McKee, the default --ppe-order). Each solver (isph_bingham.linear_solvers.SOLVERS) solves each
 system from a zero initial guess to ||b - Ax|| / ||b|| <= 1e-6; setup and
 solve times are the median of --repeat runs, one process, serial.
 
@@ -65,7 +66,9 @@ def measure(A, b, name, repeat):
     from isph_bingham.linear_solvers import get_solver
     setups, solves = [], []
     for _ in range(repeat):
-        s = get_solver(name, tol=1e-6, maxiter=5000)
+        # the dumped matrices are in the PPE's own (reverse Cuthill-McKee)
+        # order, as a run hands them to the solver
+        s = get_solver(name, tol=1e-6, maxiter=5000, ordered=True)
         x, info = s.solve(A, b)
         setups.append(info.setup_time)
         solves.append(info.solve_time)

@@ -153,7 +153,33 @@ cdef void _transpose(int nr, int nc, int[::1] ip, int[::1] ix,
     tp[0] = 0
 
 
-def assemble_rows(list blocks, int S):
+cdef void _transpose_renumbered(int n, int[::1] ip, int[::1] ix,
+                               double[::1] a, int[::1] order, int[::1] inv,
+                               int[::1] tp, int[::1] tx,
+                               double[::1] ta) noexcept nogil:
+    """Transpose of the n x n CSR matrix with rows and columns renumbered
+    (old index ``order[k]`` becomes ``k``, ``inv`` its inverse), by
+    counting, visiting the rows in the new order: the rows of the result
+    have their column indices in increasing order."""
+    cdef int k, i, p, c, q
+    for p in range(ip[n]):
+        tp[inv[ix[p]] + 1] += 1
+    for c in range(n):
+        tp[c + 1] += tp[c]
+    for k in range(n):
+        i = order[k]
+        for p in range(ip[i], ip[i + 1]):
+            c = inv[ix[p]]
+            q = tp[c]
+            tx[q] = k
+            ta[q] = a[p]
+            tp[c] = q + 1
+    for c in range(n, 0, -1):
+        tp[c] = tp[c - 1]
+    tp[0] = 0
+
+
+def assemble_rows(list blocks, int S, bint reorder=False):
     """CSR of the reduced PPE matrix, its source and the unknowns, straight
     from the strided rows of each particle array (no concatenation).
 
@@ -169,10 +195,14 @@ def assemble_rows(list blocks, int S):
     are sorted in each row (two counting transposes) and repeated columns
     summed.
 
-    Returns ``(indptr, indices, data, b, unknown, overflow)``: int32
-    indices, ``b`` the source of the unknowns, ``unknown`` a bool mask over
-    all rows, ``overflow`` the first row with more than ``S`` neighbours
-    (-1 if none; the matrix is then not built).
+    With ``reorder`` the unknowns are renumbered in reverse Cuthill-McKee
+    order (SciPy, on the unsorted rows; the renumbering is done by the
+    first of the two transposes, so it costs only the ordering itself).
+
+    Returns ``(indptr, indices, data, b, rows, overflow)``: int32 indices,
+    ``b`` the source of the unknowns, ``rows`` the global row (int32) of
+    each unknown in matrix order, ``overflow`` the first row with more
+    than ``S`` neighbours (-1 if none; the matrix is then not built).
     """
     cdef Py_ssize_t nb = len(blocks), a, i, k, N = 0, off, n
     cdef int r, c, cj, nu = 0, pos, q, start, last
@@ -244,15 +274,28 @@ def assemble_rows(list blocks, int S):
                     pos += 1
                 ip[r + 1] = pos
         off += n
+    # unknown k (particle order) is row inv[k] of the matrix
+    order_np = np.arange(nu, dtype=np.int32)
+    if reorder and nu > 1:
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
+        order_np = np.ascontiguousarray(reverse_cuthill_mckee(
+            csr_matrix((a_np[:pos], ix_np[:pos], ip_np), shape=(nu, nu)),
+            symmetric_mode=True), dtype=np.int32)
+    inv_np = np.empty(nu, dtype=np.int32)
+    cdef int[::1] order = order_np, inv = inv_np
+    for r in range(nu):
+        inv[order[r]] = r
     # sort the columns: transpose twice (each leaves its rows sorted; the
-    # neighbour lists come cell by cell, far from sorted)
+    # neighbour lists come cell by cell, far from sorted); the first one
+    # visits the rows in matrix order and renumbers the columns
     tp_np = np.zeros(nu + 1, dtype=np.int32)
     tx_np = np.empty(pos, dtype=np.int32)
     ta_np = np.empty(pos, dtype=np.float64)
     cdef int[::1] tp = tp_np, tx = tx_np
     cdef double[::1] ta = ta_np
     with nogil:
-        _transpose(nu, nu, ip, ix, dat, tp, tx, ta)
+        _transpose_renumbered(nu, ip, ix, dat, order, inv, tp, tx, ta)
         for r in range(nu + 1):
             ip[r] = 0
         _transpose(nu, nu, tp, tx, ta, ip, ix, dat)
@@ -274,7 +317,9 @@ def assemble_rows(list blocks, int S):
         ip[nu] = q
     # views, not copies: the unused tail (Dirichlet and wall columns) is
     # small beside a copy of the whole matrix
-    return (ip_np, ix_np[:q], a_np[:q], b_np, unknown_np.view(np.bool_), -1)
+    rows_np = np.flatnonzero(unknown_np).astype(np.int32)[order_np]
+    bo_np = b_np[order_np]
+    return ip_np, ix_np[:q], a_np[:q], bo_np, rows_np, -1
 
 
 def lower_triangle(int n, int[::1] indptr, int[::1] indices,
@@ -390,5 +435,173 @@ def pcg_ic0(int n, int[::1] ip, int[::1] ix, double[::1] a,
             beta_ = rz_new / rz
             for i in range(n):
                 p[i] = z[i] + beta_ * p[i]
+        rz = rz_new
+    return maxiter, False
+
+
+# ---------------------------------------------------------------------------
+# CG with a modified diagonal incomplete Cholesky preconditioner applied by
+# Eisenstat's trick: M = P D^-1 P^T with P = D + (strict lower part of A),
+# so the preconditioned operator P^-1 A P^-T costs two triangular sweeps
+# over A's own entries and no product with A (Eisenstat 1981).
+# ---------------------------------------------------------------------------
+def permute(int n, int[::1] ip, int[::1] ix, double[::1] a,
+            int[::1] order):
+    """CSR of ``A[order][:, order]`` with sorted columns (``order[k]`` is
+    the old index of new row k): two counting transposes, the first of
+    which renumbers. Returns (indptr, indices, data) as int32, int32,
+    float64."""
+    inv_np = np.empty(n, dtype=np.int32)
+    cdef int[::1] inv = inv_np
+    cdef int k
+    for k in range(n):
+        inv[order[k]] = k
+    tp_np = np.zeros(n + 1, dtype=np.int32)
+    tx_np = np.empty(ip[n], dtype=np.int32)
+    ta_np = np.empty(ip[n], dtype=np.float64)
+    pp_np = np.zeros(n + 1, dtype=np.int32)
+    px_np = np.empty(ip[n], dtype=np.int32)
+    pa_np = np.empty(ip[n], dtype=np.float64)
+    cdef int[::1] tp = tp_np, tx = tx_np, pp = pp_np, px = px_np
+    cdef double[::1] ta = ta_np, pa = pa_np
+    with nogil:
+        _transpose_renumbered(n, ip, ix, a, order, inv, tp, tx, ta)
+        _transpose(n, n, tp, tx, ta, pp, px, pa)
+    return pp_np, px_np, pa_np
+
+
+def mdic(int n, int[::1] ip, int[::1] ix, double[::1] a, double omega,
+         double shift=0.0):
+    """Modified diagonal incomplete Cholesky of a symmetric CSR matrix with
+    sorted columns: the diagonal D of M = (D + L) D^-1 (D + L^T), L the
+    strict lower part of A (its off-diagonals are A's own).
+
+    d_i = (1 + shift) a_ii - sum_{j<i} a_ij [(1 - omega) a_ij
+    + omega sum_{k>j} a_jk] / d_j: omega = 0 matches the diagonal of A
+    (DIC), omega = 1 its row sums (MDIC). Returns (dpos, d): the position
+    of each diagonal entry in ``ix`` and D. Raises FactorizationError on a
+    pivot <= 0 or a missing diagonal.
+    """
+    dpos_np = np.empty(n, dtype=np.int32)
+    d_np = np.empty(n)
+    cdef int[::1] dpos = dpos_np
+    cdef double[::1] d = d_np
+    cdef double[::1] up = np.empty(n)
+    cdef int i, p, j
+    cdef double s
+    for i in range(n):
+        p = ip[i]
+        while p < ip[i + 1] and ix[p] < i:
+            p += 1
+        if p == ip[i + 1] or ix[p] != i:
+            raise FactorizationError('row %d has no diagonal entry' % i)
+        dpos[i] = p
+        s = 0.0
+        for p in range(dpos[i] + 1, ip[i + 1]):
+            s += a[p]
+        up[i] = s                # row sum of the strict upper part
+    for i in range(n):
+        s = (1.0 + shift) * a[dpos[i]]
+        for p in range(ip[i], dpos[i]):
+            j = ix[p]
+            s -= a[p] * ((1.0 - omega) * a[p] + omega * up[j]) / d[j]
+        if not s > 0.0:
+            raise FactorizationError(
+                'non-positive pivot %.3e in row %d' % (s, i))
+        d[i] = s
+    return dpos_np, d_np
+
+
+def pcg_eisenstat(int n, int[::1] ip, int[::1] ix, double[::1] a,
+                  int[::1] dpos, double[::1] d, double[::1] b, double[::1] x,
+                  double tol, int maxiter):
+    """CG on A x = b preconditioned by M = (D + L) D^-1 (D + L^T), in place
+    of ``x``; (dpos, d) from :func:`mdic`.
+
+    CG runs on P^-1 A P^-T (P = D + L), whose product is two sweeps:
+    w = P^-T v, then P^-1 (v + (diag A - 2 D) w) + w. The stopping test is
+    the true relative residual ||b - A x|| <= tol ||b|| of every solver
+    here: it is computed (one product with A) whenever the transformed
+    residual has fallen by the factor the true one needs, and the target
+    of the transformed residual is lowered until the true one passes.
+    Returns (iterations, converged).
+    """
+    cdef double[::1] rh = np.empty(n), ph = np.empty(n), w = np.empty(n)
+    cdef double[::1] t = np.empty(n), y = np.empty(n)
+    cdef double[::1] dinv = np.empty(n), K = np.empty(n)
+    cdef int i, it, p
+    cdef double nb = 0.0, rr, rz, rz_new, pq, alpha, beta_, target, th, s
+    for i in range(n):
+        nb += b[i] * b[i]
+        dinv[i] = 1.0 / d[i]
+        K[i] = a[dpos[i]] - 2.0 * d[i]
+    nb = sqrt(nb)
+    if nb == 0.0:
+        for i in range(n):
+            x[i] = 0.0
+        return 0, True
+    target = tol * nb
+    with nogil:
+        _matvec(n, ip, ix, a, x, t)
+        rr = 0.0
+        for i in range(n):
+            t[i] = b[i] - t[i]
+            rr += t[i] * t[i]
+    if sqrt(rr) <= target:
+        return 0, True
+    with nogil:
+        # rh = P^-1 r, ph = D rh
+        th = 0.0
+        rz = 0.0
+        for i in range(n):
+            s = t[i]
+            for p in range(ip[i], dpos[i]):
+                s -= a[p] * rh[ix[p]]
+            rh[i] = s * dinv[i]
+            ph[i] = d[i] * rh[i]
+            th += rh[i] * rh[i]
+            rz += rh[i] * ph[i]
+    th = sqrt(th) * target / sqrt(rr)
+    for it in range(1, maxiter + 1):
+        with nogil:
+            # w = P^-T ph, t = ph + K w
+            for i in range(n - 1, -1, -1):
+                s = ph[i]
+                for p in range(dpos[i] + 1, ip[i + 1]):
+                    s -= a[p] * w[ix[p]]
+                w[i] = s * dinv[i]
+                t[i] = ph[i] + K[i] * w[i]
+            # y = P^-1 t; q = y + w = P^-1 A P^-T ph
+            pq = 0.0
+            for i in range(n):
+                s = t[i]
+                for p in range(ip[i], dpos[i]):
+                    s -= a[p] * y[ix[p]]
+                y[i] = s * dinv[i]
+                pq += ph[i] * (y[i] + w[i])
+        if not pq > 0.0:
+            return it, False
+        alpha = rz / pq
+        with nogil:
+            rr = 0.0
+            rz_new = 0.0
+            for i in range(n):
+                x[i] += alpha * w[i]          # x = x0 + P^-T (sum alpha ph)
+                rh[i] -= alpha * (y[i] + w[i])
+                rr += rh[i] * rh[i]
+                rz_new += d[i] * rh[i] * rh[i]
+        if sqrt(rr) <= th:
+            with nogil:
+                _matvec(n, ip, ix, a, x, t)
+                rr = 0.0
+                for i in range(n):
+                    rr += (b[i] - t[i]) * (b[i] - t[i])
+            if sqrt(rr) <= target:
+                return it, True
+            th *= 0.5 * target / sqrt(rr)
+        beta_ = rz_new / rz
+        with nogil:
+            for i in range(n):
+                ph[i] = d[i] * rh[i] + beta_ * ph[i]
         rz = rz_new
     return maxiter, False

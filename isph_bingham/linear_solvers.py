@@ -73,9 +73,12 @@ class LinearSolver:
     """Base class: ``setup(A)`` once per matrix, then ``solve(b, x0)``."""
     name = 'base'
 
-    def __init__(self, tol=1e-6, maxiter=2000):
+    def __init__(self, tol=1e-6, maxiter=2000, ordered=False):
         self.tol = float(tol)
         self.maxiter = int(maxiter)
+        # the caller has already put the unknowns in a bandwidth-reducing
+        # order (the PPE does, see ppe.PPESystem): do not reorder again
+        self.ordered = bool(ordered)
         self.A = None
 
     def setup(self, A):
@@ -163,11 +166,80 @@ class MICCG(ICCG):
     (Gustafsson 1978): the fill-in IC(0) drops is taken off the pivot
     (times ``omega``), which keeps the row sums of the factorisation. On
     a 5-point Poisson matrix that roughly halves the CG iterations (tested
-    at 2500 unknowns); on the dam-break PPE it saves 10-15 % of them and is
-    no faster (benchmarks/ppe_scaling.py), so ``auto`` does not use it.
+    at 2500 unknowns). On the dam-break PPE it saves 10-15 % of them in
+    particle order and about half in reverse Cuthill-McKee order
+    (benchmarks/ppe_scaling.py), where ``auto`` uses it from 2e4 unknowns.
     Same shifted retries as :class:`ICCG`."""
     name = 'miccg'
     omega = 0.95
+
+
+class MDICCG(LinearSolver):
+    """CG preconditioned by modified diagonal incomplete Cholesky (MDIC),
+    applied with Eisenstat's trick, on the matrix reordered by reverse
+    Cuthill-McKee (SciPy).
+
+    M = (D + L) D^-1 (D + L^T) keeps A's own off-diagonals (L is A's strict
+    lower part); only the diagonal D is computed, with ``omega`` of the
+    dropped fill taken off it as in MIC(0). Eisenstat's trick then makes a
+    preconditioned product cost two triangular sweeps over A, where ICCG
+    needs a product with A and two sweeps over its factor. The ordering
+    matters: in the particle order (fluid first, then the wall particles)
+    MDIC needs about 1.4x IC(0)'s iterations, after reverse Cuthill-McKee
+    about as many (55 against 61-67 on a dam-break PPE of 10 115 unknowns,
+    omega = 0.97). Needs a symmetric A (the PPE's). Breakdown (a pivot
+    <= 0) is retried with plain DIC and then with shifts, as in
+    :class:`ICCG`.
+    """
+    name = 'mdiccg'
+    omega = 0.97
+    retries = ((None, 0.0), (0.0, 0.0), (0.0, 1e-2), (0.0, 1e-1))
+
+    def setup(self, A):
+        from scipy.sparse.csgraph import reverse_cuthill_mckee
+        from ._ichol import permute, mdic, FactorizationError
+        if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
+            A = sp.csr_matrix(A)
+            A.sum_duplicates()
+        self.A = A
+        n = A.shape[0]
+        a = (A.indptr.astype(np.int32, copy=False),
+             A.indices.astype(np.int32, copy=False),
+             np.ascontiguousarray(A.data, dtype=np.float64))
+        if self.ordered:
+            self._order, self._a = None, a
+        else:
+            self._order = np.ascontiguousarray(
+                reverse_cuthill_mckee(A, symmetric_mode=True),
+                dtype=np.int32)
+            self._a = permute(n, *a, self._order)
+        for omega, shift in self.retries:
+            try:
+                self._dpos, self._d = mdic(
+                    n, *self._a, self.omega if omega is None else omega,
+                    shift)
+                return
+            except FactorizationError as e:
+                err = e
+        raise PPESolverError('mdiccg: diagonal factorisation failed: %s'
+                             % err)
+
+    def _solve(self, b, x0):
+        from ._ichol import pcg_eisenstat
+        o = self._order
+        if o is None:
+            x = np.array(x0, dtype=np.float64, copy=True)
+            return (x,) + pcg_eisenstat(
+                len(b), *self._a, self._dpos, self._d,
+                np.ascontiguousarray(b, dtype=np.float64), x, self.tol,
+                self.maxiter)
+        xp = np.ascontiguousarray(x0[o], dtype=np.float64)
+        its, ok = pcg_eisenstat(len(b), *self._a, self._dpos, self._d,
+                                np.ascontiguousarray(b[o], dtype=np.float64),
+                                xp, self.tol, self.maxiter)
+        x = np.empty_like(xp)
+        x[o] = xp
+        return x, its, ok
 
 
 class JacobiCG(LinearSolver):
@@ -225,17 +297,22 @@ class Direct(LinearSolver):
 
 class Auto(LinearSolver):
     """The default, chosen by measurement (benchmarks/ppe_scaling.py,
-    benchmarks/results/ppe_scaling.json): ICCG below ``switch`` unknowns,
-    AMG-CG from there on. The switch was set where ICCG was the faster up
-    to 29 409 unknowns and AMG from 98 574 (commit e9939bc); the rerun of
-    the same script now in the JSON puts the crossover between 10 088 and
-    29 409 unknowns."""
+    benchmarks/results/ppe_scaling.json, matrices in reverse Cuthill-McKee
+    order as a run gives them): MDIC-CG below ``switch_mic`` unknowns,
+    MIC(0)-CG up to ``switch``, AMG-CG from there on. In that order MDIC-CG
+    was the fastest at 974 to 10 088 unknowns, MIC(0)-CG at 29 409 (1.7
+    against 2.1 us per unknown, two runs), the two and AMG about equal at
+    59 174 and AMG the fastest from 98 574."""
     name = 'auto'
+    switch_mic = 20000
     switch = 50000
 
     def setup(self, A):
-        cls = AMGCG if A.shape[0] >= self.switch else ICCG
-        self.chosen = cls(tol=self.tol, maxiter=self.maxiter)
+        n = A.shape[0]
+        cls = (AMGCG if n >= self.switch else
+               MICCG if n >= self.switch_mic else MDICCG)
+        self.chosen = cls(tol=self.tol, maxiter=self.maxiter,
+                          ordered=self.ordered)
         self.chosen.setup(A)
         self.A = A
 
@@ -243,15 +320,16 @@ class Auto(LinearSolver):
         return self.chosen._solve(b, x0)
 
 
-SOLVERS = {cls.name: cls for cls in (ICCG, MICCG, JacobiCG, AMGCG, Direct,
-                                      Auto)}
+SOLVERS = {cls.name: cls for cls in (ICCG, MICCG, MDICCG, JacobiCG, AMGCG,
+                                      Direct, Auto)}
 
 
-def get_solver(name, tol=1e-6, maxiter=2000):
-    """Solver instance by registry name; unknown names are a ValueError."""
+def get_solver(name, tol=1e-6, maxiter=2000, ordered=False):
+    """Solver instance by registry name; unknown names are a ValueError.
+    ``ordered``: the matrices will come in a bandwidth-reducing order."""
     try:
         cls = SOLVERS[name]
     except KeyError:
         raise ValueError('unknown PPE solver %r; choose one of %s'
                          % (name, ', '.join(sorted(SOLVERS))))
-    return cls(tol=tol, maxiter=maxiter)
+    return cls(tol=tol, maxiter=maxiter, ordered=ordered)

@@ -4,9 +4,12 @@
 particle, its off-diagonal coefficients into the strided properties
 ``ppe_col``/``ppe_val``, the diagonal into ``ppe_diag``, the source into
 ``ppe_rhs`` and the free-surface flag into ``surf``. Here the rows of all
-arrays are gathered with vectorised NumPy, the Dirichlet (``surf = 1``,
-p = 0) unknowns are eliminated, which leaves a symmetric positive definite
-matrix, and the system is solved by a solver from :mod:`linear_solvers`.
+arrays are gathered in compiled code, the Dirichlet (``surf = 1``, p = 0)
+unknowns are eliminated, which leaves a symmetric positive definite
+matrix, the unknowns are numbered in reverse Cuthill-McKee order (an
+incomplete factorisation in that order is a better preconditioner than in
+the particle order, where the wall particles come after all the fluid),
+and the system is solved by a solver from :mod:`linear_solvers`.
 """
 import time
 
@@ -85,43 +88,50 @@ class PPESystem:
     """Assemble and solve the PPE of the given particle arrays each step."""
 
     def __init__(self, solver='iccg', tol=1e-6, maxiter=2000, stride=64,
-                 clamp_negative=False):
-        self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
+                 clamp_negative=False, order='rcm'):
+        if order not in ('rcm', 'particles'):
+            raise ValueError('PPE order must be rcm or particles, not %r'
+                             % (order,))
+        self.reorder = order == 'rcm'
+        self.solver = get_solver(solver, tol=tol, maxiter=maxiter,
+                                 ordered=self.reorder)
         self.stride = int(stride)
         self.clamp_negative = bool(clamp_negative)
         self.history = []      # one row per solve, see `stats`
         self.last_matrix = None
 
     def assemble(self, arrays):
-        """Return ``(A, b, unknown, counts)`` for the real particles; A in
-        CSR with sorted columns, built in compiled code straight from the
-        strided rows (:func:`isph_bingham._ichol.assemble_rows`)."""
+        """Return ``(A, b, rows, counts)`` for the real particles: A in CSR
+        with sorted columns, built in compiled code straight from the
+        strided rows (:func:`isph_bingham._ichol.assemble_rows`), its
+        unknowns in reverse Cuthill-McKee order (``order='rcm'``) or in
+        particle order; ``rows[k]`` is the global row (particle) of
+        unknown k."""
         from ._ichol import assemble_rows
         S = self.stride
         counts = [pa.get_number_of_particles(real=True) for pa in arrays]
         blocks = [(pa.ppe_col[:n * S], pa.ppe_val[:n * S], pa.ppe_nnz[:n],
                    pa.ppe_diag[:n], pa.ppe_rhs[:n], pa.surf[:n])
                   for pa, n in zip(arrays, counts)]
-        ip, ix, data, b, unknown, over = assemble_rows(blocks, S)
+        ip, ix, data, b, rows, over = assemble_rows(blocks, S, self.reorder)
         if over >= 0:
             overflow(arrays, counts, over, S)
         nu = len(b)
         A = sp.csr_matrix((data, ix, ip), shape=(nu, nu))
         A.has_canonical_format = True       # sorted, repeats summed
-        return A, b, unknown, counts
+        return A, b, rows, counts
 
     def solve(self, arrays, t=0.0, dt=0.0):
         """Assemble, solve and write ``p`` on every array (ghosts included)."""
         t0 = time.perf_counter()
-        A, b, unknown, counts = self.assemble(arrays)
+        A, b, rows, counts = self.assemble(arrays)
         t1 = time.perf_counter()
         p_old = np.concatenate([pa.p[:n] for pa, n in zip(arrays, counts)])
-        x0 = p_old[unknown]
-        p = np.zeros(len(unknown))
+        p = np.zeros(len(p_old))
         info = None
         if len(b):
-            x, info = self.solver.solve(A, b, x0)
-            p[unknown] = x
+            x, info = self.solver.solve(A, b, p_old[rows])
+            p[rows] = x
         if self.clamp_negative:
             np.maximum(p, 0.0, out=p)
         start = 0

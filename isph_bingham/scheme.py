@@ -45,8 +45,12 @@ PARAMETERS = {
                          'when tau_y = 0)', ('auto', 'stress', 'laplacian')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
-    'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: iccg below 5e4 '
-                   'unknowns, amg above)', None),
+    'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: mdiccg below 2e4 '
+                   'unknowns, miccg below 5e4, amg above)', None),
+    'ppe_order': (str, 'rcm', '-',
+                  'numbering of the PPE unknowns: rcm (reverse Cuthill-'
+                  'McKee, SciPy) or particles (particle-array order)',
+                  ('rcm', 'particles')),
     'ppe_tol': (float, 1e-6, '-', 'PPE relative residual tolerance',
                 (0, 1, True)),
     'ppe_maxiter': (int, 2000, '-', 'PPE iteration limit', (0, None, True)),
@@ -205,7 +209,7 @@ class ISPHBinghamScheme(Scheme):
         integrator.ppe = PPESystem(
             solver=self.ppe_solver, tol=self.ppe_tol,
             maxiter=self.ppe_maxiter, stride=self.stride(),
-            clamp_negative=self.clamp_negative)
+            clamp_negative=self.clamp_negative, order=self.ppe_order)
         integrator.viscous = None
         if self.viscous_step == 'implicit':
             integrator.viscous = ViscousSystem(

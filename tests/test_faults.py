@@ -59,7 +59,7 @@ def test_ppe_non_convergence_names_step_time_residual_and_solver(tmp_path):
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1, p.stderr
     msg = lines[0]
-    assert msg.startswith('error: step 1 (t = 0 s): iccg did not converge: '
+    assert msg.startswith('error: step 1 (t = 0 s): mdiccg did not converge: '
                           'relative residual'), msg
     assert 'after 2 iterations' in msg and 'tolerance 1.0e-06' in msg
 

@@ -46,7 +46,7 @@ def test_every_solver_solves_a_manufactured_system(name):
     assert info.residual == pytest.approx(relative_residual(A, x, b))
     assert info.residual <= 1e-8
     assert np.abs(x - x_true).max() < 1e-5
-    assert info.solver == (name if name != 'auto' else 'iccg')
+    assert info.solver == (name if name != 'auto' else 'mdiccg')
     assert info.n == len(b)
 
 
@@ -81,6 +81,64 @@ def test_mic0_keeps_the_row_sums_and_needs_fewer_iterations_than_ic0():
     assert im.iterations <= 0.7 * ii.iterations, (im, ii)
 
 
+def mdic_preconditioner(solver, n):
+    """M = (D + L) D^-1 (D + L^T) of a set-up mdiccg, in its own order."""
+    ip, ix, a = solver._a
+    P = sp.csr_matrix((a, ix, ip), shape=(n, n))
+    L = sp.tril(P, k=-1)
+    DL = L + sp.diags(solver._d)
+    return (DL @ sp.diags(1.0 / solver._d) @ DL.T).toarray(), P
+
+
+def test_mdic_keeps_the_diagonal_or_the_row_sums_of_the_reordered_matrix():
+    # Given the 5-point Poisson matrix, set up by mdiccg
+    A = poisson2d(12)
+    n = A.shape[0]
+    e = np.ones(n)
+    for omega, kept in ((0.0, 'diagonal'), (1.0, 'row sums')):
+        s = get_solver('mdiccg')
+        s.omega = omega
+        s.setup(A)
+        M, P = mdic_preconditioner(s, n)
+        o = s._order
+        # Then its matrix is A in the reverse Cuthill-McKee order
+        assert sorted(o) == list(range(n))
+        assert abs(P - A[o][:, o]).max() == 0.0
+        # And M = (D + L) D^-1 (D + L^T), L the strict lower part of that
+        # matrix, keeps by omega its diagonal (DIC) or its row sums (MDIC)
+        if kept == 'diagonal':
+            assert np.allclose(np.diag(M), P.diagonal(), rtol=1e-13)
+        else:
+            assert np.allclose(M @ e, P @ e, atol=1e-12)
+
+
+def test_mdiccg_reorders_a_scrambled_matrix_and_then_needs_fewer_iterations():
+    # Given the Poisson matrix with its unknowns scrambled (a fixed
+    # golden-ratio permutation, no random numbers)
+    A0 = poisson2d(30)
+    n = A0.shape[0]
+    scramble = np.argsort(np.modf(np.arange(n) * 0.6180339887498949)[0])
+    A = A0[scramble][:, scramble].tocsr()
+    b = A @ np.ones(n)
+    # When solved by mdiccg, which reorders it (reverse Cuthill-McKee), and
+    # by mdiccg told the matrix is already ordered
+    _, own = get_solver('mdiccg', tol=1e-8).solve(A, b)
+    x, kept = get_solver('mdiccg', tol=1e-8, ordered=True).solve(A, b)
+    # Then both solve it, and the reordered one needs clearly fewer
+    # iterations
+    assert kept.residual <= 1e-8 and np.allclose(x, 1.0)
+    assert own.iterations < 0.8 * kept.iterations, (own, kept)
+
+
+def test_mdiccg_on_the_real_ppe_takes_about_as_many_iterations_as_iccg():
+    A, b = real_ppe()
+    _, ic = get_solver('iccg', tol=1e-8).solve(A, b)
+    _, im = get_solver('mdiccg', tol=1e-8).solve(A, b)
+    # MDIC needs at most 1.1 x IC(0)'s iterations, and each costs two
+    # sweeps over A instead of a product with A and two sweeps over L
+    assert im.iterations <= 1.1 * ic.iterations, (im, ic)
+
+
 def test_warm_start_from_the_solution_takes_no_iteration():
     A = poisson2d(20)
     x_true = np.linspace(0, 1, A.shape[0])
@@ -95,11 +153,14 @@ def test_non_convergence_is_a_named_error_with_the_numbers():
         get_solver('iccg', tol=1e-12, maxiter=2).solve(A, np.ones(900))
 
 
-def test_auto_picks_iccg_for_small_and_amg_for_large_systems():
+def test_auto_picks_mdiccg_then_miccg_then_amg_by_size():
     s = get_solver('auto')
     s.setup(poisson2d(10))
-    assert s.chosen.name == 'iccg'
-    s.switch = 50
+    assert s.chosen.name == 'mdiccg'
+    s.switch_mic = 50
+    s.setup(poisson2d(10))
+    assert s.chosen.name == 'miccg'
+    s.switch = 100
     s.setup(poisson2d(10))
     assert s.chosen.name == 'amg'
 

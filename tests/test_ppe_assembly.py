@@ -73,8 +73,12 @@ def reference(arrs):
 
 def test_compiled_assembly_equals_scipy():
     arrs = arrays()
-    A, b, unknown, counts = PPESystem(stride=S).assemble(arrs)
+    A, b, rows, counts = PPESystem(stride=S, order='particles').assemble(
+        arrs)
     R, rb, ru = reference(arrs)
+    unknown = np.zeros(len(ru), dtype=bool)
+    unknown[rows] = True
+    assert np.array_equal(rows, np.flatnonzero(ru))     # particle order
     assert counts == [37, 23]
     assert np.array_equal(unknown, ru) and 0 < unknown.sum() < 60
     assert np.array_equal(b, rb)
@@ -90,13 +94,35 @@ def test_compiled_assembly_equals_scipy():
     assert len(np.unique(pairs)) < len(pairs)
 
 
+def test_rcm_assembly_is_the_same_system_renumbered():
+    # Given the same rows, assembled in reverse Cuthill-McKee order
+    arrs = arrays()
+    A, b, rows, _ = PPESystem(stride=S).assemble(arrs)
+    R, rb, ru = reference(arrs)
+    # Then unknown k is particle rows[k]: A and b are the reference's
+    # renumbered, with sorted columns, and the order is not the identity
+    perm = np.searchsorted(np.flatnonzero(ru), rows)
+    assert sorted(perm) == list(range(len(rb)))
+    assert not np.array_equal(perm, np.arange(len(rb)))
+    assert np.array_equal(b, rb[perm])
+    assert abs(A - R[perm][:, perm]).max() < 1e-14
+    assert all(np.all(np.diff(A.indices[A.indptr[i]:A.indptr[i + 1]]) > 0)
+               for i in range(A.shape[0]))
+    # And its bandwidth is smaller than in particle order
+    def bandwidth(M):
+        C = M.tocoo()
+        return np.abs(C.row - C.col).max()
+    assert bandwidth(A) < bandwidth(R)
+
+
 def test_closed_domain_pins_row_zero():
     arrs = arrays(5)
     for a in arrs:
         a.surf[:] = 0.0
         a.ppe_diag[:] = 10.0
-    A, b, unknown, _ = PPESystem(stride=S).assemble(arrs)
-    assert not unknown[0] and unknown[1:].all() and A.shape == (59, 59)
+    A, b, rows, _ = PPESystem(stride=S).assemble(arrs)
+    assert 0 not in rows and sorted(rows) == list(range(1, 60))
+    assert A.shape == (59, 59)
 
 
 def test_stride_overflow_is_an_error_naming_the_particle():
