@@ -17,7 +17,7 @@ Per run: wall time of the time loop (compilation and set-up excluded, the
 same clock for every scheme), steps, mean dt, microseconds per fluid
 particle per step, and the RMS front error (Z/L for T <= 2.8) against
 Martin & Moyce (1952) and against the converged front (PySPH EDAC at
-dx = 0.015, isph_bingham/data). A run has failed when it stops with an
+dx = 0.0125, isph_bingham/data). A run has failed when it stops with an
 error or its fluid ends more than 2 dx below the floor (through the wall).
 
 Writes benchmarks/results/speed_accuracy.json and
@@ -204,7 +204,7 @@ def plot(rows, path):
     marks = dict(zip(names, 'o<^sDvP*'))
     for ax, key, title in zip(axes, ('front_rms_vs_reference',
                                      'front_rms_vs_martin_moyce'),
-                              ('against the converged front (EDAC dx 0.015)',
+                              ('against the converged front (EDAC dx 0.0125)',
                                'against Martin & Moyce (1952)')):
         for s in names:
             pts = sorted((r['wall_time'], r[key], r['dx']) for r in rows
