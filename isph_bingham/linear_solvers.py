@@ -186,13 +186,16 @@ class MDICCG(LinearSolver):
     needs a product with A and two sweeps over its factor. The ordering
     matters: in the particle order (fluid first, then the wall particles)
     MDIC needs about 1.4x IC(0)'s iterations, after reverse Cuthill-McKee
-    about as many (55 against 61-67 on a dam-break PPE of 10 115 unknowns,
-    omega = 0.97). Needs a symmetric A (the PPE's). Breakdown (a pivot
-    <= 0) is retried with plain DIC and then with shifts, as in
-    :class:`ICCG`.
+    about as many (55 against 61-67 on a dam-break PPE of 10 115 unknowns
+    at omega = 0.97). omega = 0.995 was the best of 0.95 ... 1 in the dam
+    break (mean iterations per step at 5000 / 1e4 unknowns: 42 / - at
+    0.95, 38 / 51 at 0.97, 31 / 38 at 0.995, 32 / 37 at 0.999, 40 / - at
+    1; at 1 the pivots of rows with zero row sum vanish). Needs a
+    symmetric A (the PPE's). Breakdown (a pivot <= 0) is retried with plain
+    DIC and then with shifts, as in :class:`ICCG`.
     """
     name = 'mdiccg'
-    omega = 0.97
+    omega = 0.995
     retries = ((None, 0.0), (0.0, 0.0), (0.0, 1e-2), (0.0, 1e-1))
 
     def setup(self, A):

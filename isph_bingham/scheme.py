@@ -201,7 +201,7 @@ class ISPHBinghamScheme(Scheme):
         self.integrator = integrator
         self._setup_integrator(integrator)
         kw.setdefault('adaptive_timestep', True)
-        kw.setdefault('cfl', 0.25)
+        kw.setdefault('cfl', 0.3)        # PySPH's --cfl default
         self.solver = Solver(dim=self.dim, integrator=integrator,
                              kernel=kernel, **kw)
 
