@@ -142,6 +142,20 @@ def plot(rows, path):
     plt.close(fig)
 
 
+def commit():
+    """The checked-out commit (with '+changes' if the tree is dirty)."""
+    root = os.path.dirname(HERE)
+    try:
+        h = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=root,
+                           capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(['git', 'status', '--porcelain', '--',
+                                'isph_bingham'], cwd=root, capture_output=True,
+                               text=True).stdout.strip()
+    except OSError:
+        return None
+    return (h + ('+changes' if dirty else '')) or None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--quick', action='store_true')
@@ -151,7 +165,7 @@ def main():
     rows = poiseuille(tmp, a.quick, a.max_explicit_steps) + collapse(tmp, a.quick)
     os.makedirs(RES, exist_ok=True)
     with open(os.path.join(RES, 'bingham_cost.json'), 'w') as f:
-        json.dump(dict(rows=rows), f, indent=2)
+        json.dump(dict(rows=rows, commit=commit()), f, indent=2)
     plot(rows, os.path.join(FIG, 'bingham_cost.png'))
 
 

@@ -100,7 +100,12 @@ def speed_accuracy(out):
                'row is the faster run (both times in the table). A run '
                'under 5 s is repeated and its time is the median of 5. The '
                'converged front is an EDAC run, which favours EDAC in the '
-               'first error column.\n' % (d['tf'], d['reference']))
+               'first error column. Its dx divides the 1 x 2 m column: the '
+               'lattice holds floor(L / dx) cells, so at dx = 0.06 and 0.03 '
+               'every scheme\'s column is 0.96 and 0.99 m wide, and 1 m at '
+               'dx = 0.02 and in the reference (until commit b580960 the '
+               'reference was EDAC at dx = 0.015, a 0.99 x 1.995 m column '
+               'whose front trailed by 0.017 RMS).\n' % (d['tf'], d['reference']))
     out.append('| scheme | dx | fluid particles | steps | mean dt [ms] | '
                'wall time [s] | peer: default / cached neighbours [s] | '
                'us / particle / step | error vs converged | '
@@ -150,9 +155,11 @@ def ppe_scaling(out):
         return
     out.append('## PPE solvers: scaling with the number of unknowns\n')
     out.append('`python benchmarks/ppe_scaling.py`: the PPE of our dam break '
-               '(step 3) at dx = 0.045 ... 0.0032 m, each registered solver '
-               'from a zero initial guess to ||b - Ax|| / ||b|| <= 1e-6, '
-               'median of 3 runs in one process.\n')
+               '(step 3) at dx = 0.045 ... 0.0032 m, in the order a run gives '
+               'it to the solver (reverse Cuthill-McKee, `--ppe-order rcm`), '
+               'each registered solver from a zero initial guess to '
+               '||b - Ax|| / ||b|| <= 1e-6, median of 3 runs in one '
+               'process.\n')
     names = sorted({r['solver'] for r in d['rows']})
     ns = sorted({r['unknowns'] for r in d['rows']})
     out.append('| unknowns | ' + ' | '.join(
@@ -214,8 +221,10 @@ def profiles(out):
         '**%.3g**' % (1e3 * d['run_time'] / d['steps']) for _, d in rows))
     out.append('| PPE share of the step | %s |' % ' | '.join(
         '%.0f %%' % (100 * d['ppe_fraction']) for _, d in rows))
-    out.append('| mean ICCG iterations | %s |' % ' | '.join(
-        '%.1f' % d['ppe']['iterations_mean'] for _, d in rows))
+    out.append('| mean PPE iterations (solver) | %s |' % ' | '.join(
+        '%.1f (%s)' % (d['ppe']['iterations_mean'],
+                       d['ppe'].get('solver_used_last', '?'))
+        for _, d in rows))
     out.append('')
     before = [(label, load(os.path.join('before', name)))
               for label, name in (('dx = 0.06', 'profile_step_dx0.06'),
@@ -248,7 +257,10 @@ def profiles(out):
                    'the last bit (a dam break at dx = 0.06 to t = 0.3 s, its '
                    'last dump compared before and after each change). Then '
                    'water\'s viscous term became the one-pass Laplacian '
-                   '(S4b), which changes the front slightly (below).\n')
+                   '(S4b), which changes the front slightly (below). Last, '
+                   'the PPE unknowns are numbered in reverse Cuthill-McKee '
+                   'order and solved by MDIC-CG (eq. S10) instead of ICCG: '
+                   'the pressure changes within the solver tolerance.\n')
     for name in ('profile_step_n1e4', 'profile_step'):
         if load(name):
             out.append('![profile](figures/%s.png)\n' % name)
@@ -282,7 +294,9 @@ def bingham(out):
         return
     out.append('## Bingham scenes: error against cost\n')
     out.append('`python benchmarks/bingham_cost.py` (serial, --no-vtk, one '
-               'dump at the end; run time of the time loop):\n')
+               'dump at the end; run time of the time loop)%s:\n'
+               % (', measured at commit %s' % d['commit']
+                  if d.get('commit') else ''))
     out.append('| scene | resolution | beta | viscous step | steps | run time [s] | error | note |')
     out.append('|---|---|---|---|---|---|---|---|')
     for r in d['rows']:

@@ -277,6 +277,8 @@ def assemble_rows(list blocks, int S, bint reorder=False):
     # unknown k (particle order) is row inv[k] of the matrix
     order_np = np.arange(nu, dtype=np.int32)
     if reorder and nu > 1:
+        # (linear_solvers imports csgraph with itself: its first import
+        # would otherwise land in the first time step)
         from scipy.sparse import csr_matrix
         from scipy.sparse.csgraph import reverse_cuthill_mckee
         order_np = np.ascontiguousarray(reverse_cuthill_mckee(

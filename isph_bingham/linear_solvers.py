@@ -12,7 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+# imported with the module, not at the first solve: the first import of
+# csgraph takes about 50 ms, which would be counted in the first time step
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
+from ._ichol import (FactorizationError, ichol0, lower_triangle, mdic, mic0,
+                     pcg_eisenstat, pcg_ic0, permute)
 from .errors import PPESolverError
 
 
@@ -122,7 +127,6 @@ class ICCG(LinearSolver):
     def _factor(self, n, lower, shift):
         """L of A + shift diag(A): IC(0) from the lower triangle ``lower``
         of A, or, with ``omega``, MIC(0) from all of A."""
-        from ._ichol import ichol0, mic0
         if self.omega is not None:
             return mic0(n, *self._a, self._ip, self._ix, self.omega, shift)
         if shift:                          # (ichol0 works on its own copy)
@@ -131,7 +135,6 @@ class ICCG(LinearSolver):
         return ichol0(n, self._ip, self._ix, lower)
 
     def setup(self, A):
-        from ._ichol import lower_triangle, FactorizationError
         if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
             A = sp.csr_matrix(A)
             A.sum_duplicates()             # canonical: sorted, no repeats
@@ -153,7 +156,6 @@ class ICCG(LinearSolver):
 
     def _solve(self, b, x0):
         # the loop of pcg() in compiled code (same algorithm and test)
-        from ._ichol import pcg_ic0
         x = np.array(x0, dtype=np.float64, copy=True)
         its, ok = pcg_ic0(len(b), *self._a, self._ip, self._ix, self._L,
                           np.ascontiguousarray(b, dtype=np.float64), x,
@@ -199,8 +201,6 @@ class MDICCG(LinearSolver):
     retries = ((None, 0.0), (0.0, 0.0), (0.0, 1e-2), (0.0, 1e-1))
 
     def setup(self, A):
-        from scipy.sparse.csgraph import reverse_cuthill_mckee
-        from ._ichol import permute, mdic, FactorizationError
         if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
             A = sp.csr_matrix(A)
             A.sum_duplicates()
@@ -228,7 +228,6 @@ class MDICCG(LinearSolver):
                              % err)
 
     def _solve(self, b, x0):
-        from ._ichol import pcg_eisenstat
         o = self._order
         if o is None:
             x = np.array(x0, dtype=np.float64, copy=True)

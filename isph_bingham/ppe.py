@@ -16,6 +16,7 @@ import time
 import numpy as np
 import scipy.sparse as sp
 
+from ._ichol import assemble_rows
 from .errors import StrideOverflowError
 from .linear_solvers import get_solver
 
@@ -107,7 +108,6 @@ class PPESystem:
         unknowns in reverse Cuthill-McKee order (``order='rcm'``) or in
         particle order; ``rows[k]`` is the global row (particle) of
         unknown k."""
-        from ._ichol import assemble_rows
         S = self.stride
         counts = [pa.get_number_of_particles(real=True) for pa in arrays]
         blocks = [(pa.ppe_col[:n * S], pa.ppe_val[:n * S], pa.ppe_nnz[:n],
