@@ -170,8 +170,8 @@ class MICCG(ICCG):
     a 5-point Poisson matrix that roughly halves the CG iterations (tested
     at 2500 unknowns). On the dam-break PPE it saves 10-15 % of them in
     particle order and about half in reverse Cuthill-McKee order
-    (benchmarks/ppe_scaling.py), where ``auto`` uses it from 2e4 unknowns.
-    Same shifted retries as :class:`ICCG`."""
+    (benchmarks/ppe_scaling.py); there MDIC-CG is still faster, so
+    ``auto`` does not use it. Same shifted retries as :class:`ICCG`."""
     name = 'miccg'
     omega = 0.95
 
@@ -300,19 +300,17 @@ class Direct(LinearSolver):
 class Auto(LinearSolver):
     """The default, chosen by measurement (benchmarks/ppe_scaling.py,
     benchmarks/results/ppe_scaling.json, matrices in reverse Cuthill-McKee
-    order as a run gives them): MDIC-CG below ``switch_mic`` unknowns,
-    MIC(0)-CG up to ``switch``, AMG-CG from there on. In that order MDIC-CG
-    was the fastest at 974 to 10 088 unknowns, MIC(0)-CG at 29 409 (1.7
-    against 2.1 us per unknown, two runs), the two and AMG about equal at
-    59 174 and AMG the fastest from 98 574."""
+    order as a run gives them): MDIC-CG below ``switch`` unknowns, AMG-CG
+    from there on. In two runs MDIC-CG (omega 0.995) was the fastest from
+    974 to 29 409 unknowns, the two were about equal at 98 574 (AMG 2.3
+    and 2.6, MDIC-CG 2.5 and 2.6 us per unknown) and AMG clearly faster at
+    195 006 (3.1-3.3 against 5.2-5.4). With omega 0.97, MIC(0)-CG had been
+    faster at 29 409; at 0.995 it is not (1.65-1.75 against 1.46-1.55)."""
     name = 'auto'
-    switch_mic = 20000
     switch = 50000
 
     def setup(self, A):
-        n = A.shape[0]
-        cls = (AMGCG if n >= self.switch else
-               MICCG if n >= self.switch_mic else MDICCG)
+        cls = AMGCG if A.shape[0] >= self.switch else MDICCG
         self.chosen = cls(tol=self.tol, maxiter=self.maxiter,
                           ordered=self.ordered)
         self.chosen.setup(A)

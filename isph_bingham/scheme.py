@@ -45,8 +45,8 @@ PARAMETERS = {
                          'when tau_y = 0)', ('auto', 'stress', 'laplacian')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
-    'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: mdiccg below 2e4 '
-                   'unknowns, miccg below 5e4, amg above)', None),
+    'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: mdiccg below 5e4 '
+                   'unknowns, amg above)', None),
     'ppe_order': (str, 'rcm', '-',
                   'numbering of the PPE unknowns: rcm (reverse Cuthill-'
                   'McKee, SciPy) or particles (particle-array order)',

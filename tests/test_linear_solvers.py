@@ -153,14 +153,11 @@ def test_non_convergence_is_a_named_error_with_the_numbers():
         get_solver('iccg', tol=1e-12, maxiter=2).solve(A, np.ones(900))
 
 
-def test_auto_picks_mdiccg_then_miccg_then_amg_by_size():
+def test_auto_picks_mdiccg_for_small_and_amg_for_large_systems():
     s = get_solver('auto')
     s.setup(poisson2d(10))
     assert s.chosen.name == 'mdiccg'
-    s.switch_mic = 50
-    s.setup(poisson2d(10))
-    assert s.chosen.name == 'miccg'
-    s.switch = 100
+    s.switch = 50
     s.setup(poisson2d(10))
     assert s.chosen.name == 'amg'
 
