@@ -14,7 +14,7 @@ setup() {
 case "${1:-}" in
     main)
         setup
-        # The paper's L-flow test until the front stops (about 11 minutes),
+        # The paper's L-flow test until the front stops (about 9 minutes),
         # then a PyVista picture
         "$PY" -m isph_bingham.cli run l_flow -d l_flow_output "${@:2}"
         "$PY" -m isph_bingham.cli view l_flow_output --scalar layer

@@ -373,14 +373,13 @@ def resolution(out):
                    'dx %g: error %.3f instead of %.3f, %.2fx faster'
                    % (d, inv[d], vis[d][0], vis[d][1] / tinv[d])
                    for d in sorted(inv, reverse=True) if d in vis) +
-               '. The chart shows a loss against the converged front at the '
-               'finer resolutions, so the default keeps it; the option is '
-               'there for users who need the speed. Skipped where it costs '
+               '. %s the default keeps it; the option is there for users who '
+               'need the speed. Skipped where it costs '
                'nothing: the yield-stress branch of the viscosity when '
                'tau_y = 0 (the compiled function returns eta_p at once) and '
                'the kernel-gradient correction on particles off the free '
                'surface (only surface particles use it; bit-identical '
-               'output).\n')
+               'output).\n' % verdict(inv, vis, dam_break.DamBreak))
     st = {r['dx']: (r['front_rms_vs_reference'], r['wall_time'])
           for r in sa['rows'] if r['scheme'] == 'isph_bingham_stress'
           and not r.get('failed')}
@@ -393,6 +392,27 @@ def resolution(out):
                        % (d, vis[d][0], st[d][0], st[d][1] / vis[d][1])
                        for d in sorted(st, reverse=True) if d in vis) +
                    '. Bingham scenes (tau_y > 0) keep the stress operator.\n')
+
+
+def verdict(inv, vis, app):
+    """Why the dam break keeps its viscous term, from the chart: a loss
+    at its default dx decides; a gain at another dx is named beside it."""
+    d0 = app.scheme_defaults['dx']
+    # differences under 1 % count as none
+    worse = [d for d in sorted(inv, reverse=True) if d in vis and
+             inv[d] > 1.01 * vis[d][0]]
+    better = [d for d in sorted(inv, reverse=True) if d in vis and
+              inv[d] < 0.99 * vis[d][0]]
+    if d0 not in worse:
+        return ('The chart shows no loss at the default dx = %g; yet' % d0)
+    text = ('The chart shows a loss against the converged front at dx %s, '
+            'including the default dx = %g' % (
+                ', '.join('%g' % d for d in worse), d0))
+    if better:
+        text += (' (and a gain at dx %s: the front error of one run moves '
+                 'by tens of per cent when only the CFL number changes)'
+                 % ', '.join('%g' % d for d in better))
+    return text + ', so'
 
 
 def vtk(out):
