@@ -199,7 +199,7 @@ def plot(rows, path):
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5.4))
     names = list(OURS) + list(PEERS)
     marks = dict(zip(names, 'o<^sDvP*'))
     for ax, key, title in zip(axes, ('front_rms_vs_reference',
@@ -226,11 +226,14 @@ def plot(rows, path):
         ax.set_title(title, fontsize=10)
         ax.grid(alpha=0.3, which='both')
     failed = sorted({r['scheme'] for r in rows if r['failed']})
-    axes[0].legend(fontsize=8, loc='upper right', title='labels: dx [m]; '
-                   'ringed: particles leaked into a wall' + (
-        '; failed: ' + ', '.join(failed) if failed else ''), title_fontsize=7)
+    # below the panels, where it hides no point
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc='lower center', ncol=6,
+               title='labels: dx [m]; ringed: particles leaked into a wall'
+               + ('; failed: ' + ', '.join(failed) if failed else ''),
+               title_fontsize=7)
     fig.suptitle('Dam break to t = %.2f s: speed against accuracy' % TF)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
     fig.savefig(path, dpi=100)
     plt.close(fig)
 
