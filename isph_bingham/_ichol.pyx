@@ -317,11 +317,12 @@ def assemble_rows(list blocks, int S, bint reorder=False):
                     last = ix[k]
                     q += 1
         ip[nu] = q
+    rows_np = np.flatnonzero(unknown_np).astype(np.int32)
+    if reorder:
+        rows_np, b_np = rows_np[order_np], b_np[order_np]
     # views, not copies: the unused tail (Dirichlet and wall columns) is
     # small beside a copy of the whole matrix
-    rows_np = np.flatnonzero(unknown_np).astype(np.int32)[order_np]
-    bo_np = b_np[order_np]
-    return ip_np, ix_np[:q], a_np[:q], bo_np, rows_np, -1
+    return ip_np, ix_np[:q], a_np[:q], b_np, rows_np, -1
 
 
 def lower_triangle(int n, int[::1] indptr, int[::1] indices,
@@ -358,6 +359,19 @@ cdef inline void _matvec(int n, int[::1] ip, int[::1] ix, double[::1] a,
         for p in range(ip[i], ip[i + 1]):
             s += a[p] * x[ix[p]]
         y[i] = s
+
+
+cdef inline double _residual(int n, int[::1] ip, int[::1] ix, double[::1] a,
+                             double[::1] b, double[::1] x,
+                             double[::1] r) noexcept nogil:
+    """r = b - A x; returns ||r||^2."""
+    cdef int i
+    cdef double rr = 0.0
+    _matvec(n, ip, ix, a, x, r)
+    for i in range(n):
+        r[i] = b[i] - r[i]
+        rr += r[i] * r[i]
+    return rr
 
 
 cdef inline void _icsolve(int n, int[::1] ip, int[::1] ix, double[::1] L,
@@ -399,11 +413,7 @@ def pcg_ic0(int n, int[::1] ip, int[::1] ix, double[::1] a,
         return 0, True
     target = tol * nb
     with nogil:
-        _matvec(n, ip, ix, a, x, q)
-        rr = 0.0
-        for i in range(n):
-            r[i] = b[i] - q[i]
-            rr += r[i] * r[i]
+        rr = _residual(n, ip, ix, a, b, x, r)
     if sqrt(rr) <= target:
         return 0, True
     with nogil:
@@ -544,11 +554,7 @@ def pcg_eisenstat(int n, int[::1] ip, int[::1] ix, double[::1] a,
         return 0, True
     target = tol * nb
     with nogil:
-        _matvec(n, ip, ix, a, x, t)
-        rr = 0.0
-        for i in range(n):
-            t[i] = b[i] - t[i]
-            rr += t[i] * t[i]
+        rr = _residual(n, ip, ix, a, b, x, t)
     if sqrt(rr) <= target:
         return 0, True
     with nogil:
@@ -594,10 +600,7 @@ def pcg_eisenstat(int n, int[::1] ip, int[::1] ix, double[::1] a,
                 rz_new += d[i] * rh[i] * rh[i]
         if sqrt(rr) <= th:
             with nogil:
-                _matvec(n, ip, ix, a, x, t)
-                rr = 0.0
-                for i in range(n):
-                    rr += (b[i] - t[i]) * (b[i] - t[i])
+                rr = _residual(n, ip, ix, a, b, x, t)
             if sqrt(rr) <= target:
                 return it, True
             th *= 0.5 * target / sqrt(rr)

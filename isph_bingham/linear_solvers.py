@@ -74,6 +74,19 @@ def pcg(A, b, x0, apply_prec, tol, maxiter):
     return x, maxiter, False
 
 
+def compiled_csr(A):
+    """``(A, (indptr, indices, data))``: A in canonical CSR (sorted, no
+    repeated columns) and its arrays as int32, int32, float64 for the
+    compiled loops; no copies for the PPE's own matrix, which is built
+    that way."""
+    if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
+        A = sp.csr_matrix(A)
+        A.sum_duplicates()
+    return A, (A.indptr.astype(np.int32, copy=False),
+               A.indices.astype(np.int32, copy=False),
+               np.ascontiguousarray(A.data, dtype=np.float64))
+
+
 class LinearSolver:
     """Base class: ``setup(A)`` once per matrix, then ``solve(b, x0)``."""
     name = 'base'
@@ -135,14 +148,7 @@ class ICCG(LinearSolver):
         return ichol0(n, self._ip, self._ix, lower)
 
     def setup(self, A):
-        if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
-            A = sp.csr_matrix(A)
-            A.sum_duplicates()             # canonical: sorted, no repeats
-        self.A = A
-        # no copies for the PPE's own matrix (int32, float64 already)
-        self._a = (A.indptr.astype(np.int32, copy=False),
-                   A.indices.astype(np.int32, copy=False),
-                   np.ascontiguousarray(A.data, dtype=np.float64))
+        self.A, self._a = compiled_csr(A)
         self._ip, self._ix, lower = lower_triangle(A.shape[0], *self._a)
         self.shift = None
         for s in self.shifts:
@@ -201,14 +207,9 @@ class MDICCG(LinearSolver):
     retries = ((None, 0.0), (0.0, 0.0), (0.0, 1e-2), (0.0, 1e-1))
 
     def setup(self, A):
-        if not (sp.isspmatrix_csr(A) and A.has_canonical_format):
-            A = sp.csr_matrix(A)
-            A.sum_duplicates()
+        A, a = compiled_csr(A)
         self.A = A
         n = A.shape[0]
-        a = (A.indptr.astype(np.int32, copy=False),
-             A.indices.astype(np.int32, copy=False),
-             np.ascontiguousarray(A.data, dtype=np.float64))
         if self.ordered:
             self._order, self._a = None, a
         else:
@@ -228,17 +229,13 @@ class MDICCG(LinearSolver):
                              % err)
 
     def _solve(self, b, x0):
-        o = self._order
-        if o is None:
-            x = np.array(x0, dtype=np.float64, copy=True)
-            return (x,) + pcg_eisenstat(
-                len(b), *self._a, self._dpos, self._d,
-                np.ascontiguousarray(b, dtype=np.float64), x, self.tol,
-                self.maxiter)
-        xp = np.ascontiguousarray(x0[o], dtype=np.float64)
-        its, ok = pcg_eisenstat(len(b), *self._a, self._dpos, self._d,
-                                np.ascontiguousarray(b[o], dtype=np.float64),
+        o = self._order                    # None: A is in its own order
+        xp = np.array(x0 if o is None else x0[o], dtype=np.float64)
+        bp = np.ascontiguousarray(b if o is None else b[o], dtype=np.float64)
+        its, ok = pcg_eisenstat(len(b), *self._a, self._dpos, self._d, bp,
                                 xp, self.tol, self.maxiter)
+        if o is None:
+            return xp, its, ok
         x = np.empty_like(xp)
         x[o] = xp
         return x, its, ok
