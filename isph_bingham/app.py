@@ -159,6 +159,17 @@ class ISPHApp(Application):
             self.solver.dt = dt
         self.scheme.check_time_step(dt, U, check=opts.dt_check)
         super()._configure_solver()
+        # the neighbour lists are kept only where they stay valid
+        why = [text for off, text in (
+            (self.scheme.nnps_skin == 0, '--nnps-skin 0'),
+            (not opts.cache_nnps, '--no-cache-nnps'),
+            (self.periodic, 'periodic ghosts are made anew at every update'),
+            (self.num_procs > 1, 'MPI'),
+            (opts.with_opencl or opts.with_cuda, 'GPU backend'),
+            (self.solver.reorder_freq, '--reorder-freq')) if off]
+        self.skin_off = '; '.join(why)
+        if not why:
+            self.scheme.integrator.use_skin(self.nnps, self.scheme.nnps_skin)
         if opts.vtk and not opts.disable_output:
             self._hook_vtk()
 
@@ -361,11 +372,22 @@ class ISPHApp(Application):
         path = self.results_path()
         results = dict(results)
         results.setdefault('monitor', self.monitor_summary())
+        results.setdefault('neighbour_lists', self.neighbour_stats())
         tmp = path + '.tmp'
         with open(tmp, 'w') as f:
             json.dump(_jsonable(results), f, indent=2, sort_keys=True)
         os.replace(tmp, path)
         return path
+
+    def neighbour_stats(self):
+        """How often the neighbour lists were built and kept."""
+        integ = getattr(self.solver, 'integrator', None)
+        skin = getattr(integ, 'skin', None)
+        if skin is None:
+            return dict(skin=self.scheme.nnps_skin, kept=False,
+                        why=getattr(self, 'skin_off', ''))
+        return dict(skin=skin.skin, kept=True, builds=skin.builds,
+                    reuses=skin.reuses)
 
     def ppe_stats(self):
         """Summary of the PPE solves of this run (empty when not run here)."""

@@ -267,12 +267,16 @@ class StridedRows(Equation):
                 w = 4.0 * ei * ej / ((ei + ej) * d_rho[d_idx])
             c = w * s_m[s_idx] / s_rho[s_idx] * fabs(xdw) / (
                 R2IJ + 1e-4 * HIJ * HIJ)
-            d_ppe_diag[d_idx] += c
-            k = d_ppe_nnz[d_idx]
-            if k < self.stride:
-                d_ppe_col[d_idx * self.stride + k] = s_ppe_off[0] + s_pid[s_idx]
-                d_ppe_val[d_idx * self.stride + k] = c
-            d_ppe_nnz[d_idx] = k + 1
+            # c = 0 beyond the kernel support (neighbours.py lists pairs
+            # out to a skin): no entry, as if the pair were not listed
+            if c != 0.0:
+                d_ppe_diag[d_idx] += c
+                k = d_ppe_nnz[d_idx]
+                if k < self.stride:
+                    d_ppe_col[d_idx * self.stride + k] = \
+                        s_ppe_off[0] + s_pid[s_idx]
+                    d_ppe_val[d_idx * self.stride + k] = c
+                d_ppe_nnz[d_idx] = k + 1
 
 
 class ViscousRows(StridedRows):

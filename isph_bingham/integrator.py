@@ -87,6 +87,28 @@ class ProjectionIntegrator(Integrator):
     def initial_acceleration(self, t, dt):
         """Nothing to do: every step computes its own accelerations."""
 
+    # Neighbour lists -----------------------------------------------------
+    skin = None
+
+    def use_skin(self, nnps, skin):
+        """Keep the neighbour lists while they hold (neighbours.py)."""
+        from .neighbours import NeighbourSkin, equation_pairs
+        names = [pa.name for pa in nnps.particles]
+        self.skin = NeighbourSkin(
+            nnps, equation_pairs(self.acceleration_evals, names), skin)
+
+    def compute_accelerations(self, index=0, update_nnps=True):
+        skin = self.skin
+        if update_nnps and skin is not None:
+            if skin.stale():
+                with profile_ctx('nnps.update'):
+                    self.nnps.update()
+                    skin.build()
+            else:
+                skin.reuses += 1
+            update_nnps = False
+        super().compute_accelerations(index, update_nnps)
+
     # Python side of the step -------------------------------------------
     def _arrays(self):
         return {pa.name: pa for pa in self.acceleration_evals[0].particle_arrays}

@@ -71,6 +71,11 @@ PARAMETERS = {
     'shift': (float, 0.0, '-',
               'particle shifting coefficient A (0: off), dr = -A h |u| dt '
               'grad C', (0, None, False)),
+    'nnps_skin': (float, 0.05, '-',
+                  'neighbour lists are searched to (1 + skin) times the '
+                  'kernel radius and kept until a particle has moved half '
+                  'the extra radius (0: search again at every set of '
+                  'positions)', (0, 1, False)),
     'clamp_negative': (bool, False, '-', 'clamp negative pressure to 0',
                        None),
 }

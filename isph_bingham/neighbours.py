@@ -1,0 +1,97 @@
+"""Neighbour lists kept over several position sets (a Verlet skin).
+
+A projection step evaluates its neighbour loops at two sets of positions,
+x^n and x* (SPEC.md section 3), and PySPH's neighbour cache builds the
+neighbour lists of every pair of arrays again for each set. With a skin the
+lists are built with a search radius (1 + skin) times the kernel's; they
+then hold every pair closer than the kernel radius for as long as no
+particle has moved more than half the extra radius since they were built
+(two particles approach by at most twice that). Until then the loops run
+on the old lists: the extra pairs beyond the kernel radius have W = 0 and
+grad W = 0 exactly and change no sum (equations.StridedRows stores no zero
+coefficient), so the result is that of fresh lists up to the order of the
+floating-point sums.
+
+In a step the predictor moves a particle by dt u* (up to the CFL number
+times h) and the corrector by dt u' = dt^2 a_p, far less: the lists built
+at x* usually serve the viscous loops at the next step's x^n, and slow
+flows (a tank at rest, an arrested Bingham front) reuse them for many
+steps.
+"""
+import numpy as np
+
+
+class NeighbourSkin:
+    """Decides, before each neighbour update, whether the lists still hold.
+
+    ``nnps``: PySPH's CPU NNPS with its neighbour cache on; ``pairs``: the
+    (destination, source) array indices the equations loop over; ``skin``:
+    the extra search radius as a fraction of the kernel radius.
+    """
+
+    def __init__(self, nnps, pairs, skin):
+        self.nnps = nnps
+        self.pairs = sorted(set(pairs))
+        self.skin = skin
+        R = nnps.radius_scale
+        nnps.radius_scale = R * (1.0 + skin)
+        nnps.domain.set_radius_scale(R * (1.0 + skin))
+        nnps.update_domain()          # the cell size follows the radius
+        hmin = min(float(pa.h[:pa.get_number_of_particles()].min())
+                   for pa in nnps.particles
+                   if pa.get_number_of_particles())
+        # the largest displacement that keeps every pair closer than R h
+        self.limit2 = (0.5 * skin * R * hmin) ** 2
+        self._saved = None
+        self.builds = 0
+        self.reuses = 0
+
+    def stale(self):
+        """True when the lists must be built again at these positions."""
+        saved = self._saved
+        if saved is None:
+            return True
+        for pa, (n, x, y, z) in zip(self.nnps.particles, saved):
+            if pa.get_number_of_particles() != n:
+                return True
+            if n == 0 or x is None:
+                continue
+            d2 = (pa.x[:n] - x) ** 2 + (pa.y[:n] - y) ** 2 + \
+                (pa.z[:n] - z) ** 2
+            if d2.max() > self.limit2:
+                return True
+        return False
+
+    def build(self):
+        """After ``nnps.update()``: build every pair's list now, at these
+        positions, and remember them."""
+        nnps = self.nnps
+        narrays = len(nnps.particles)
+        for d, s in self.pairs:
+            nnps.set_context(s, d)
+            nnps.cache[d * narrays + s].find_all_neighbors()
+        saved = []
+        for pa in nnps.particles:
+            n = pa.get_number_of_particles()
+            saved.append((n, pa.x[:n].copy(), pa.y[:n].copy(),
+                          pa.z[:n].copy()))
+        self._saved = saved
+        self.builds += 1
+
+
+def equation_pairs(acceleration_evals, names):
+    """(destination, source) indices into ``names`` of every equation."""
+    index = {n: i for i, n in enumerate(names)}
+    pairs = []
+
+    def visit(groups):
+        for g in groups:
+            if g.has_subgroups:
+                visit(g.equations)
+                continue
+            for e in g.equations:
+                for s in e.sources or ():
+                    pairs.append((index[e.dest], index[s]))
+    for a_eval in acceleration_evals:
+        visit(a_eval.equation_groups)
+    return pairs
