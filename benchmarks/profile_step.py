@@ -46,6 +46,8 @@ def main(args):
     log = open(os.path.join(d, [f for f in os.listdir(d)
                                 if f.endswith('.log')][0])).read()
     run_time = float(re.findall(r'Run took: ([0-9.]+)', log)[-1])
+    # with a skin (--nnps-skin > 0) nnps.update also builds every list; with
+    # none each list is built by the first group that uses it
     parts = {'neighbour search (nnps.update)': top.get('nnps.update', 0.0)}
     parts.update({'group %s' % k: v for k, v in groups.items()})
     parts['PPE assembly + solve (Python, ppe_solve)'] = top.get('ppe_solve', 0.0)

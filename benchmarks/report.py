@@ -260,7 +260,17 @@ def profiles(out):
                    '(S4b), which changes the front slightly (below). Last, '
                    'the PPE unknowns are numbered in reverse Cuthill-McKee '
                    'order and solved by MDIC-CG (eq. S10) instead of ICCG: '
-                   'the pressure changes within the solver tolerance.\n')
+                   'the pressure changes within the solver tolerance. '
+                   'Then the neighbour lists are searched to 1.05 kernel '
+                   'radii and kept until a particle has moved half the '
+                   'margin (`--nnps-skin 0.05`, isph_bingham/neighbours.py): '
+                   'the lists of the predicted positions x* serve the next '
+                   'step\'s viscous loops, so a step searches once instead '
+                   'of twice, and the same pairs enter every sum (the '
+                   'pressure changes by rounding only). Since then the '
+                   'lists are built inside `nnps.update`; before, each was '
+                   'built by the first group that used it and counted in '
+                   'that group\'s time.\n')
     for name in ('profile_step_n1e4', 'profile_step'):
         if load(name):
             out.append('![profile](figures/%s.png)\n' % name)

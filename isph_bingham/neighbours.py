@@ -37,9 +37,9 @@ class NeighbourSkin:
         nnps.radius_scale = R * (1.0 + skin)
         nnps.domain.set_radius_scale(R * (1.0 + skin))
         nnps.update_domain()          # the cell size follows the radius
-        hmin = min(float(pa.h[:pa.get_number_of_particles()].min())
-                   for pa in nnps.particles
-                   if pa.get_number_of_particles())
+        hmin = min((float(pa.h[:pa.get_number_of_particles()].min())
+                    for pa in nnps.particles
+                    if pa.get_number_of_particles()), default=0.0)
         # the largest displacement that keeps every pair closer than R h
         self.limit2 = (0.5 * skin * R * hmin) ** 2
         self._saved = None
@@ -54,7 +54,7 @@ class NeighbourSkin:
         for pa, (n, x, y, z) in zip(self.nnps.particles, saved):
             if pa.get_number_of_particles() != n:
                 return True
-            if n == 0 or x is None:
+            if n == 0:
                 continue
             d2 = (pa.x[:n] - x) ** 2 + (pa.y[:n] - y) ** 2 + \
                 (pa.z[:n] - z) ** 2
