@@ -18,7 +18,8 @@ at x* usually serve the viscous loops at the next step's x^n, and slow
 flows (a tank at rest, an arrested Bingham front) reuse them for many
 steps.
 """
-import numpy as np
+from compyle.config import get_config
+from pysph.base.nnps_base import get_number_of_threads, set_number_of_threads
 
 
 class NeighbourSkin:
@@ -43,6 +44,10 @@ class NeighbourSkin:
         # the largest displacement that keeps every pair closer than R h
         self.limit2 = (0.5 * skin * R * hmin) ** 2
         self._saved = None
+        # PySPH builds a cache with OpenMP threads; a serial run (no
+        # --openmp) builds it lazily, inside its serial loops. Built here
+        # it stays on one thread unless the run asked for --openmp.
+        self.threads = None if get_config().use_openmp else 1
         self.builds = 0
         self.reuses = 0
 
@@ -67,9 +72,16 @@ class NeighbourSkin:
         positions, and remember them."""
         nnps = self.nnps
         narrays = len(nnps.particles)
-        for d, s in self.pairs:
-            nnps.set_context(s, d)
-            nnps.cache[d * narrays + s].find_all_neighbors()
+        if self.threads:
+            restore = get_number_of_threads()
+            set_number_of_threads(self.threads)
+        try:
+            for d, s in self.pairs:
+                nnps.set_context(s, d)
+                nnps.cache[d * narrays + s].find_all_neighbors()
+        finally:
+            if self.threads:
+                set_number_of_threads(restore)
         saved = []
         for pa in nnps.particles:
             n = pa.get_number_of_particles()

@@ -77,6 +77,18 @@ def test_kept_lists_hold_every_pair_until_half_the_skin_is_used():
     assert not skin.stale() and skin.builds == 2
 
 
+def test_a_serial_build_leaves_the_thread_count_as_it_was():
+    from pysph.base.nnps_base import get_number_of_threads
+    before = get_number_of_threads()
+    pas = arrays()
+    nnps = LinkedListNNPS(dim=2, particles=pas, radius_scale=2.0, cache=True)
+    skin = NeighbourSkin(nnps, [(0, 0), (0, 1)], SKIN)
+    assert skin.threads == 1               # no --openmp: one thread
+    nnps.update()
+    skin.build()
+    assert get_number_of_threads() == before
+
+
 def test_a_changed_particle_count_rebuilds():
     pas = arrays()
     nnps = LinkedListNNPS(dim=2, particles=pas, radius_scale=2.0, cache=True)
