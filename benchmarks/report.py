@@ -98,7 +98,8 @@ def speed_accuracy(out):
                'default neighbour search and with its neighbour cache '
                '(`--cache-nnps`, on by default in isph_bingham), and its '
                'row is the faster run (both times in the table). A run '
-               'under 5 s is repeated and its time is the median of 5. The '
+               'under 5 s is repeated and its time is the median of 5, one under '
+               '20 s the median of 3. The '
                'converged front is an EDAC run, which favours EDAC in the '
                'first error column. Its dx divides the 1 x 2 m column: the '
                'lattice holds floor(L / dx) cells, so at dx = 0.06 and 0.03 '
@@ -268,9 +269,9 @@ def profiles(out):
                    'step\'s viscous loops, so a step searches once instead '
                    'of twice, and the same pairs enter every sum (the '
                    'pressure changes by rounding only). Since then the '
-                   'lists are built inside `nnps.update`; before, each was '
-                   'built by the first group that used it and counted in '
-                   'that group\'s time.\n')
+                   'lists are built inside `nnps.update`, on one thread in '
+                   'a serial run; before, each was built by the first group '
+                   'that used it and counted in that group\'s time.\n')
     for name in ('profile_step_n1e4', 'profile_step'):
         if load(name):
             out.append('![profile](figures/%s.png)\n' % name)

@@ -11,7 +11,8 @@ at every dx and the time step their example intends (PySPH's example keeps
 h and m at their dx = 0.03 values and SISPH at dt = 1e-3 s). Each peer
 that runs is timed with PySPH's default neighbour search and with its
 neighbour cache (--cache-nnps, our default), and keeps the faster. A run
-that takes under 5 s is repeated, and its time is the median of 5.
+that takes under 5 s is repeated, and its time is the median of 5; one
+under 20 s, the median of 3.
 
 Per run: wall time of the time loop (compilation and set-up excluded, the
 same clock for every scheme), steps, mean dt, microseconds per fluid
@@ -44,6 +45,7 @@ RES = os.path.join(HERE, 'results')
 FIG = os.path.join(ROOT, 'docs', 'figures')
 TF = 0.64
 QUICK, REPEAT = 5.0, 5     # runs under QUICK s: median of REPEAT runs
+MID, MID_REPEAT = 20.0, 3  # runs under MID s: median of MID_REPEAT runs
 OURS = {'isph_bingham': [],
         'isph_bingham_stress': ['--viscous-operator', 'stress'],
         'isph_bingham_inviscid': ['--viscous-step', 'none']}
@@ -77,15 +79,17 @@ def one(scheme, dx, tmp, ref, mm):
 
 
 def timed(scheme, dx, tmp, ref, mm, extra=()):
-    """A run; one that takes under QUICK seconds is repeated to REPEAT runs
-    and its wall time is the median (short runs on a shared machine scatter
-    by tens of per cent)."""
+    """A run; one that takes under QUICK seconds is repeated to REPEAT runs,
+    one under MID seconds to MID_REPEAT runs, and its wall time is the
+    median (short runs on a shared machine scatter by tens of per cent, runs
+    of several seconds by about 10 %)."""
     row = one_run(scheme, dx, tmp, ref, mm, extra)
-    if row['failed'] or row['wall_time'] >= QUICK:
+    if row['failed'] or row['wall_time'] >= MID:
         return row
+    repeat = REPEAT if row['wall_time'] < QUICK else MID_REPEAT
     times = [row['wall_time']] + [
         one_run(scheme, dx, tmp, ref, mm, extra).get('wall_time', np.nan)
-        for _ in range(REPEAT - 1)]
+        for _ in range(repeat - 1)]
     row.update(wall_times=times, wall_time=float(np.median(times)))
     row['us_per_particle_step'] = 1e6 * row['wall_time'] / (
         row['steps'] * row['n_fluid'])
