@@ -14,7 +14,7 @@ Reference: the paper's qualitative findings (little vertical motion near the
            and volume (isph_bingham.exact.lubrication_runout).
 Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
            (at the paper's settings it reaches the end of the channel at
-           about 7.4 s: some 76 000 steps, 12-15 minutes on one core);
+           about 7.4 s: some 76 000 steps, about 7 minutes on one core);
            --tf 3 --no-until-stop for a 6-minute look.
 Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 10]
 Results:   results.json (l_flow_final, stop_time, l_flow series, layer
