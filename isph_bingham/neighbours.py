@@ -48,6 +48,8 @@ class NeighbourSkin:
         # --openmp) builds it lazily, inside its serial loops. Built here
         # it stays on one thread unless the run asked for --openmp.
         self.threads = None if get_config().use_openmp else 1
+        # asking OpenMP for its thread count opens a parallel region: once
+        self._restore = get_number_of_threads() if self.threads else None
         self.builds = 0
         self.reuses = 0
 
@@ -73,7 +75,6 @@ class NeighbourSkin:
         nnps = self.nnps
         narrays = len(nnps.particles)
         if self.threads:
-            restore = get_number_of_threads()
             set_number_of_threads(self.threads)
         try:
             for d, s in self.pairs:
@@ -81,7 +82,7 @@ class NeighbourSkin:
                 nnps.cache[d * narrays + s].find_all_neighbors()
         finally:
             if self.threads:
-                set_number_of_threads(restore)
+                set_number_of_threads(self._restore)
         saved = []
         for pa in nnps.particles:
             n = pa.get_number_of_particles()
