@@ -275,15 +275,10 @@ def assemble_rows(list blocks, int S, bint reorder=False):
                 ip[r + 1] = pos
         off += n
     # unknown k (particle order) is row inv[k] of the matrix
-    order_np = np.arange(nu, dtype=np.int32)
     if reorder and nu > 1:
-        # (linear_solvers imports csgraph with itself: its first import
-        # would otherwise land in the first time step)
-        from scipy.sparse import csr_matrix
-        from scipy.sparse.csgraph import reverse_cuthill_mckee
-        order_np = np.ascontiguousarray(reverse_cuthill_mckee(
-            csr_matrix((a_np[:pos], ix_np[:pos], ip_np), shape=(nu, nu)),
-            symmetric_mode=True), dtype=np.int32)
+        order_np = rcm_order(nu, ip_np, ix_np)
+    else:
+        order_np = np.arange(nu, dtype=np.int32)
     inv_np = np.empty(nu, dtype=np.int32)
     cdef int[::1] order = order_np, inv = inv_np
     for r in range(nu):
@@ -323,6 +318,88 @@ def assemble_rows(list blocks, int S, bint reorder=False):
     # views, not copies: the unused tail (Dirichlet and wall columns) is
     # small beside a copy of the whole matrix
     return ip_np, ix_np[:q], a_np[:q], b_np, rows_np, -1
+
+
+def rcm_order(int n, int[::1] ip, int[::1] ix):
+    """Reverse Cuthill-McKee order of the graph of a structurally
+    symmetric n x n CSR matrix (columns in any order, the diagonal
+    anywhere in its row): ``order[k]`` is the old index of new unknown k.
+
+    Cuthill & McKee (1969), reversed (George & Liu 1981): a breadth-first
+    search from a node of least degree; the unvisited neighbours of each
+    node join the queue in increasing degree, a tie in increasing index,
+    so the order depends on the graph only, not on the order of the
+    columns in a row. A graph in several pieces is searched piece by
+    piece, each from its unvisited node of least degree. Degrees do not
+    count the diagonal. Compiled: SciPy's reverse_cuthill_mckee took
+    0.4-0.7 ms of a 2.8 ms PPE assembly at 5000 unknowns.
+    """
+    order_np = np.empty(n, dtype=np.int32)
+    deg_np = np.zeros(n, dtype=np.int32)
+    seen_np = np.zeros(n, dtype=np.uint8)
+    cdef int[::1] order = order_np, deg = deg_np
+    cdef unsigned char[::1] seen = seen_np
+    cdef int i, j, k, p, d, maxdeg = 0, head, tail, first, key, kj, t
+    if n == 0:
+        return order_np
+    for i in range(n):
+        d = 0
+        for p in range(ip[i], ip[i + 1]):
+            if ix[p] != i:
+                d += 1
+        deg[i] = d
+        if d > maxdeg:
+            maxdeg = d
+    # nodes by (degree, index): a counting sort, the seeds of the pieces
+    count_np = np.zeros(maxdeg + 2, dtype=np.int32)
+    byd_np = np.empty(n, dtype=np.int32)
+    cdef int[::1] count = count_np, byd = byd_np
+    with nogil:
+        for i in range(n):
+            count[deg[i] + 1] += 1
+        for d in range(maxdeg + 1):
+            count[d + 1] += count[d]
+        for i in range(n):
+            byd[count[deg[i]]] = i
+            count[deg[i]] += 1
+        tail = 0
+        for k in range(n):
+            if seen[byd[k]]:
+                continue
+            seen[byd[k]] = 1
+            order[tail] = byd[k]
+            tail += 1
+            head = tail - 1
+            while head < tail:
+                i = order[head]
+                head += 1
+                first = tail
+                for p in range(ip[i], ip[i + 1]):
+                    j = ix[p]
+                    if not seen[j]:
+                        seen[j] = 1
+                        # insertion by (degree, index) among this node's
+                        # new neighbours (a few tens at most)
+                        t = tail
+                        while t > first and (
+                                deg[order[t - 1]] > deg[j] or
+                                (deg[order[t - 1]] == deg[j] and
+                                 order[t - 1] > j)):
+                            order[t] = order[t - 1]
+                            t -= 1
+                        order[t] = j
+                        tail += 1
+            if tail == n:
+                break
+        # reverse
+        i, j = 0, n - 1
+        while i < j:
+            t = order[i]
+            order[i] = order[j]
+            order[j] = t
+            i += 1
+            j -= 1
+    return order_np
 
 
 def lower_triangle(int n, int[::1] indptr, int[::1] indices,

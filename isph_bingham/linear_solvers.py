@@ -12,12 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-# imported with the module, not at the first solve: the first import of
-# csgraph takes about 50 ms, which would be counted in the first time step
-from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from ._ichol import (FactorizationError, ichol0, lower_triangle, mdic, mic0,
-                     pcg_eisenstat, pcg_ic0, permute)
+                     pcg_eisenstat, pcg_ic0, permute, rcm_order)
 from .errors import PPESolverError
 
 
@@ -185,7 +182,7 @@ class MICCG(ICCG):
 class MDICCG(LinearSolver):
     """CG preconditioned by modified diagonal incomplete Cholesky (MDIC),
     applied with Eisenstat's trick, on the matrix reordered by reverse
-    Cuthill-McKee (SciPy).
+    Cuthill-McKee (``_ichol.rcm_order``).
 
     M = (D + L) D^-1 (D + L^T) keeps A's own off-diagonals (L is A's strict
     lower part); only the diagonal D is computed, with ``omega`` of the
@@ -213,9 +210,7 @@ class MDICCG(LinearSolver):
         if self.ordered:
             self._order, self._a = None, a
         else:
-            self._order = np.ascontiguousarray(
-                reverse_cuthill_mckee(A, symmetric_mode=True),
-                dtype=np.int32)
+            self._order = rcm_order(n, a[0], a[1])
             self._a = permute(n, *a, self._order)
         for omega, shift in self.retries:
             try:

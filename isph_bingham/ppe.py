@@ -6,9 +6,10 @@ particle, its off-diagonal coefficients into the strided properties
 ``ppe_rhs`` and the free-surface flag into ``surf``. Here the rows of all
 arrays are gathered in compiled code, the Dirichlet (``surf = 1``, p = 0)
 unknowns are eliminated, which leaves a symmetric positive definite
-matrix, the unknowns are numbered in reverse Cuthill-McKee order (an
-incomplete factorisation in that order is a better preconditioner than in
-the particle order, where the wall particles come after all the fluid),
+matrix, the unknowns are numbered in reverse Cuthill-McKee order
+(compiled, :func:`isph_bingham._ichol.rcm_order`; an incomplete
+factorisation in that order is a better preconditioner than in the
+particle order, where the wall particles come after all the fluid),
 and the system is solved by a solver from :mod:`linear_solvers`.
 """
 import time

@@ -187,3 +187,33 @@ def test_every_solver_solves_a_real_ppe_matrix(name):
     x, info = get_solver(name, tol=1e-8).solve(A, b)
     assert info.residual <= 1e-8
     assert np.abs(x - x_ref).max() <= 1e-6 * np.abs(x_ref).max()
+
+
+def test_compiled_rcm_order_reduces_the_bandwidth_like_scipys():
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+    from isph_bingham._ichol import rcm_order
+    # Given a scrambled 2D Poisson matrix (fixed golden-ratio permutation)
+    # with the columns of each row in scrambled order too, and a second
+    # piece of two isolated nodes
+    A0 = poisson2d(20)
+    n0 = A0.shape[0]
+    scramble = np.argsort(np.modf(np.arange(n0) * 0.6180339887498949)[0])
+    A = sp.block_diag([A0[scramble][:, scramble], sp.eye(2)]).tocsr()
+    n = A.shape[0]
+    ip, ix = A.indptr.astype(np.int32), A.indices.astype(np.int32)
+    rev = ix.copy()
+    for i in range(n):
+        rev[ip[i]:ip[i + 1]] = ix[ip[i]:ip[i + 1]][::-1]
+
+    def bandwidth(o):
+        C = A[o][:, o].tocoo()
+        return np.abs(C.row - C.col).max()
+    # When ordered by the compiled reverse Cuthill-McKee
+    o = rcm_order(n, ip, ix)
+    # Then it is a permutation that does not depend on the column order,
+    # with SciPy's bandwidth or better, far below the scrambled one
+    assert sorted(o) == list(range(n))
+    assert np.array_equal(o, rcm_order(n, ip, rev))
+    ref = bandwidth(reverse_cuthill_mckee(A, symmetric_mode=True))
+    assert bandwidth(o) <= ref < 0.2 * bandwidth(np.arange(n))
+    assert len(rcm_order(0, np.zeros(1, np.int32), ix[:0])) == 0
