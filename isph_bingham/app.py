@@ -387,7 +387,7 @@ class ISPHApp(Application):
             return dict(skin=self.scheme.nnps_skin, kept=False,
                         why=getattr(self, 'skin_off', ''))
         return dict(skin=skin.skin, kept=True, builds=skin.builds,
-                    reuses=skin.reuses)
+                    reuses=skin.reuses, pair_lists_kept=skin.pairs_kept)
 
     def ppe_stats(self):
         """Summary of the PPE solves of this run (empty when not run here)."""

@@ -102,8 +102,7 @@ class ProjectionIntegrator(Integrator):
         if update_nnps and skin is not None:
             if skin.stale():
                 with profile_ctx('nnps.update'):
-                    self.nnps.update()
-                    skin.build()
+                    skin.update()
             else:
                 skin.reuses += 1
             update_nnps = False

@@ -17,7 +17,13 @@ times h) and the corrector by dt u' = dt^2 a_p, far less: the lists built
 at x* usually serve the viscous loops at the next step's x^n, and slow
 flows (a tank at rest, an arrested Bingham front) reuse them for many
 steps.
+
+When the lists are rebuilt, a pair of arrays neither of which has moved
+at all since its list was built (walls at rest: every position bitwise
+the same, the same particle count) keeps its list: it is the list a new
+search would find. Only the pairs with a moved array are searched again.
 """
+import numpy as np
 from compyle.config import get_config
 from pysph.base.nnps_base import get_number_of_threads, set_number_of_threads
 
@@ -52,6 +58,8 @@ class NeighbourSkin:
         self._restore = get_number_of_threads() if self.threads else None
         self.builds = 0
         self.reuses = 0
+        self.pairs_kept = 0      # pair lists a rebuild did not redo
+        self.last_built = []
 
     def stale(self):
         """True when the lists must be built again at these positions."""
@@ -69,26 +77,51 @@ class NeighbourSkin:
                 return True
         return False
 
-    def build(self):
-        """After ``nnps.update()``: build every pair's list now, at these
-        positions, and remember them."""
+    def update(self):
+        """Bin the particles again (``nnps.update()``) and build, at these
+        positions, the list of every pair with an array that has moved
+        since its list was built; the others keep theirs. Remember the
+        positions."""
         nnps = self.nnps
         narrays = len(nnps.particles)
+        saved = self._saved
+        moved = []
+        for k, pa in enumerate(nnps.particles):
+            n = pa.get_number_of_particles()
+            if saved is None or saved[k][0] != n:
+                moved.append(True)
+                continue
+            _, x, y, z = saved[k]
+            moved.append(not (np.array_equal(pa.x[:n], x) and
+                              np.array_equal(pa.y[:n], y) and
+                              np.array_equal(pa.z[:n], z)))
+        build = [(d, s) for d, s in self.pairs if moved[d] or moved[s]]
+        keep = set(d * narrays + s for d, s in self.pairs) - \
+            set(d * narrays + s for d, s in build)
+        # nnps.update() empties every cache it holds: hold back the kept
+        caches = nnps.cache
+        nnps.cache = [c for k, c in enumerate(caches) if k not in keep]
+        try:
+            nnps.update()
+        finally:
+            nnps.cache = caches
         if self.threads:
             set_number_of_threads(self.threads)
         try:
-            for d, s in self.pairs:
+            for d, s in build:
                 nnps.set_context(s, d)
-                nnps.cache[d * narrays + s].find_all_neighbors()
+                caches[d * narrays + s].find_all_neighbors()
         finally:
             if self.threads:
                 set_number_of_threads(self._restore)
-        saved = []
-        for pa in nnps.particles:
-            n = pa.get_number_of_particles()
-            saved.append((n, pa.x[:n].copy(), pa.y[:n].copy(),
-                          pa.z[:n].copy()))
-        self._saved = saved
+        self._saved = [
+            (pa.get_number_of_particles(),) + tuple(
+                a[:pa.get_number_of_particles()].copy()
+                for a in (pa.x, pa.y, pa.z))
+            if moved[k] else saved[k]
+            for k, pa in enumerate(nnps.particles)]
+        self.last_built = build
+        self.pairs_kept += len(self.pairs) - len(build)
         self.builds += 1
 
 

@@ -47,8 +47,7 @@ def test_kept_lists_hold_every_pair_until_half_the_skin_is_used():
     skin = NeighbourSkin(nnps, pairs, SKIN)
     assert nnps.radius_scale == 2.0 * (1 + SKIN)
     assert skin.stale()                    # nothing built yet
-    nnps.update()
-    skin.build()
+    skin.update()
     assert not skin.stale()
     limit = np.sqrt(skin.limit2)
     assert np.isclose(limit, 0.5 * SKIN * 2.0 * H)
@@ -72,8 +71,7 @@ def test_kept_lists_hold_every_pair_until_half_the_skin_is_used():
     # one particle past the limit: rebuilt
     f.x[7], f.y[7] = x0[7] + 1.01 * limit, y0[7]
     assert skin.stale()
-    nnps.update()
-    skin.build()
+    skin.update()
     assert not skin.stale() and skin.builds == 2
 
 
@@ -84,8 +82,7 @@ def test_a_serial_build_leaves_the_thread_count_as_it_was():
     nnps = LinkedListNNPS(dim=2, particles=pas, radius_scale=2.0, cache=True)
     skin = NeighbourSkin(nnps, [(0, 0), (0, 1)], SKIN)
     assert skin.threads == 1               # no --openmp: one thread
-    nnps.update()
-    skin.build()
+    skin.update()
     assert get_number_of_threads() == before
 
 
@@ -93,7 +90,44 @@ def test_a_changed_particle_count_rebuilds():
     pas = arrays()
     nnps = LinkedListNNPS(dim=2, particles=pas, radius_scale=2.0, cache=True)
     skin = NeighbourSkin(nnps, [(0, 0)], SKIN)
-    nnps.update()
-    skin.build()
+    skin.update()
     pas[0].remove_particles(np.array([0], dtype=np.uint32))
     assert skin.stale()
+
+
+def test_a_pair_of_arrays_at_rest_keeps_its_list():
+    pas = arrays()
+    nnps = LinkedListNNPS(dim=2, particles=pas, radius_scale=2.0, cache=True)
+    pairs = [(0, 0), (0, 1), (1, 0), (1, 1)]
+    skin = NeighbourSkin(nnps, pairs, SKIN)
+    skin.update()
+    assert skin.last_built == pairs        # the first update builds all
+    limit = np.sqrt(skin.limit2)
+    f, w = pas
+    # the fluid moves past the limit, the wall stays: only the pairs with
+    # the fluid are searched again, and every list still holds every pair
+    f.x[:] += 1.01 * limit
+    assert skin.stale()
+    skin.update()
+    assert skin.last_built == [(0, 0), (0, 1), (1, 0)]
+    assert skin.pairs_kept == 1
+    # kept, not searched again when first asked for: spread the wall apart
+    # behind the lists' back and its own list still names its neighbours
+    xw = w.x.copy()
+    w.x[:] *= 10.0
+    nbrs = UIntArray()
+    nnps.set_context(1, 1)
+    nnps.get_nearest_particles(1, 1, 5, nbrs)
+    assert sorted(nbrs.get_npy_array().tolist()) == [3, 4, 5, 6, 7]
+    w.x[:] = xw
+    assert missing_pairs(nnps, pairs, 2.0 * H) == 0
+    # the wall moves by the smallest step there is: its pairs are redone
+    # (bitwise equality, not the skin limit, decides what is kept)
+    w.x[3] = np.nextafter(w.x[3], np.inf)
+    skin.update()
+    assert skin.last_built == [(0, 1), (1, 0), (1, 1)]
+    # and a wall moved far, rebuilt, lists every pair at its new place
+    w.y[:] -= 0.5 * H
+    skin.update()
+    assert (1, 1) in skin.last_built
+    assert missing_pairs(nnps, pairs, 2.0 * H) == 0
