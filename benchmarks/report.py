@@ -271,7 +271,11 @@ def profiles(out):
                    'pressure changes by rounding only). Since then the '
                    'lists are built inside `nnps.update`, on one thread in '
                    'a serial run; before, each was built by the first group '
-                   'that used it and counted in that group\'s time.\n')
+                   'that used it and counted in that group\'s time. Last, '
+                   'the reverse Cuthill-McKee order is computed by the '
+                   'compiled assembly instead of SciPy (the same bandwidth, '
+                   'half the time), and a rebuild keeps the lists between '
+                   'arrays that have not moved (walls at rest).\n')
     for name in ('profile_step_n1e4', 'profile_step'):
         if load(name):
             out.append('![profile](figures/%s.png)\n' % name)
