@@ -65,7 +65,7 @@ def test_l_flow_paper_settings_run_to_the_stop(tmp_path):
     r = results(tmp_path)
     assert r['escaped'] == 0
     assert r['arrival_order'][:2] == ['lower', 'middle']
-    # measured: the front reaches the end of the 700 mm channel at 7.2-7.5
+    # measured: the front reaches the end of the 700 mm channel at 7.1-7.5
     # s (docs/validation.md), beyond the 651 mm arrested estimate
     assert r['end_wall_reached_time'] is not None
     assert r['l_flow_final'] > r['lubrication_l_flow']

@@ -14,7 +14,7 @@ Reference: the paper's qualitative findings (little vertical motion near the
            and volume (isph_bingham.exact.lubrication_runout).
 Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
            (at the paper's settings it reaches the end of the channel at
-           about 7.2-7.5 s: some 74 000-77 000 steps, about 6 minutes on
+           about 7.1-7.5 s: some 74 000-77 000 steps, about 6 minutes on
            one core);
            --tf 3 --no-until-stop for a look at the first 3 s (30 000
            steps, about 2 minutes).
