@@ -203,6 +203,12 @@ def assemble_rows(list blocks, int S, bint reorder=False):
     ``b`` the source of the unknowns, ``rows`` the global row (int32) of
     each unknown in matrix order, ``overflow`` the first row with more
     than ``S`` neighbours (-1 if none; the matrix is then not built).
+    When a piece of the unknowns (connected through the matrix) has no
+    row held by a Dirichlet neighbour or a dominant diagonal, its matrix
+    is singular: then nothing is built and ``(None, None, None, None,
+    pins, -1)`` is returned, ``pins`` the global row of the particle of
+    least diagonal in each such piece, for the caller to make Dirichlet
+    (p = 0) before assembling again.
     """
     cdef Py_ssize_t nb = len(blocks), a, i, k, N = 0, off, n
     cdef int r, c, cj, nu = 0, pos, q, start, last
@@ -241,8 +247,12 @@ def assemble_rows(list blocks, int S, bint reorder=False):
     ix_np = np.empty(cap, dtype=np.int32)
     a_np = np.empty(cap, dtype=np.float64)
     b_np = np.empty(nu, dtype=np.float64)
+    anch_np = np.zeros(nu, dtype=np.uint8)
+    dg_np = np.empty(nu, dtype=np.float64)
     cdef int[::1] ip = ip_np, ix = ix_np
-    cdef double[::1] dat = a_np, b = b_np
+    cdef double[::1] dat = a_np, b = b_np, dg = dg_np
+    cdef unsigned char[::1] anch = anch_np
+    cdef double rowsum
     # rows in particle order, columns unsorted, the diagonal first
     pos = 0
     off = 0
@@ -261,7 +271,9 @@ def assemble_rows(list blocks, int S, bint reorder=False):
                 b[r] = rhs[i]
                 ix[pos] = r
                 dat[pos] = diag[i]
+                dg[r] = diag[i]
                 pos += 1
+                rowsum = diag[i]
                 for k in range(i * S, i * S + nnz[i]):
                     c = col[k]
                     if c < 0 or c >= N:
@@ -271,13 +283,22 @@ def assemble_rows(list blocks, int S, bint reorder=False):
                         continue         # Dirichlet column (p = 0)
                     ix[pos] = cj
                     dat[pos] = -val[k]
+                    rowsum -= val[k]
                     pos += 1
                 ip[r + 1] = pos
+                # held by a Dirichlet neighbour or a dominant diagonal
+                anch[r] = rowsum > 1e-8 * diag[i]
         off += n
+    # a piece of the unknowns that no row holds (a few particles squeezed
+    # together in a splash, none at the surface) has a singular block:
+    # its rows sum to zero. Its least-weight particle becomes a Dirichlet
+    # row (the caller marks it and assembles again)
+    order_np, pins_np = rcm_order(nu, ip_np, ix_np, anch_np, dg_np)
+    if len(pins_np):
+        return (None, None, None, None,
+                np.flatnonzero(unknown_np)[pins_np].astype(np.int32), -1)
     # unknown k (particle order) is row inv[k] of the matrix
-    if reorder and nu > 1:
-        order_np = rcm_order(nu, ip_np, ix_np)
-    else:
+    if not reorder:
         order_np = np.arange(nu, dtype=np.int32)
     inv_np = np.empty(nu, dtype=np.int32)
     cdef int[::1] order = order_np, inv = inv_np
@@ -320,10 +341,16 @@ def assemble_rows(list blocks, int S, bint reorder=False):
     return ip_np, ix_np[:q], a_np[:q], b_np, rows_np, -1
 
 
-def rcm_order(int n, int[::1] ip, int[::1] ix):
+def rcm_order(int n, int[::1] ip, int[::1] ix,
+              unsigned char[::1] anchored=None, double[::1] weight=None):
     """Reverse Cuthill-McKee order of the graph of a structurally
     symmetric n x n CSR matrix (columns in any order, the diagonal
     anywhere in its row): ``order[k]`` is the old index of new unknown k.
+
+    With ``anchored`` (one flag per node) and ``weight``, returns
+    ``(order, pins)``: ``pins`` holds, for every piece of the graph
+    without an anchored node, its node of least weight (the first such
+    by index). The search that orders the pieces finds them.
 
     Cuthill & McKee (1969), reversed (George & Liu 1981): a breadth-first
     search from a node of least degree; the unvisited neighbours of each
@@ -339,9 +366,13 @@ def rcm_order(int n, int[::1] ip, int[::1] ix):
     seen_np = np.zeros(n, dtype=np.uint8)
     cdef int[::1] order = order_np, deg = deg_np
     cdef unsigned char[::1] seen = seen_np
-    cdef int i, j, k, p, d, maxdeg = 0, head, tail, first, key, kj, t
+    cdef int i, j, k, p, d, maxdeg = 0, head, tail, first, t, best
+    cdef int npins = 0
+    cdef bint track = anchored is not None, held
+    pins_np = np.empty(n if track else 0, dtype=np.int32)
+    cdef int[::1] pins = pins_np
     if n == 0:
-        return order_np
+        return (order_np, pins_np) if track else order_np
     for i in range(n):
         d = 0
         for p in range(ip[i], ip[i + 1]):
@@ -370,9 +401,16 @@ def rcm_order(int n, int[::1] ip, int[::1] ix):
             order[tail] = byd[k]
             tail += 1
             head = tail - 1
+            held = False
+            best = byd[k]
             while head < tail:
                 i = order[head]
                 head += 1
+                if track:
+                    held = held or anchored[i] != 0
+                    if weight[i] < weight[best] or (
+                            weight[i] == weight[best] and i < best):
+                        best = i
                 first = tail
                 for p in range(ip[i], ip[i + 1]):
                     j = ix[p]
@@ -389,6 +427,9 @@ def rcm_order(int n, int[::1] ip, int[::1] ix):
                             t -= 1
                         order[t] = j
                         tail += 1
+            if track and not held:
+                pins[npins] = best
+                npins += 1
             if tail == n:
                 break
         # reverse
@@ -399,6 +440,8 @@ def rcm_order(int n, int[::1] ip, int[::1] ix):
             order[j] = t
             i += 1
             j -= 1
+    if track:
+        return order_np, pins_np[:npins]
     return order_np
 
 

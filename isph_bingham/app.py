@@ -405,7 +405,8 @@ class ISPHApp(Application):
                     residual_max=float(np.max(s['residual'])),
                     unknowns_mean=float(np.mean(s['unknowns'])),
                     dt_min=float(np.min(s['dt'])),
-                    dt_max=float(np.max(s['dt'])))
+                    dt_max=float(np.max(s['dt'])),
+                    free_pieces_pinned=int(integ.ppe.pinned))
 
 
 def volume_error(f, n):

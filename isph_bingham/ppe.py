@@ -101,6 +101,7 @@ class PPESystem:
         self.clamp_negative = bool(clamp_negative)
         self.history = []      # one row per solve, see `stats`
         self.last_matrix = None
+        self.pinned = 0        # particles made p = 0 to hold a free piece
 
     def assemble(self, arrays):
         """Return ``(A, b, rows, counts)`` for the real particles: A in CSR
@@ -117,6 +118,17 @@ class PPESystem:
         ip, ix, data, b, rows, over = assemble_rows(blocks, S, self.reorder)
         if over >= 0:
             overflow(arrays, counts, over, S)
+        if ip is None:
+            # pieces of the unknowns held by nothing (a few particles
+            # squeezed together in a splash, none flagged as surface): one
+            # particle of each becomes a free-surface (p = 0) row
+            self.pinned += len(rows)
+            off = np.cumsum([0] + counts)
+            for g in rows:
+                a = int(np.searchsorted(off, g, side='right') - 1)
+                arrays[a].surf[g - off[a]] = 1.0
+            ip, ix, data, b, rows, over = assemble_rows(blocks, S,
+                                                        self.reorder)
         nu = len(b)
         A = sp.csr_matrix((data, ix, ip), shape=(nu, nu))
         A.has_canonical_format = True       # sorted, repeats summed

@@ -132,3 +132,54 @@ def test_stride_overflow_is_an_error_naming_the_particle():
                        match=r"particle 4 of array 'boundary' has 11 "
                              r"neighbours, more than the row stride 8"):
         PPESystem(stride=S).assemble(arrs)
+
+
+class Explicit:
+    """PPE rows of one array written out by hand: ``links`` maps each
+    pair (i, j) to its coefficient, rows are symmetric and every diagonal
+    is the sum of its row (a Laplacian: a row is held only by a Dirichlet
+    neighbour)."""
+
+    def __init__(self, n, links, surf):
+        self.name = 'fluid'
+        self.n = n
+        self.ppe_col = np.full(n * S, -1, dtype=np.int32)
+        self.ppe_val = np.zeros(n * S)
+        self.ppe_nnz = np.zeros(n, dtype=np.int32)
+        self.ppe_diag = np.zeros(n)
+        for (i, j), c in links.items():
+            for a, b in ((i, j), (j, i)):
+                k = a * S + self.ppe_nnz[a]
+                self.ppe_col[k], self.ppe_val[k] = b, c
+                self.ppe_nnz[a] += 1
+                self.ppe_diag[a] += c
+        self.ppe_rhs = np.linspace(1.0, 2.0, n)
+        self.surf = np.array(surf, dtype=float)
+        self.p = np.zeros(n)
+        self.pid = np.arange(n)
+
+    def get_number_of_particles(self, real=False):
+        return self.n
+
+
+def test_a_piece_held_by_no_surface_particle_gets_one_dirichlet_row():
+    from isph_bingham.linear_solvers import get_solver
+    # Given particles 0-1-2 held by the surface particle 3, and a piece
+    # 4-5-6 touching nothing (a clump thrown off in a splash): its rows
+    # sum to zero, so its block of A is singular
+    links = {(0, 1): 0.4, (1, 2): 0.6, (2, 3): 0.5, (4, 5): 0.3,
+             (5, 6): 0.5}
+    arr = Explicit(7, links, [0, 0, 0, 1, 0, 0, 0])
+    system = PPESystem(stride=S)
+    # When the PPE is assembled
+    A, b, rows, _ = system.assemble([arr])
+    # Then the particle of least diagonal in the free piece (4: 0.3) is
+    # made a surface row, and the rest is a regular system MDIC-CG solves
+    assert sorted(rows) == [0, 1, 2, 5, 6]
+    assert arr.surf[4] == 1.0 and system.pinned == 1
+    assert np.linalg.eigvalsh(A.toarray()).min() > 0.05
+    x, info = get_solver('mdiccg', tol=1e-10, ordered=True).solve(A, b)
+    assert info.residual <= 1e-10
+    # and the next assembly of the same rows needs no pin
+    system.assemble([arr])
+    assert system.pinned == 1
