@@ -118,10 +118,12 @@ class PPESystem:
         ip, ix, data, b, rows, over = assemble_rows(blocks, S, self.reorder)
         if over >= 0:
             overflow(arrays, counts, over, S)
-        if ip is None:
+        while ip is None:
             # pieces of the unknowns held by nothing (a few particles
             # squeezed together in a splash, none flagged as surface): one
-            # particle of each becomes a free-surface (p = 0) row
+            # particle of each becomes a free-surface (p = 0) row; each
+            # pass removes unknowns, so this ends (after one pass, as a
+            # pinned particle holds the rest of its piece)
             self.pinned += len(rows)
             off = np.cumsum([0] + counts)
             for g in rows:
