@@ -84,20 +84,14 @@ class NeighbourSkin:
         positions."""
         nnps = self.nnps
         narrays = len(nnps.particles)
-        saved = self._saved
-        moved = []
-        for k, pa in enumerate(nnps.particles):
-            n = pa.get_number_of_particles()
-            if saved is None or saved[k][0] != n:
-                moved.append(True)
-                continue
-            _, x, y, z = saved[k]
-            moved.append(not (np.array_equal(pa.x[:n], x) and
-                              np.array_equal(pa.y[:n], y) and
-                              np.array_equal(pa.z[:n], z)))
+        now = [positions(pa) for pa in nnps.particles]
+        saved = self._saved or [None] * narrays
+        moved = [old is None or
+                 not all(np.array_equal(a, b) for a, b in zip(old, new))
+                 for old, new in zip(saved, now)]
         build = [(d, s) for d, s in self.pairs if moved[d] or moved[s]]
-        keep = set(d * narrays + s for d, s in self.pairs) - \
-            set(d * narrays + s for d, s in build)
+        keep = set(d * narrays + s for d, s in self.pairs
+                   if not (moved[d] or moved[s]))
         # nnps.update() empties every cache it holds: hold back the kept
         caches = nnps.cache
         nnps.cache = [c for k, c in enumerate(caches) if k not in keep]
@@ -114,15 +108,16 @@ class NeighbourSkin:
         finally:
             if self.threads:
                 set_number_of_threads(self._restore)
-        self._saved = [
-            (pa.get_number_of_particles(),) + tuple(
-                a[:pa.get_number_of_particles()].copy()
-                for a in (pa.x, pa.y, pa.z))
-            if moved[k] else saved[k]
-            for k, pa in enumerate(nnps.particles)]
+        self._saved = now
         self.last_built = build
         self.pairs_kept += len(self.pairs) - len(build)
         self.builds += 1
+
+
+def positions(pa):
+    """``(n, x, y, z)``: a copy of the positions of ``pa``'s particles."""
+    n = pa.get_number_of_particles()
+    return (n, pa.x[:n].copy(), pa.y[:n].copy(), pa.z[:n].copy())
 
 
 def equation_pairs(acceleration_evals, names):

@@ -44,16 +44,23 @@ def set_offsets(arrays):
     return off
 
 
+def locate(counts, k):
+    """``(a, i)``: global row ``k`` (rows numbered over arrays of
+    ``counts`` particles, in order) is particle ``i`` of array ``a``."""
+    off = np.cumsum([0] + counts)
+    a = int(np.searchsorted(off, k, side='right') - 1)
+    return a, int(k - off[a])
+
+
 def overflow(arrays, counts, k, S):
     """Raise StrideOverflowError for global row ``k`` (numbered over
     ``arrays`` in order), naming the array, the particle and its count."""
-    off = np.cumsum([0] + counts)
-    a = int(np.searchsorted(off, k, side='right') - 1)
+    a, i = locate(counts, k)
     raise StrideOverflowError(
         'particle %d of array %r has %d neighbours, more than the '
         'row stride %d: particles are clustering; reduce the time '
         'step or raise --ppe-stride'
-        % (k - off[a], arrays[a].name, arrays[a].ppe_nnz[k - off[a]], S))
+        % (i, arrays[a].name, arrays[a].ppe_nnz[i], S))
 
 
 def strided_rows(arrays, S):
@@ -125,10 +132,9 @@ class PPESystem:
             # pass removes unknowns, so this ends (after one pass, as a
             # pinned particle holds the rest of its piece)
             self.pinned += len(rows)
-            off = np.cumsum([0] + counts)
             for g in rows:
-                a = int(np.searchsorted(off, g, side='right') - 1)
-                arrays[a].surf[g - off[a]] = 1.0
+                a, i = locate(counts, g)
+                arrays[a].surf[i] = 1.0
             ip, ix, data, b, rows, over = assemble_rows(blocks, S,
                                                         self.reorder)
         nu = len(b)

@@ -17,7 +17,7 @@ Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
            about 7.1-7.5 s: some 74 000-77 000 steps, about 6 minutes on
            one core);
            --tf 3 --no-until-stop for a look at the first 3 s (30 000
-           steps, about 2 minutes).
+           steps, about 3 minutes).
 Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 10]
 Results:   results.json (l_flow_final, stop_time, l_flow series, layer
            arrival order, stagnation_area, ...), l_flow_snapshots.png
