@@ -1,6 +1,6 @@
 """Long runs: the hydrostatic tank for 50 000 steps and the L-flow to 10 s.
 
-    isph-bingham run hydrostatic_tank --tf 100 --pfreq 1000 --no-vtk
+    isph-bingham run water_at_rest --tf 100 --pfreq 1000 --no-vtk
     isph-bingham run l_flow --tf 10 --no-until-stop
 
 (dt = 2 ms and 0.1 ms: 50 000 and 100 000 steps.) From every dump: max |u|,
@@ -28,7 +28,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 RES = os.path.join(HERE, 'results')
 FIG = os.path.join(ROOT, 'docs', 'figures')
-RUNS = {'tank_long': ['hydrostatic_tank', '--tf', '100', '--pfreq', '1000',
+RUNS = {'tank_long': ['water_at_rest', '--tf', '100', '--pfreq', '1000',
                       '--no-vtk'],
         'lflow10': ['l_flow', '--tf', '10', '--no-until-stop']}
 

@@ -52,13 +52,13 @@ def load_system(path):
 
 def dump(dx, path, steps=3):
     """Run our dam break for ``steps`` steps and save its last PPE."""
-    from isph_bingham.examples.dam_break import DamBreak
+    from isph_bingham.examples.water_dam_break import DamBreak
     out = tempfile.mkdtemp(prefix='isph_ppe_dump_')
     app = DamBreak()
     app.run(['--dx', str(dx), '--max-steps', str(steps), '--disable-output',
              '--no-vtk', '-q', '-d', out])
     A, b = app.solver.integrator.ppe.last_matrix
-    save_system(path, A, b, scene='dam_break', dx=dx, step=steps,
+    save_system(path, A, b, scene='water_dam_break', dx=dx, step=steps,
                 t=float(app.solver.t))
 
 

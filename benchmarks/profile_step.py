@@ -6,7 +6,7 @@ step of each part -- neighbour search, each named equation Group, the PPE
 from the run's profile_info.csv. Writes benchmarks/results/profile_step.json
 and docs/figures/profile_step.png.
 
-    python benchmarks/profile_step.py [--label NAME] [dam_break --dx 0.03 --tf 0.7]
+    python benchmarks/profile_step.py [--label NAME] [water_dam_break --dx 0.03 --tf 0.7]
 
 With --label NAME the files are profile_step_NAME.json / .png.
 """
@@ -27,7 +27,7 @@ def main(args):
     label = ''
     if args[:1] == ['--label']:
         label, args = '_' + args[1], args[2:]
-    args = args or ['dam_break', '--dx', '0.03', '--tf', '0.7']
+    args = args or ['water_dam_break', '--dx', '0.03', '--tf', '0.7']
     d = tempfile.mkdtemp(prefix='isph_profile_')
     cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run'] + args + \
         ['-d', d, '-q', '--no-vtk', '--disable-output']

@@ -3,7 +3,7 @@
 PySPH's example keeps the particle h and mass at their dx = 0.03 values when
 --dx changes, and its SISPH branch runs at dt = 1e-3 unless --timestep is
 given. This subclass builds the particles itself (h = hdx dx, m = rho dx^2,
-the same fluid lattice as isph_bingham's dam_break: cell centres in
+the same fluid lattice as isph_bingham's water_dam_break: cell centres in
 [0, 1] x [0, 2]), gives SISPH dt = 0.125 h / sqrt(2 g H) as its example
 intends, and records the surge front every step (front.json), with the same
 definition as isph_bingham.observables.front.

@@ -205,7 +205,7 @@ def profiles(out):
     if not rows:
         return
     out.append('## Where a step goes\n')
-    out.append('`python benchmarks/profile_step.py [--label L] dam_break --dx '
+    out.append('`python benchmarks/profile_step.py [--label L] water_dam_break --dx '
                'DX --tf 0.64`, from PySPH\'s own profiler (ms per step):\n')
     parts = []
     for _, d in rows:
@@ -349,15 +349,15 @@ def resolution(out):
     ours = sorted((r['dx'], r['front_rms_vs_reference']) for r in sa['rows']
                   if r['scheme'] == 'isph_bingham' and not r.get('failed'))
     from isph_bingham.examples import (bingham_collapse, bingham_poiseuille,
-                                       dam_break)
+                                       water_dam_break)
     dflt = {m.__name__.rsplit('.', 1)[1]: [c for c in vars(m).values()
                                            if isinstance(c, type) and
                                            c.__module__ == m.__name__][0]
-            for m in (dam_break, bingham_poiseuille, bingham_collapse)}
+            for m in (water_dam_break, bingham_poiseuille, bingham_collapse)}
     dx_of = {k: c.scheme_defaults['dx'] for k, c in dflt.items()}
-    out.append('| dam_break | front RMS vs converged <= 0.05 | %s | dx = %g |'
+    out.append('| water_dam_break | front RMS vs converged <= 0.05 | %s | dx = %g |'
                % (', '.join('dx %g: %.3f' % p for p in sorted(ours, reverse=True)),
-                  dx_of['dam_break']))
+                  dx_of['water_dam_break']))
     po = sorted((r['H_over_dx'], r['error']) for r in bc['rows']
                 if r['scene'] == 'bingham_poiseuille' and r['beta'] == 0.5
                 and r['viscous_step'] == 'implicit' and 'error' in r)
@@ -373,7 +373,7 @@ def resolution(out):
                             for d, e, st in co),
                   1000 * dx_of['bingham_collapse']))
     out.append('| l_flow | the paper\'s 1280 particles | - | dx = 6.25 mm |')
-    out.append('| hydrostatic_tank | p RMS <= 1 %, max\|u\| <= 1 % sqrt(gH) | '
+    out.append('| water_at_rest | p RMS <= 1 %, max\|u\| <= 1 % sqrt(gH) | '
                '(docs/validation.md) | H/dx = 40 |')
     out.append('')
     inv = {r['dx']: r['front_rms_vs_reference'] for r in sa['rows']
@@ -394,7 +394,7 @@ def resolution(out):
                'tau_y = 0 (the compiled function returns eta_p at once) and '
                'the kernel-gradient correction on particles off the free '
                'surface (only surface particles use it; bit-identical '
-               'output).\n' % verdict(inv, vis, dam_break.DamBreak))
+               'output).\n' % verdict(inv, vis, water_dam_break.DamBreak))
     st = {r['dx']: (r['front_rms_vs_reference'], r['wall_time'])
           for r in sa['rows'] if r['scheme'] == 'isph_bingham_stress'
           and not r.get('failed')}

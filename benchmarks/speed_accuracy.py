@@ -117,7 +117,7 @@ def crash_diagnosis(cmd, out, rc):
 def one_run(scheme, dx, tmp, ref, mm, extra=()):
     out = os.path.join(tmp, '%s_%g%s' % (scheme, dx, '_'.join(extra)))
     if scheme in OURS:
-        cmd = ['-m', 'isph_bingham.cli', 'run', 'dam_break', '--dx', str(dx)] \
+        cmd = ['-m', 'isph_bingham.cli', 'run', 'water_dam_break', '--dx', str(dx)] \
             + OURS[scheme]
         cmd, rc, err = run(cmd, out)
         path = os.path.join(out, 'results.json')

@@ -4,7 +4,7 @@ Runs the hydrostatic tank (H/dx = 40, 2 s), our dam break and PySPH's WCSPH
 dam break at the same dx (both to T > 2.8), compares the fronts with Martin &
 Moyce (1952) and with the converged reference in isph_bingham/data, and
 writes benchmarks/results/validation_core.json and the figures
-docs/figures/hydrostatic_tank.png and docs/figures/dam_break_front.png that
+docs/figures/water_at_rest.png and docs/figures/dam_break_front.png that
 docs/validation.md shows.
 
     python benchmarks/validation_core.py [--dx 0.03]
@@ -49,20 +49,20 @@ def main():
     out = {}
 
     d = os.path.join(tmp, 'tank')
-    cmd = run(['-m', 'isph_bingham.cli', 'run', 'hydrostatic_tank'], d)
+    cmd = run(['-m', 'isph_bingham.cli', 'run', 'water_at_rest'], d)
     r = load(os.path.join(d, 'results.json'))
-    out['hydrostatic_tank'] = dict(
+    out['water_at_rest'] = dict(
         command=' '.join(cmd[1:-3]), **{k: r[k] for k in (
             'H_over_dx', 'n_fluid', 't_final', 'steps', 'p_rms_error',
             'p_rms_error_all', 'u_max', 'u_max_over_sqrt_gH', 'escaped')})
-    shutil.copy(os.path.join(d, 'hydrostatic_tank.png'), FIG)
+    shutil.copy(os.path.join(d, 'water_at_rest.png'), FIG)
 
     d = os.path.join(tmp, 'db')
-    cmd = run(['-m', 'isph_bingham.cli', 'run', 'dam_break', '--dx',
+    cmd = run(['-m', 'isph_bingham.cli', 'run', 'water_dam_break', '--dx',
                str(a.dx), '--tf', '0.7', '--disable-output'], d)
     r = load(os.path.join(d, 'results.json'))
     shutil.copy(os.path.join(d, 'dam_break_front.png'), FIG)
-    out['dam_break'] = dict(command=' '.join(cmd[1:-3]), **{k: r[k] for k in (
+    out['water_dam_break'] = dict(command=' '.join(cmd[1:-3]), **{k: r[k] for k in (
         'dx', 'n_fluid', 'steps', 'dt_min', 'dt_max', 'dt_mean', 'wall_time',
         'front_rms_vs_martin_moyce', 'front_rms_vs_reference', 'reference')})
 
@@ -79,8 +79,8 @@ def main():
         front_rms_vs_martin_moyce=rms_difference(w['T'], w['Z_over_L'], Tm, Zm),
         front_rms_vs_reference=rms_difference(w['T'], w['Z_over_L'],
                                               ref['T'], ref['Z_over_L']))
-    out['dam_break']['wall_time_ratio_wcsph_over_ours'] = (
-        w['wall_time'] / out['dam_break']['wall_time'])
+    out['water_dam_break']['wall_time_ratio_wcsph_over_ours'] = (
+        w['wall_time'] / out['water_dam_break']['wall_time'])
     with open(os.path.join(RES, 'validation_core.json'), 'w') as f:
         json.dump(out, f, indent=2)
     print(json.dumps(out, indent=2))

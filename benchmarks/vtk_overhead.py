@@ -1,6 +1,6 @@
 """Cost of VTK output: a 100-dump dam break with and without it.
 
-Runs `isph-bingham run dam_break` three times each way (alternating, same
+Runs `isph-bingham run water_dam_break` three times each way (alternating, same
 machine, same run), with --pfreq chosen for 100 dumps, and also times the
 conversion of the finished run by `isph-bingham vtk`. Writes
 benchmarks/results/vtk_overhead.json and docs/figures/vtk_overhead.png.
@@ -31,7 +31,7 @@ def run(args, d):
 
 def main(repeat=3):
     tmp = tempfile.mkdtemp(prefix='isph_vtk_')
-    base = ['run', 'dam_break', '--tf', '0.7', '--pfreq', '3']
+    base = ['run', 'water_dam_break', '--tf', '0.7', '--pfreq', '3']
     run(base + ['--max-steps', '3'], os.path.join(tmp, 'warm'))   # compile
     t_with, t_without, t_convert, dumps = [], [], [], None
     for k in range(repeat):

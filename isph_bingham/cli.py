@@ -10,27 +10,11 @@ their results.
 ``view`` writes OUTPUT_DIR/view_<scalar>.png (and view_<scalar>.gif with
 --gif) off-screen; --interactive opens a window where a display exists.
 """
-import importlib
-import pkgutil
 import sys
 
-import isph_bingham.examples as examples_pkg
-
-from .app import ISPHApp, main as run_app
-
-
-def example_names():
-    return sorted(m.name for m in pkgutil.iter_modules(examples_pkg.__path__)
-                  if not m.name.startswith('_'))
-
-
-def _app_class(module):
-    for obj in vars(module).values():
-        if isinstance(obj, type) and issubclass(obj, ISPHApp) and \
-                obj is not ISPHApp and obj.__module__ == module.__name__:
-            return obj
-    raise SystemExit('error: %s defines no example application'
-                     % module.__name__)
+from . import examples
+from .app import main as run_app
+from .examples import example_names
 
 
 def _summary(module):
@@ -48,8 +32,7 @@ def main(argv=None):
     cmd, rest = argv[0], argv[1:]
     if cmd == 'list':
         for name in example_names():
-            mod = importlib.import_module('isph_bingham.examples.' + name)
-            print('%-20s %s' % (name, _summary(mod)))
+            print('%-20s %s' % (name, _summary(examples.module(name))))
         return 0
     if cmd == 'run':
         if not rest:
@@ -57,13 +40,13 @@ def main(argv=None):
                   % ', '.join(example_names()), file=sys.stderr)
             return 2
         name = rest[0]
-        if name not in example_names():
+        if examples.resolve(name, warn=False) not in example_names():
             print('error: no example %r; one of: %s'
                   % (name, ', '.join(example_names())), file=sys.stderr)
             return 2
-        mod = importlib.import_module('isph_bingham.examples.' + name)
+        name = examples.resolve(name)
         sys.argv = ['isph-bingham run ' + name] + rest[1:]
-        run_app(_app_class(mod), rest[1:], fname=name)
+        run_app(examples.app_class(name), rest[1:], fname=name)
         return 0
     if cmd in ('vtk', 'view'):
         return _view(cmd, rest)

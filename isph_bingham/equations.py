@@ -19,7 +19,9 @@ from math import fabs  # noqa: F401 (compiled code uses libc's fabs)
 from compyle.api import declare
 from pysph.sph.equation import Equation
 
-from .rheology import effective_viscosity, is_yielded
+from .rheology import (biviscosity_viscosity, biviscosity_yielded,
+                       effective_viscosity, is_yielded,
+                       papanastasiou_viscosity, papanastasiou_yielded)
 
 
 # ---------------------------------------------------------------------------
@@ -89,7 +91,10 @@ class StrainRateStress(Equation):
         super().__init__(dest, sources)
 
     def _get_helpers_(self):
-        return [effective_viscosity, is_yielded]
+        # callees first: the generated code defines them in this order
+        return [biviscosity_viscosity, biviscosity_yielded,
+                papanastasiou_viscosity, papanastasiou_yielded,
+                effective_viscosity, is_yielded]
 
     def initialize(self, d_idx, d_gradv):
         i = declare('int')
@@ -122,7 +127,8 @@ class StrainRateStress(Equation):
                                   self.law, self.m_reg)
         d_Pi[d_idx] = Pi
         d_eta_eff[d_idx] = eta
-        d_yielded[d_idx] = is_yielded(Pi, self.tau_y, self.eta_p, self.beta)
+        d_yielded[d_idx] = is_yielded(Pi, self.tau_y, self.eta_p, self.beta,
+                                      self.law, self.m_reg)
         for a in range(3):
             for b in range(3):
                 d_tau[9 * d_idx + 3 * a + b] = eta * (

@@ -7,7 +7,7 @@ velocity follows by integrating the shear rate of the law from the wall
 """
 import numpy as np
 
-from .rheology import eta_0
+from .rheology import eta_0, get_law, shear_stress
 
 
 def bingham_poiseuille(y, H, G, tau_y, eta_p):
@@ -36,6 +36,50 @@ def biviscosity_poiseuille(y, H, G, tau_y, eta_p, beta):
     u_c = (G * (H * H - yc * yc) - 2 * tau_y * (H - yc)) / (2 * eta_p)
     inner = u_c + G * (yc * yc - a * a) / (2 * e0)
     return np.where(a >= yc, outer, inner)
+
+
+def shear_rate(tau, tau_y, eta_p, beta=0.5, law='biviscosity',
+               m_reg=1000.0, iterations=80):
+    """The shear rate at which the law's simple-shear stress is ``tau``
+    [Pa] (bisection: every law's stress rises with the rate, and
+    eta_eff >= eta_p bounds the rate by tau / eta_p)."""
+    tau = np.abs(np.asarray(tau, dtype=float))
+    lo, hi = np.zeros_like(tau), tau / eta_p
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        below = shear_stress(mid, tau_y, eta_p, beta, law, m_reg) < tau
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+def poiseuille(y, H, G, tau_y, eta_p, beta=0.5, law='biviscosity',
+               m_reg=1000.0, n=2001):
+    """Steady plane Poiseuille velocity of any law of rheology.LAWS: the
+    closed form for the bi-viscosity law, otherwise
+    :func:`poiseuille_by_quadrature`."""
+    if get_law(law).name == 'biviscosity':
+        return biviscosity_poiseuille(y, H, G, tau_y, eta_p, beta)
+    return poiseuille_by_quadrature(y, H, G, tau_y, eta_p, beta, law, m_reg,
+                                    n)
+
+
+def poiseuille_by_quadrature(y, H, G, tau_y, eta_p, beta=0.5,
+                             law='biviscosity', m_reg=1000.0, n=2001):
+    """u(|y|) = integral from |y| to H of the law's shear rate at the
+    stress tau = G s (the rate by :func:`shear_rate`; trapezoid rule on
+    ``n`` points with one Richardson step)."""
+    s = np.linspace(0.0, H, n)
+    rate = shear_rate(G * s, tau_y, eta_p, beta, law, m_reg)
+    # cumulative integral from the wall inwards, trapezoid + Richardson
+    # on the halved grid (Simpson-accurate for a smooth rate)
+    def from_wall(x, f):
+        seg = 0.5 * (f[1:] + f[:-1]) * np.diff(x)
+        return np.concatenate([np.cumsum(seg[::-1])[::-1], [0.0]])
+    u_fine = from_wall(s, rate)
+    u_coarse = from_wall(s[::2], rate[::2])
+    u = u_fine[::2] + (u_fine[::2] - u_coarse) / 3.0
+    a = np.minimum(np.abs(np.asarray(y, float)), H)
+    return np.interp(a, s[::2], u)
 
 
 def lubrication_runout(area, tau_y, rho, g):

@@ -71,10 +71,41 @@ def check_fits(name, length, dx, minimum=2):
                          % (name, length, minimum, dx))
 
 
+def _check_depth(dim, depth):
+    if dim == 3 and (depth is None or not np.isfinite(depth) or depth <= 0):
+        raise InputError('a 3D scene needs a width along z > 0 (got %r m)'
+                         % (depth,))
+
+
+def _extrude(lo, hi, dim, depth):
+    """Boxes of a 2D section extruded to [0, depth] along z in 3D."""
+    _check_depth(dim, depth)
+    if dim == 2:
+        return list(lo), list(hi)
+    return list(lo) + [0.0], list(hi) + [depth]
+
+
+def container(interior, clip, dx, hdx, dim=2, depth=None, top=None):
+    """Boundary and wall coordinates of a container whose inside is the
+    union of the 2D section boxes ``interior`` [(lo, hi), ...], clipped to
+    the section box ``clip`` and, in 3D, extruded to [0, depth] along z
+    (side walls included). Solid points above ``top`` (an open top whose
+    walls end there) are dropped. Returns (boundary coords, wall coords)."""
+    nl = wall_layers(hdx)
+    boxes = [_extrude(lo, hi, dim, depth) for lo, hi in interior]
+    clip = _extrude(clip[0], clip[1], dim, depth)
+    bnd, wall = solid_layers(boxes, dx, nl, clip)
+    if top is not None:
+        bnd = [c[bnd[1] <= top] for c in bnd]
+        wall = [c[wall[1] <= top] for c in wall]
+    return bnd, wall
+
+
 def tank(fluid_width, fluid_height, tank_width, tank_height, dx, rho0, hdx,
-         dim=2):
-    """Open-top 2D tank [0, tank_width] x [0, tank_height] with a fluid block
-    [0, fluid_width] x [0, fluid_height] in its lower left corner.
+         dim=2, depth=None):
+    """Open-top tank [0, tank_width] x [0, tank_height] (x [0, depth] in
+    3D) with a fluid block [0, fluid_width] x [0, fluid_height] in its
+    lower left corner.
 
     Returns fluid, boundary and wall particle arrays.
     """
@@ -85,11 +116,105 @@ def tank(fluid_width, fluid_height, tank_width, tank_height, dx, rho0, hdx,
                          '(%g x %g m)' % (fluid_width, fluid_height,
                                           tank_width, tank_height))
     nl = wall_layers(hdx)
-    fx, fy = lattice([0.0, 0.0], [fluid_width, fluid_height], dx)
-    interior = [([0.0, 0.0], [tank_width, tank_height + 10 * nl * dx])]
-    (bx, by), (wx, wy) = solid_layers(interior, dx, nl,
-                                      ([0.0, 0.0], [tank_width, tank_height]))
-    fluid = make_array('fluid', [fx, fy], dx, rho0, hdx, dim)
-    boundary = make_array('boundary', [bx, by], dx, rho0, hdx, dim)
-    wall = make_array('wall', [wx, wy], dx, rho0, hdx, dim)
+    lo, hi = _extrude([0.0, 0.0], [fluid_width, fluid_height], dim, depth)
+    fcoords = lattice(lo, hi, dx)
+    bc, wc = container([([0.0, 0.0], [tank_width, tank_height + 10 * nl * dx])],
+                       ([0.0, 0.0], [tank_width, tank_height]), dx, hdx, dim,
+                       depth)
+    fluid = make_array('fluid', fcoords, dx, rho0, hdx, dim)
+    boundary = make_array('boundary', bc, dx, rho0, hdx, dim)
+    wall = make_array('wall', wc, dx, rho0, hdx, dim)
     return fluid, boundary, wall
+
+
+def l_box(hopper_width, hopper_height, fill_height, channel_height,
+          channel_length, dx, rho0, hdx, dim=2, depth=None):
+    """L-box: a hopper [0, hopper_width] x [0, hopper_height] filled to
+    ``fill_height``, open at its foot into a channel of ``channel_height``
+    running to x = hopper_width + channel_length, closed at its end; in 3D
+    both are ``depth`` wide along z. The hopper's walls end one layer
+    stack above its height; the gate is not modelled (lifted at t = 0).
+
+    Returns fluid, boundary and wall particle arrays; the fluid carries
+    ``layer`` (0 lower, 1 middle, 2 upper third of the fill).
+    """
+    for name, val in (('--hopper-width', hopper_width),
+                      ('--fill-height', fill_height),
+                      ('--channel-height', channel_height),
+                      ('--channel-length', channel_length)):
+        check_fits(name, val, dx, minimum=3)
+    nl = wall_layers(hdx)
+    L = hopper_width + channel_length
+    interior = [([0.0, 0.0], [hopper_width, hopper_height + 10 * nl * dx]),
+                ([0.0, 0.0], [L, channel_height])]
+    bc, wc = container(interior, ([0.0, 0.0], [L, hopper_height]), dx, hdx,
+                       dim, depth, top=hopper_height + nl * dx)
+    lo, hi = _extrude([0.0, 0.0], [hopper_width, fill_height], dim, depth)
+    fc = lattice(lo, hi, dx)
+    layer = np.minimum((3 * fc[1] / fill_height).astype(int), 2).astype(float)
+    fluid = make_array('fluid', fc, dx, rho0, hdx, dim, layer=layer)
+    return (fluid, make_array('boundary', bc, dx, rho0, hdx, dim),
+            make_array('wall', wc, dx, rho0, hdx, dim))
+
+
+def channel(half_width, length, dx, rho0, hdx, dim=2, depth=None):
+    """Plane channel |y| < half_width, x in [0, length) (periodic in x,
+    the caller's DomainManager), walls of ``wall_layers(hdx)`` layers above
+    and below; in 3D [0, depth) along z (periodic there too).
+
+    Returns fluid, boundary (first layer) and wall particle arrays.
+    """
+    check_fits('--half-width', half_width, dx, minimum=4)
+    nl = wall_layers(hdx)
+    H = half_width
+    ext = [] if dim == 2 else [0.0]
+    top_ext = [] if dim == 2 else [depth]
+    _check_depth(dim, depth)
+    fc = lattice([0.0, -H] + ext, [length, H] + top_ext, dx)
+    bot = lattice([0.0, -H - nl * dx] + ext, [length, -H] + top_ext, dx)
+    top = lattice([0.0, H] + ext, [length, H + nl * dx] + top_ext, dx)
+    sc = [np.concatenate([b, t]) for b, t in zip(bot, top)]
+    first = np.abs(np.abs(sc[1]) - (H + 0.5 * dx)) < 1e-9 * dx + 1e-12
+    return (make_array('fluid', fc, dx, rho0, hdx, dim),
+            make_array('boundary', [c[first] for c in sc], dx, rho0, hdx,
+                       dim),
+            make_array('wall', [c[~first] for c in sc], dx, rho0, hdx, dim))
+
+
+def cone(bottom_radius, top_radius, height, plate_radius, dx, rho0, hdx,
+         dim=3):
+    """A frustum of fluid (``bottom_radius`` at y = 0, ``top_radius`` at
+    ``height``, axis along y through the origin) on a square plate of
+    half-width ``plate_radius`` (a trapezoid on a floor in 2D). The cone
+    itself is lifted at t = 0 and not modelled.
+
+    Returns fluid, boundary and wall particle arrays.
+    """
+    for name, val in (('cone bottom radius', bottom_radius),
+                      ('cone height', height)):
+        check_fits(name, val, dx, minimum=3)
+    if not (0 < top_radius <= bottom_radius):
+        raise InputError('cone top radius %r m must be in (0, bottom radius '
+                         '%g m]' % (top_radius, bottom_radius))
+    if plate_radius < bottom_radius + dx:
+        raise InputError('the cone (bottom radius %g m) is larger than the '
+                         'plate (half-width %g m)' % (bottom_radius,
+                                                      plate_radius))
+    nl = wall_layers(hdx)
+    R, P = bottom_radius, plate_radius
+    if dim == 2:
+        fc = lattice([-R, 0.0], [R, height], dx)
+        r = np.abs(fc[0])
+    else:
+        fc = lattice([-R, 0.0, -R], [R, height, R], dx)
+        r = np.hypot(fc[0], fc[2])
+    inside = r <= R - (R - top_radius) * fc[1] / height
+    fc = [c[inside] for c in fc]
+    lo = [-P - nl * dx, -nl * dx] + ([] if dim == 2 else [-P - nl * dx])
+    hi = [P + nl * dx, 0.0] + ([] if dim == 2 else [P + nl * dx])
+    sc = lattice(lo, hi, dx)
+    first = sc[1] > -dx
+    return (make_array('fluid', fc, dx, rho0, hdx, dim),
+            make_array('boundary', [c[first] for c in sc], dx, rho0, hdx,
+                       dim),
+            make_array('wall', [c[~first] for c in sc], dx, rho0, hdx, dim))

@@ -3,14 +3,56 @@
 ``one_timestep`` is pasted by PySPH into generated Cython; the global PPE
 solve is Python, reached through ``self.integrator`` (this object).
 """
+from dataclasses import dataclass
 from math import sqrt  # noqa: F401 (compiled code uses libc's sqrt)
 
 import numpy as np
 from compyle.profile import profile_ctx
+from pysph.solver.solver import Solver
 from pysph.sph.integrator import Integrator
 from pysph.sph.integrator_step import IntegratorStep
 
 from .ppe import set_offsets
+
+
+@dataclass
+class StepSettings:
+    """Everything the projection step is handed by the scheme, once.
+
+    ``ppe``: the :class:`ppe.PPESystem`; ``viscous``: the
+    :class:`viscous.ViscousSystem` of the implicit step, or None;
+    ``fluids``, ``solids``: array names; ``ppe_arrays``: the arrays in the
+    PPE, fluid first; ``all_arrays``: every array, in global numbering
+    order; ``dim``; ``h``: smoothing length [m]; ``dt_visc``: explicit
+    viscous limit [s] (inf when implicit); ``dt_max``: the largest time
+    step [s]; ``skin``: keep the neighbour lists with this skin (0: no).
+    """
+    ppe: object
+    viscous: object
+    fluids: list
+    solids: list
+    ppe_arrays: list
+    all_arrays: list
+    dim: int
+    h: float
+    dt_visc: float
+    dt_max: float
+    skin: float
+
+
+class ProjectionSolver(Solver):
+    """PySPH's Solver, telling ``dump_listeners`` (callables taking the
+    solver) after every dump: the VTK writer and the run record's
+    history follow PySPH's own output times and files."""
+
+    def __init__(self, *args, **kw):
+        super().__init__(*args, **kw)
+        self.dump_listeners = []
+
+    def dump_output(self):
+        super().dump_output()
+        for listener in self.dump_listeners:
+            listener(self)
 
 
 class ProjectionStep(IntegratorStep):
@@ -57,13 +99,20 @@ class ProjectionStep(IntegratorStep):
 class ProjectionIntegrator(Integrator):
     """Viscous predictor, number density, PPE solve, pressure corrector.
 
-    Attributes set by the scheme: ``ppe`` (a :class:`ppe.PPESystem`),
-    ``viscous`` (a :class:`ppe.ViscousSystem`, or None for the explicit
-    step), ``all_arrays``, ``solid_names``, ``dim``,
-    ``ppe_arrays`` (names of the arrays in the PPE, fluid first),
-    ``fluid_names``, ``h`` (smoothing length), ``dt_max`` and
-    ``dt_visc`` (explicit viscous limit, inf when implicit).
+    Configured once by the scheme with :meth:`configure` (a
+    :class:`StepSettings`); reports with :meth:`summary`.
     """
+
+    settings = None
+    skin = None
+
+    def configure(self, settings):
+        self.settings = settings
+
+    def set_nnps(self, nnps):
+        super().set_nnps(nnps)
+        if self.settings.skin > 0:
+            self.use_skin(nnps, self.settings.skin)
 
     def one_timestep(self, t, dt):
         # 1. viscous term + gravity from the current velocities
@@ -88,8 +137,6 @@ class ProjectionIntegrator(Integrator):
         """Nothing to do: every step computes its own accelerations."""
 
     # Neighbour lists -----------------------------------------------------
-    skin = None
-
     def use_skin(self, nnps, skin):
         """Keep the neighbour lists while they hold (neighbours.py)."""
         from .neighbours import NeighbourSkin, equation_pairs
@@ -115,32 +162,47 @@ class ProjectionIntegrator(Integrator):
     def number_arrays(self):
         """Global row/column numbers: fluids, boundaries, then walls."""
         arrays = self._arrays()
-        set_offsets([arrays[n] for n in self.all_arrays])
+        set_offsets([arrays[n] for n in self.settings.all_arrays])
 
     def implicit_viscous_step(self, dt):
         """Replace a_visc by the semi-implicit update (no-op if explicit)."""
-        if self.viscous is None:
+        st = self.settings
+        if st.viscous is None:
             return
         arrays = self._arrays()
         with profile_ctx('viscous_solve'):
-            self.viscous.solve([arrays[n] for n in self.fluid_names],
-                               [arrays[n] for n in self.solid_names], dt,
-                               self.dim)
+            st.viscous.solve([arrays[n] for n in st.fluids],
+                             [arrays[n] for n in st.solids], dt, st.dim)
 
     def solve_pressure(self, t, dt):
         arrays = self._arrays()
         with profile_ctx('ppe_solve'):
-            self.ppe.solve([arrays[n] for n in self.ppe_arrays], t, dt)
+            self.settings.ppe.solve(
+                [arrays[n] for n in self.settings.ppe_arrays], t, dt)
 
     def compute_time_step(self, dt, cfl):
         """dt = min(dt_max, cfl h / max|u|, explicit viscous limit)."""
+        st = self.settings
         umax = 0.0
         arrays = self._arrays()
-        for name in self.fluid_names:
+        for name in st.fluids:
             pa = arrays[name]
             n = pa.get_number_of_particles(real=True)
             if n:
                 u2 = pa.u[:n] ** 2 + pa.v[:n] ** 2 + pa.w[:n] ** 2
                 umax = max(umax, float(np.sqrt(u2.max())))
-        dt_cfl = cfl * self.h / umax if umax > 0 else np.inf
-        return float(min(self.dt_max, dt_cfl, self.dt_visc))
+        dt_cfl = cfl * st.h / umax if umax > 0 else np.inf
+        return float(min(st.dt_max, dt_cfl, st.dt_visc))
+
+    # Report ----------------------------------------------------------------
+    def summary(self):
+        """The PPE solves, the implicit viscous solves and the neighbour
+        lists of this run (for results.json)."""
+        st = self.settings
+        out = dict(ppe=st.ppe.summary())
+        if st.viscous is not None:
+            out['viscous'] = st.viscous.summary()
+        skin = self.skin
+        out['neighbour_lists'] = dict(skin=st.skin, kept=False) \
+            if skin is None else skin.summary()
+        return out

@@ -113,6 +113,11 @@ class NeighbourSkin:
         self.pairs_kept += len(self.pairs) - len(build)
         self.builds += 1
 
+    def summary(self):
+        """How often the lists were built and kept (for results.json)."""
+        return dict(skin=self.skin, kept=True, builds=self.builds,
+                    reuses=self.reuses, pair_lists_kept=self.pairs_kept)
+
 
 def positions(pa):
     """``(n, x, y, z)``: a copy of the positions of ``pa``'s particles."""

@@ -176,53 +176,18 @@ class PPESystem:
         cols = list(zip(*self.history)) if self.history else [[]] * len(keys)
         return {k: list(map(float, c)) for k, c in zip(keys, cols)}
 
-
-def velocities(pa):
-    """(n, 3) velocities of the real particles of ``pa``."""
-    n = pa.get_number_of_particles(real=True)
-    return np.column_stack([pa.u[:n], pa.v[:n], pa.w[:n]])
-
-
-class ViscousSystem:
-    """Semi-implicit viscous step: ``(I - dt L_eta) u* = u + dt g + ...``.
-
-    Rows come from :class:`equations.ViscousRows` (Morris' variable-
-    viscosity Laplacian with eta_eff lagged from the current velocities);
-    solid neighbours enter with their no-slip ghost velocity as known
-    values. The matrix ``I + dt C`` is SPD and well conditioned.
-    """
-
-    def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64):
-        self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
-        self.stride = int(stride)
-        self.history = []
-
-    def solve(self, fluids, solids, dt, dim):
-        rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
-        nf = len(diag)
-        ghost = np.concatenate(
-            [velocities(s) for s in solids] or [np.zeros((0, 3))])
-        inner = cols < nf
-        A = sp.csr_matrix((-dt * vals[inner], (rows[inner], cols[inner])),
-                          shape=(nf, nf))
-        A = A + sp.diags(1.0 + dt * diag, format='csr')
-        un = np.concatenate([velocities(f) for f in fluids])
-        acc = np.concatenate([np.column_stack([f.au[:n], f.av[:n], f.aw[:n]])
-                              for f, n in zip(fluids, counts)])
-        rhs = un + dt * acc
-        outer = ~inner
-        if outer.any():
-            contrib = dt * vals[outer, None] * ghost[cols[outer] - nf]
-            np.add.at(rhs, rows[outer], contrib)
-        new = np.empty_like(un)
-        its = 0
-        for c in range(dim):
-            new[:, c], info = self.solver.solve(A, rhs[:, c], un[:, c])
-            its += info.iterations
-        new[:, dim:] = rhs[:, dim:]
-        self.history.append(its)
-        start = 0
-        for f, n in zip(fluids, counts):
-            a = (new[start:start + n] - un[start:start + n]) / dt
-            f.au[:n], f.av[:n], f.aw[:n] = a[:, 0], a[:, 1], a[:, 2]
-            start += n
+    def summary(self):
+        """The solves of this run in a few numbers ({} before any)."""
+        if not self.history:
+            return {}
+        s = self.stats()
+        it = np.array(s['iterations'])
+        used = getattr(self.solver, 'chosen', self.solver).name
+        return dict(solver=self.solver.name, solver_used_last=used,
+                    solves=len(it), iterations_mean=float(it.mean()),
+                    iterations_max=int(it.max()),
+                    residual_max=float(np.max(s['residual'])),
+                    unknowns_mean=float(np.mean(s['unknowns'])),
+                    dt_min=float(np.min(s['dt'])),
+                    dt_max=float(np.max(s['dt'])),
+                    free_pieces_pinned=int(self.pinned))

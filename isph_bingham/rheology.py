@@ -1,63 +1,136 @@
-"""Viscosity laws of fresh concrete (SPEC.md section 2), pure Python/NumPy.
+"""Viscosity laws of fresh concrete, pure Python/NumPy.
 
-One scalar function, :func:`effective_viscosity`, is the single source of the
-rheology: the compiled SPH equations call it (PySPH transpiles it into the
-generated Cython, see ``equations.StrainRateStress``), and the tests and the
-exact solutions call it through :func:`eta_eff` on NumPy arrays.
+Each law is one entry of :data:`LAWS`: a :class:`Law` holding its
+effective viscosity, its yielded test, the scheme parameters it reads and
+its largest viscosity. The compiled equations, the command line
+(``--rheology``), the explicit time-step limit and the exact solutions all
+read that entry. The scalar functions are plain Python on purpose: PySPH
+transpiles them into the generated Cython (``equations.StrainRateStress``
+calls :func:`effective_viscosity` and :func:`is_yielded`, which branch on
+the law's ``code``).
 
 Notation (docs/theory.md):
 
     Pi      = 2 D_ij D_ij             second invariant of the strain rate (eq. 17)
+    gamma   = sqrt(Pi)                equivalent shear rate (simple shear: du/dy)
     pi_c    = beta tau_y / eta_p      critical strain rate                (eq. 16)
-    Pi_c    = (2 pi_c)^2
-    eta_eff = eta_p + tau_y/sqrt(Pi)      if Pi >= Pi_c  (yielded,   eq. 14)
-            = eta_0 = eta_p (1 + 1/(2 beta)) otherwise   (unyielded, eq. 15)
+    bi-viscosity (the paper):
+    eta_eff = eta_p + tau_y / gamma               if gamma >= 2 pi_c  (yielded, eq. 14)
+            = eta_0 = eta_p (1 + 1/(2 beta))      otherwise           (plug,    eq. 15)
+    Papanastasiou:
+    eta_eff = eta_p + tau_y (1 - exp(-m gamma)) / gamma
 
-``law`` selects the model: 0 bi-viscosity (the paper), 1 Papanastasiou
-regularisation ``eta_p + tau_y (1 - exp(-m sqrt(Pi)))/sqrt(Pi)``.
+A material is *yielded* where the law says so: for the bi-viscosity law
+where gamma >= 2 pi_c (the branch of eq. 14); for Papanastasiou's, which
+has no sharp switch, where the shear stress eta_eff gamma reaches tau_y.
+``tau_y = 0`` is Newtonian (``eta_p``) and yielded everywhere, for every
+law.
+
+To add a law: write its two scalar functions below, add a branch for its
+code to :func:`effective_viscosity` and :func:`is_yielded`, and one
+:class:`Law` to :data:`LAWS`.
 """
+from dataclasses import dataclass
 from math import exp, sqrt
+from typing import Callable, Tuple
 
 import numpy as np
 
-BIVISCOSITY = 0
-PAPANASTASIOU = 1
-LAWS = {'biviscosity': BIVISCOSITY, 'papanastasiou': PAPANASTASIOU}
 
-
-def effective_viscosity(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5, law=0,
-                        m_reg=1000.0):
-    """Effective viscosity [Pa s] for the second invariant ``Pi`` [1/s^2].
-
-    Scalar code on purpose: PySPH compiles it into the equations.
-    ``tau_y = 0`` gives ``eta_p`` (Newtonian) for both laws.
-    """
+# Bi-viscosity, eqs. (14)-(16): sqrt(Pi_c) = 2 pi_c = 2 beta tau_y / eta_p.
+def biviscosity_viscosity(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5,
+                          m_reg=1000.0):
     sPi = sqrt(max(Pi, 0.0))
-    if tau_y <= 0.0:
-        return eta_p
-    if law == 1:
-        # Papanastasiou: the limit sPi -> 0 is eta_p + tau_y m.
-        if sPi * m_reg < 1e-8:
-            return eta_p + tau_y * m_reg
-        return eta_p + tau_y * (1.0 - exp(-m_reg * sPi)) / sPi
-    # Bi-viscosity, eqs. (14)-(16): sqrt(Pi_c) = 2 pi_c = 2 beta tau_y / eta_p.
     sPi_c = 2.0 * beta * tau_y / eta_p
     if sPi >= sPi_c:
         return eta_p + tau_y / sPi
     return eta_p + tau_y / sPi_c
 
 
-def is_yielded(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5):
-    """1.0 where the bi-viscosity material is yielded (Pi >= Pi_c), else 0.0.
-
-    With ``tau_y = 0`` everything is yielded.
-    """
-    if tau_y <= 0.0:
-        return 1.0
+def biviscosity_yielded(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5,
+                        m_reg=1000.0):
     sPi_c = 2.0 * beta * tau_y / eta_p
     if sqrt(max(Pi, 0.0)) >= sPi_c:
         return 1.0
     return 0.0
+
+
+def papanastasiou_viscosity(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5,
+                            m_reg=1000.0):
+    sPi = sqrt(max(Pi, 0.0))
+    # the limit sPi -> 0 is eta_p + tau_y m
+    if sPi * m_reg < 1e-8:
+        return eta_p + tau_y * m_reg
+    return eta_p + tau_y * (1.0 - exp(-m_reg * sPi)) / sPi
+
+
+def papanastasiou_yielded(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5,
+                          m_reg=1000.0):
+    # stress eta_p g + tau_y (1 - exp(-m g)) >= tau_y
+    sPi = sqrt(max(Pi, 0.0))
+    if eta_p * sPi >= tau_y * exp(-m_reg * sPi):
+        return 1.0
+    return 0.0
+
+
+def effective_viscosity(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5, law=0,
+                        m_reg=1000.0):
+    """Effective viscosity [Pa s] of law number ``law`` at ``Pi`` [1/s^2]."""
+    if tau_y <= 0.0:
+        return eta_p
+    if law == 1:
+        return papanastasiou_viscosity(Pi, tau_y, eta_p, beta, m_reg)
+    return biviscosity_viscosity(Pi, tau_y, eta_p, beta, m_reg)
+
+
+def is_yielded(Pi=0.0, tau_y=0.0, eta_p=1.0, beta=0.5, law=0,
+               m_reg=1000.0):
+    """1.0 where law number ``law`` is yielded at ``Pi``, else 0.0."""
+    if tau_y <= 0.0:
+        return 1.0
+    if law == 1:
+        return papanastasiou_yielded(Pi, tau_y, eta_p, beta, m_reg)
+    return biviscosity_yielded(Pi, tau_y, eta_p, beta, m_reg)
+
+
+@dataclass(frozen=True)
+class Law:
+    """One viscosity law: ``code`` is the number the compiled equations
+    branch on; ``parameters`` the scheme parameters it reads beside
+    ``tau_y`` and ``eta_p``; ``max_viscosity(tau_y, eta_p, beta, m_reg)``
+    its largest viscosity (the explicit time-step limit uses it)."""
+    name: str
+    code: int
+    viscosity: Callable
+    yielded: Callable
+    parameters: Tuple[str, ...]
+    max_viscosity: Callable
+    description: str
+
+
+def eta_0(eta_p, beta):
+    """Unyielded (plug) viscosity of the bi-viscosity law, eq. (15)."""
+    return eta_p * (1.0 + 1.0 / (2.0 * beta))
+
+
+LAWS = {law.name: law for law in (
+    Law('biviscosity', 0, biviscosity_viscosity, biviscosity_yielded,
+        ('beta',), lambda tau_y, eta_p, beta, m_reg: eta_0(eta_p, beta),
+        'bi-viscosity (the paper, eqs. 14-16): eta_0 below the critical '
+        'rate 2 beta tau_y / eta_p'),
+    Law('papanastasiou', 1, papanastasiou_viscosity, papanastasiou_yielded,
+        ('m_reg',), lambda tau_y, eta_p, beta, m_reg: eta_p + tau_y * m_reg,
+        'Papanastasiou: eta_p + tau_y (1 - exp(-m gamma)) / gamma'),
+)}
+
+
+def get_law(name_or_code):
+    """The :class:`Law` of a name or a code."""
+    if isinstance(name_or_code, Law):
+        return name_or_code
+    if isinstance(name_or_code, str):
+        return LAWS[name_or_code]
+    return [v for v in LAWS.values() if v.code == int(name_or_code)][0]
 
 
 _eta_vec = np.vectorize(effective_viscosity, otypes=[float])
@@ -66,19 +139,16 @@ _yield_vec = np.vectorize(is_yielded, otypes=[float])
 
 def eta_eff(Pi, tau_y, eta_p, beta=0.5, law='biviscosity', m_reg=1000.0):
     """:func:`effective_viscosity` on arrays; ``law`` by name or number."""
-    code = LAWS[law] if isinstance(law, str) else int(law)
+    code = get_law(law).code
     return _eta_vec(np.asarray(Pi, dtype=float), tau_y, eta_p, beta, code,
                     m_reg)
 
 
-def yielded(Pi, tau_y, eta_p, beta=0.5):
-    """:func:`is_yielded` on arrays."""
-    return _yield_vec(np.asarray(Pi, dtype=float), tau_y, eta_p, beta)
-
-
-def eta_0(eta_p, beta):
-    """Unyielded (plug) viscosity of the bi-viscosity law, eq. (15)."""
-    return eta_p * (1.0 + 1.0 / (2.0 * beta))
+def yielded(Pi, tau_y, eta_p, beta=0.5, law='biviscosity', m_reg=1000.0):
+    """:func:`is_yielded` on arrays; ``law`` by name or number."""
+    code = get_law(law).code
+    return _yield_vec(np.asarray(Pi, dtype=float), tau_y, eta_p, beta, code,
+                      m_reg)
 
 
 def critical_shear_rate(tau_y, eta_p, beta):
@@ -90,10 +160,7 @@ def max_viscosity(tau_y, eta_p, beta, law='biviscosity', m_reg=1000.0):
     """Largest viscosity the law can return (the explicit-step limit uses it)."""
     if tau_y <= 0.0:
         return eta_p
-    code = LAWS[law] if isinstance(law, str) else int(law)
-    if code == PAPANASTASIOU:
-        return eta_p + tau_y * m_reg
-    return eta_0(eta_p, beta)
+    return get_law(law).max_viscosity(tau_y, eta_p, beta, m_reg)
 
 
 def shear_stress(gamma_dot, tau_y, eta_p, beta=0.5, law='biviscosity',

@@ -10,8 +10,10 @@ from pysph.sph.scheme import Scheme
 
 from . import equations as eq
 from .errors import InputError
-from .integrator import ProjectionIntegrator, ProjectionStep
-from .ppe import PPESystem, ViscousSystem, ppe_stride
+from .integrator import (ProjectionIntegrator, ProjectionSolver,
+                         ProjectionStep, StepSettings)
+from .ppe import PPESystem, ppe_stride
+from .viscous import ViscousSystem
 from .rheology import LAWS, max_viscosity
 
 # name: (type, default, unit, help, check) -- check is (lo, hi, lo_open) or
@@ -192,9 +194,14 @@ class ISPHBinghamScheme(Scheme):
 
     # Solver ----------------------------------------------------------------
     def configure_solver(self, kernel=None, integrator_cls=None,
-                         extra_steppers=None, **kw):
+                         extra_steppers=None, dt_max=np.inf,
+                         keep_neighbours=False, **kw):
+        """Make the integrator, handed everything it needs at once (its
+        :class:`integrator.StepSettings`), and the solver. ``dt_max``: the
+        largest time step (already checked by :meth:`check_time_step`);
+        ``keep_neighbours``: keep the neighbour lists while the skin
+        covers the motion (neighbours.py)."""
         from pysph.base.kernels import CubicSpline
-        from pysph.solver.solver import Solver
         if self.dx <= 0:
             raise InputError('--dx = %r m must be > 0' % self.dx)
         kernel = kernel or CubicSpline(dim=self.dim)
@@ -202,31 +209,42 @@ class ISPHBinghamScheme(Scheme):
         for f in self.fluids:
             steppers.setdefault(f, ProjectionStep(shift=self.shift, h=self.h))
         cls = integrator_cls or ProjectionIntegrator
-        integrator = cls(**steppers)
-        self.integrator = integrator
-        self._setup_integrator(integrator)
+        self.integrator = cls(**steppers)
+        self.integrator.configure(self.step_settings(dt_max, keep_neighbours))
         kw.setdefault('adaptive_timestep', True)
         kw.setdefault('cfl', 0.3)        # PySPH's --cfl default
-        self.solver = Solver(dim=self.dim, integrator=integrator,
-                             kernel=kernel, **kw)
+        self.solver = ProjectionSolver(dim=self.dim,
+                                       integrator=self.integrator,
+                                       kernel=kernel, **kw)
 
-    def _setup_integrator(self, integrator):
-        integrator.ppe = PPESystem(
-            solver=self.ppe_solver, tol=self.ppe_tol,
-            maxiter=self.ppe_maxiter, stride=self.stride(),
-            clamp_negative=self.clamp_negative, order=self.ppe_order)
-        integrator.viscous = None
+    def step_settings(self, dt_max=np.inf, keep_neighbours=False):
+        """What the projection step needs from the scheme, in one object."""
+        viscous = None
         if self.viscous_step == 'implicit':
-            integrator.viscous = ViscousSystem(
-                solver=self.ppe_solver, stride=self.stride())
-        integrator.ppe_arrays = self.fluids + self.boundaries
-        integrator.all_arrays = self.fluids + self.boundaries + self.walls
-        integrator.fluid_names = self.fluids
-        integrator.solid_names = self.solids
-        integrator.dim = self.dim
-        integrator.h = self.h
-        integrator.dt_visc = self.viscous_dt_limit()
-        integrator.dt_max = np.inf
+            viscous = ViscousSystem(solver=self.ppe_solver,
+                                    stride=self.stride())
+        return StepSettings(
+            ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,
+                          maxiter=self.ppe_maxiter, stride=self.stride(),
+                          clamp_negative=self.clamp_negative,
+                          order=self.ppe_order),
+            viscous=viscous, fluids=list(self.fluids),
+            ppe_arrays=self.fluids + self.boundaries,
+            all_arrays=self.fluids + self.boundaries + self.walls,
+            solids=list(self.solids), dim=self.dim, h=self.h,
+            dt_visc=self.viscous_dt_limit(), dt_max=float(dt_max),
+            skin=self.nnps_skin if keep_neighbours else 0.0)
+
+    def resolved_parameters(self):
+        """Every scheme parameter as the run uses it, and the derived
+        scales (for results.json)."""
+        out = {name: getattr(self, name) for name in PARAMETERS}
+        out.update(dim=self.dim, h=self.h, eta_max=self.eta_max,
+                   viscous_dt_limit=self.viscous_dt_limit(),
+                   ppe_stride_used=self.stride(), fluids=self.fluids,
+                   boundaries=self.boundaries, walls=self.walls)
+        return {k: (None if isinstance(v, float) and not np.isfinite(v)
+                    else v) for k, v in out.items()}
 
     def check_time_step(self, dt, u_scale=None, check=True):
         """Refuse a dt above the explicit viscous limit or above the CFL
@@ -248,7 +266,6 @@ class ISPHBinghamScheme(Scheme):
                 'time step %.3g s exceeds the CFL limit h / U = %.3g s '
                 '(h = %.3g m, U = %.3g m/s, the scene\'s velocity scale); '
                 'lower --timestep' % (dt, self.h / u_scale, self.h, u_scale))
-        self.integrator.dt_max = dt
 
     # Equations -------------------------------------------------------------
     def get_equations(self):
@@ -269,7 +286,7 @@ class ISPHBinghamScheme(Scheme):
                 for f in self.fluids]))
         else:
             if self.viscous_step != 'none':
-                law = LAWS[self.rheology]
+                law = LAWS[self.rheology].code
                 viscous.append(Group(
                     name='strain_rate_stress', update_nnps=self.periodic,
                     equations=[eq.StrainRateStress(

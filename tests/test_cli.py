@@ -5,10 +5,13 @@ import sys
 
 import pytest
 
-from isph_bingham.cli import example_names
-from conftest import run_example
+import imageio.v2 as imageio
 
-SMOKE = {'hydrostatic_tank': ['--tf', 0.02], 'dam_break': ['--tf', 0.02],
+from isph_bingham.cli import example_names
+from isph_bingham.examples import configured
+from conftest import results, run_example
+
+SMOKE = {'water_at_rest': ['--tf', 0.02], 'water_dam_break': ['--tf', 0.02],
          'bingham_poiseuille': ['--tf', 0.05], 'bingham_collapse': ['--tf', 0.02],
          'l_flow': ['--tf', 0.002, '--tracer-every', 5]}
 
@@ -20,13 +23,23 @@ def test_every_example_has_a_smoke_run():
 @pytest.mark.parametrize('name', sorted(SMOKE))
 def test_example_smoke(name, tmp_path):
     run_example(name, tmp_path, *SMOKE[name])
-    assert os.path.exists(tmp_path / 'results.json')
-    assert any(f.endswith('.png') for f in os.listdir(tmp_path))
+    r = results(tmp_path)
+    # the short run is physical: every step checked, nothing lost, the
+    # fluid no faster than the scene's own velocity scale (free fall from
+    # the top of the fluid, sqrt(g H), or the exact steady speed), the
+    # PPE converged to the tolerance the run recorded
+    U = configured(name).velocity_scale()
+    mon = r['monitor']
+    assert mon['steps'] >= 2 and r['guard']['steps_checked'] == mon['steps']
+    assert 0.0 <= mon['u_max'] <= U, (mon['u_max'], U)
+    assert r['ppe']['residual_max'] <= r['parameters']['ppe_tol']
+    pngs = [f for f in os.listdir(tmp_path) if f.endswith('.png')]
+    assert pngs and all(imageio.imread(tmp_path / f).std() > 0 for f in pngs)
 
 
 def test_module_entry_point_runs(tmp_path):
     p = subprocess.run([sys.executable, '-m',
-                        'isph_bingham.examples.hydrostatic_tank', '--tf',
+                        'isph_bingham.examples.water_at_rest', '--tf',
                         '0.01', '-q', '-d', str(tmp_path)],
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
@@ -52,7 +65,8 @@ def test_list_names_every_example():
     (['--eta-p', '50', '--timestep', '0.002'],
      'exceeds the explicit viscous limit'),
     (['--ppe-solver', 'gauss'], "--ppe-solver 'gauss' is not one of"),
-    (['--g', '-1'], '--g = -1.0 m/s^2 is outside the allowed range (0, inf)'),
+    (['--gravity', '0', 'nan'], '--gravity 0.0 nan: every component must be'),
+    (['--tf', '-1'], '--tf = -1.0 s is outside the allowed range (0, inf)'),
     (['--timestep', '0.02'], 'exceeds the CFL limit h / U = 0.00958 s'),
     (['--timestep', '-1'], '--timestep = -1.0 s is outside the allowed range'),
     (['--cfl', '0'], '--cfl = 0.0 is outside the allowed range (0, 1]'),
@@ -60,7 +74,7 @@ def test_list_names_every_example():
      '--viscous-operator laplacian holds for a constant viscosity only'),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, message, tmp_path):
-    p = run_example('hydrostatic_tank', tmp_path, *args, check=False)
+    p = run_example('water_at_rest', tmp_path, *args, check=False)
     assert p.returncode == 2, p.stderr
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith('error: '), p.stderr
@@ -75,7 +89,7 @@ def test_unknown_example_is_refused():
 
 def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path):
     # dt = 50 s at rest: the fluid falls through the floor in the first step
-    p = run_example('hydrostatic_tank', tmp_path, '--timestep', 50, '--tf',
+    p = run_example('water_at_rest', tmp_path, '--timestep', 50, '--tf',
                     1000, '--no-dt-check', check=False)
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
@@ -95,7 +109,7 @@ def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path)
     ('bingham_collapse', ['--speed-window', '0'], '--speed-window = 0.0 s'),
     ('l_flow', ['--fill-height', '0.7'], '--fill-height 0.7 m is above'),
     ('l_flow', ['--tracers', '-1'], '--tracers = -1 is outside'),
-    ('dam_break', ['--tank-width', '0.5'], 'does not fit in the tank'),
+    ('water_dam_break', ['--tank-width', '0.5'], 'does not fit in the tank'),
 ])
 def test_bad_example_input_is_one_line_and_exit_2(name, args, message,
                                                   tmp_path):
@@ -103,3 +117,10 @@ def test_bad_example_input_is_one_line_and_exit_2(name, args, message,
     assert p.returncode == 2, p.stderr
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], p.stderr
+
+
+def test_old_names_run_the_renamed_scene_with_a_warning(tmp_path):
+    # PySPH ships its own dam_break and hydrostatic_tank; ours were renamed
+    p = run_example('hydrostatic_tank', tmp_path, '--tf', 0.004, '--no-vtk')
+    assert "the example 'hydrostatic_tank' is now 'water_at_rest'" in p.stderr
+    assert (tmp_path / 'water_at_rest.info').exists()

@@ -10,7 +10,7 @@ from conftest import assert_same_state, run_example
 def test_two_serial_runs_are_identical(tmp_path):
     a, b = tmp_path / 'a', tmp_path / 'b'
     for d in (a, b):
-        run_example('dam_break', d, '--tf', 0.05, '--pfreq', 5, '--no-vtk')
+        run_example('water_dam_break', d, '--tf', 0.05, '--pfreq', 5, '--no-vtk')
     fa, fb = get_files(str(a)), get_files(str(b))
     assert len(fa) == len(fb) > 2
     for x, y in zip(fa, fb):
@@ -22,9 +22,9 @@ def test_neighbour_cache_changes_nothing(tmp_path):
     at each set of positions) and --no-cache-nnps (every group searches
     its neighbours again) write the same files."""
     a, b = tmp_path / 'cache', tmp_path / 'search'
-    run_example('dam_break', a, '--tf', 0.1, '--pfreq', 10, '--no-vtk',
+    run_example('water_dam_break', a, '--tf', 0.1, '--pfreq', 10, '--no-vtk',
                 '--nnps-skin', 0)
-    run_example('dam_break', b, '--tf', 0.1, '--pfreq', 10, '--no-vtk',
+    run_example('water_dam_break', b, '--tf', 0.1, '--pfreq', 10, '--no-vtk',
                 '--no-cache-nnps')
     fa, fb = get_files(str(a)), get_files(str(b))
     assert len(fa) == len(fb) > 2
@@ -42,8 +42,8 @@ def test_kept_neighbour_lists_change_only_the_rounding(tmp_path):
     import numpy as np
     from pysph.solver.utils import load
     a, b = tmp_path / 'kept', tmp_path / 'built'
-    run_example('dam_break', a, '--tf', 0.1, '--pfreq', 10, '--no-vtk')
-    run_example('dam_break', b, '--tf', 0.1, '--pfreq', 10, '--no-vtk',
+    run_example('water_dam_break', a, '--tf', 0.1, '--pfreq', 10, '--no-vtk')
+    run_example('water_dam_break', b, '--tf', 0.1, '--pfreq', 10, '--no-vtk',
                 '--nnps-skin', 0)
     with open(str(a / 'results.json')) as f:
         kept = json.load(f)['neighbour_lists']
@@ -73,8 +73,8 @@ def test_ppe_order_changes_the_pressure_only_within_the_tolerance(tmp_path):
     import numpy as np
     from pysph.solver.utils import load
     a, b = tmp_path / 'rcm', tmp_path / 'particles'
-    run_example('dam_break', a, '--max-steps', 5, '--no-vtk')
-    run_example('dam_break', b, '--max-steps', 5, '--no-vtk',
+    run_example('water_dam_break', a, '--max-steps', 5, '--no-vtk')
+    run_example('water_dam_break', b, '--max-steps', 5, '--no-vtk',
                 '--ppe-order', 'particles', '--ppe-solver', 'iccg')
     fa, fb = load(get_files(str(a))[-1]), load(get_files(str(b))[-1])
     assert fa['solver_data']['count'] == fb['solver_data']['count'] == 5

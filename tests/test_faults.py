@@ -10,7 +10,7 @@ from isph_bingham.output import read_pvd
 
 @pytest.mark.parametrize('name, args, at', [
     # water (explicit Newtonian viscosity), fixed dt
-    ('hydrostatic_tank', ['--tf', 0.2, '--pfreq', 50], 50),
+    ('water_at_rest', ['--tf', 0.2, '--pfreq', 50], 50),
     # Bingham, implicit viscous step, adaptive dt
     ('bingham_collapse', ['--tf', 0.06, '--pfreq', 20], 20),
 ])
@@ -31,7 +31,7 @@ def test_restart_gives_the_uninterrupted_result(name, args, at, tmp_path):
 def test_fault_writes_the_last_good_state(tmp_path):
     # a fixed dt of 20 ms (5x the default) throws particles through the
     # floor at step 2; step 1 is the last good state
-    p = run_example('dam_break', tmp_path, '--timestep', 0.02, '--no-dt-check',
+    p = run_example('water_dam_break', tmp_path, '--timestep', 0.02, '--no-dt-check',
                     '--no-adaptive-timestep', '--tf', 1, check=False)
     assert p.returncode == 2
     line = p.stderr.strip()
@@ -43,17 +43,17 @@ def test_fault_writes_the_last_good_state(tmp_path):
     assert counts == [0, 1]
     good = load(files[-1])['arrays']['fluid']
     assert np.isfinite(good.x).all() and (good.y > -0.05).all()
-    pvd = read_pvd(str(tmp_path / 'vtk' / 'dam_break.pvd'))
+    pvd = read_pvd(str(tmp_path / 'vtk' / 'water_dam_break.pvd'))
     assert sorted({t for t, _, _ in pvd}) == pytest.approx([0.0, 0.02])
     # and the run restarts from it (it fails again at the same step)
-    q = run_example('dam_break', tmp_path / 'again', '--timestep', 0.02,
+    q = run_example('water_dam_break', tmp_path / 'again', '--timestep', 0.02,
                     '--no-dt-check', '--no-adaptive-timestep', '--tf', 1,
                     '--restart-file', files[-1], check=False)
     assert 'left the domain at step 2' in q.stderr, q.stderr
 
 
 def test_ppe_non_convergence_names_step_time_residual_and_solver(tmp_path):
-    p = run_example('hydrostatic_tank', tmp_path, '--ppe-maxiter', 2,
+    p = run_example('water_at_rest', tmp_path, '--ppe-maxiter', 2,
                     '--tf', 0.1, check=False)
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
@@ -66,11 +66,11 @@ def test_ppe_non_convergence_names_step_time_residual_and_solver(tmp_path):
 
 def test_restart_file_must_match(tmp_path):
     a = tmp_path / 'a'
-    run_example('hydrostatic_tank', a, '--tf', 0.004)
-    p = run_example('hydrostatic_tank', tmp_path / 'b', '--dx', 0.05,
+    run_example('water_at_rest', a, '--tf', 0.004)
+    p = run_example('water_at_rest', tmp_path / 'b', '--dx', 0.05,
                     '--restart-file', get_files(str(a))[-1], check=False)
     assert p.returncode == 2
     assert 'does not match this run' in p.stderr
-    p = run_example('hydrostatic_tank', tmp_path / 'c', '--restart-file',
+    p = run_example('water_at_rest', tmp_path / 'c', '--restart-file',
                     str(tmp_path / 'none.npz'), check=False)
     assert p.returncode == 2 and 'no such file' in p.stderr

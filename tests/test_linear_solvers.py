@@ -7,7 +7,7 @@ import scipy.sparse.linalg  # noqa: F401  (sp.linalg)
 
 from isph_bingham._ichol import ichol0
 from isph_bingham.errors import PPESolverError
-from isph_bingham.linear_solvers import SOLVERS, get_solver, relative_residual
+from isph_bingham.linear_solvers import SOLVERS, get_solver
 
 
 def poisson2d(n):
@@ -43,7 +43,9 @@ def test_every_solver_solves_a_manufactured_system(name):
     x_true = np.sin(0.1 * np.arange(A.shape[0])) + 1.0
     b = A @ x_true
     x, info = get_solver(name, tol=1e-8).solve(A, b)
-    assert info.residual == pytest.approx(relative_residual(A, x, b))
+    # the reported residual is the true one, computed here by NumPy
+    true = np.linalg.norm(b - A @ x) / np.linalg.norm(b)
+    assert info.residual == pytest.approx(true, rel=1e-6, abs=1e-15)
     assert info.residual <= 1e-8
     assert np.abs(x - x_true).max() < 1e-5
     assert info.solver == (name if name != 'auto' else 'mdiccg')

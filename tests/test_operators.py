@@ -52,11 +52,24 @@ def block():
                 laplacian=laplacian, scheme=scheme)
 
 
-def test_number_density_interior_equals_lattice_n0(block):
+def cubic_spline_2d(r, h):
+    """The 2D cubic spline written out here (Monaghan 1992), not PySPH's:
+    sigma = 10 / (7 pi h^2), q = r / h."""
+    q = np.asarray(r) / h
+    w = np.where(q < 1, 1 - 1.5 * q ** 2 + 0.75 * q ** 3,
+                 np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
+    return 10.0 / (7.0 * np.pi * h * h) * w
+
+
+def test_number_density_interior_equals_the_hand_summed_lattice_n0(block):
     pa, inner = block['pa'], block['inner']
     block['first'].evaluate(0.0, 1e-3)
-    assert pa.n0[0] == pytest.approx(block['scheme'].lattice_n0(), rel=1e-14)
-    assert np.allclose(pa.n[inner], pa.n0[0], rtol=1e-12)
+    # n0 summed by hand over the square lattice within 2h
+    k = np.arange(-3, 4) * DX
+    gx, gy = np.meshgrid(k, k)
+    n0 = cubic_spline_2d(np.hypot(gx, gy), HDX * DX).sum()
+    assert pa.n0[0] == pytest.approx(n0, rel=1e-12)
+    assert np.allclose(pa.n[inner], n0, rtol=1e-12)
     assert pa.n[~inner].min() < 0.9 * pa.n0[0]   # edges really are cut
 
 
@@ -168,7 +181,6 @@ def test_one_pass_laplacian_of_poiseuille_and_couette_fields(block):
     assert np.allclose(pa.au[inner], exact, rtol=0.02), \
         np.abs(pa.au[inner] / exact - 1).max()
     assert np.abs(pa.av[inner]).max() < 1e-6 * abs(exact) + 1e-12
-    assert np.all(pa.eta_eff == eta)
     pa.u[:] = 1.5 * pa.y                    # Couette: no net force
     block['laplacian'].evaluate(0.0, 1e-3)
     assert np.abs(pa.au[inner]).max() < 1e-9

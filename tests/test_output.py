@@ -17,19 +17,19 @@ from isph_bingham.output import SCALARS, convert, read_pvd, write_pathlines
 @pytest.fixture(scope='module')
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp('db')
-    run_example('dam_break', out, '--tf', 0.1, '--pfreq', 10)
+    run_example('water_dam_break', out, '--tf', 0.1, '--pfreq', 10)
     return out
 
 
 def test_every_dump_has_a_vtp_per_array_equal_to_the_pysph_output(run):
     files = get_files(str(run))
-    entries = read_pvd(os.path.join(run, 'vtk', 'dam_break.pvd'))
+    entries = read_pvd(os.path.join(run, 'vtk', 'water_dam_break.pvd'))
     assert len(entries) == 3 * len(files)
     for f in files:
         data = load(f)
         count = data['solver_data']['count']
         for name, pa in data['arrays'].items():
-            mesh = pv.read(os.path.join(run, 'vtk', 'dam_break_%s_%06d.vtp'
+            mesh = pv.read(os.path.join(run, 'vtk', 'water_dam_break_%s_%06d.vtp'
                                         % (name, count)))
             assert np.array_equal(mesh.points[:, 0], pa.x)
             assert np.array_equal(mesh.points[:, 1], pa.y)
@@ -47,7 +47,7 @@ def test_every_dump_has_a_vtp_per_array_equal_to_the_pysph_output(run):
 
 
 def test_pvd_lists_every_dump_in_time_order(run):
-    entries = read_pvd(os.path.join(run, 'vtk', 'dam_break.pvd'))
+    entries = read_pvd(os.path.join(run, 'vtk', 'water_dam_break.pvd'))
     times = [t for t, _, _ in entries]
     assert times == sorted(times)
     dump_times = sorted(load(f)['solver_data']['t']
@@ -62,7 +62,7 @@ def test_conversion_of_existing_output_gives_the_same_files(run, tmp_path):
         os.symlink(f, tmp_path / os.path.basename(f))
     pvd = convert(str(tmp_path))
     a = read_pvd(pvd)
-    b = read_pvd(os.path.join(run, 'vtk', 'dam_break.pvd'))
+    b = read_pvd(os.path.join(run, 'vtk', 'water_dam_break.pvd'))
     assert [(t, p) for t, p, _ in a] == [(t, p) for t, p, _ in b]
     for (_, _, fa), (_, _, fb) in zip(a, b):
         ma, mb = pv.read(fa), pv.read(fb)
@@ -78,7 +78,7 @@ def not_background(png):
 
 
 def test_offscreen_snapshot_is_a_real_render(run, tmp_path):
-    png = viewer.snapshot(os.path.join(run, 'vtk', 'dam_break.pvd'),
+    png = viewer.snapshot(os.path.join(run, 'vtk', 'water_dam_break.pvd'),
                           str(tmp_path / 's.png'), scalar='p')
     assert not_background(png) > 0.05
 

@@ -180,6 +180,12 @@ def test_a_piece_held_by_no_surface_particle_gets_one_dirichlet_row():
     assert np.linalg.eigvalsh(A.toarray()).min() > 0.05
     x, info = get_solver('mdiccg', tol=1e-10, ordered=True).solve(A, b)
     assert info.residual <= 1e-10
-    # and the next assembly of the same rows needs no pin
-    system.assemble([arr])
-    assert system.pinned == 1
+    # and the pressure solves every row left, written out here from the
+    # links: diag_i p_i - sum_j c_ij p_j = rhs_i, with p = 0 at 3 and 4
+    p = np.zeros(7)
+    p[rows] = x
+    for i in (0, 1, 2, 5, 6):
+        lhs = sum(c for (a, b_), c in links.items() if i in (a, b_)) * p[i]
+        lhs -= sum(c * p[b_ if a == i else a]
+                   for (a, b_), c in links.items() if i in (a, b_))
+        assert lhs == pytest.approx(arr.ppe_rhs[i], rel=1e-8)

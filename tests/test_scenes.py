@@ -10,7 +10,7 @@ from conftest import results, run_example
 
 
 def test_hydrostatic_tank_matches_rho_g_depth_for_two_seconds(tmp_path):
-    run_example('hydrostatic_tank', tmp_path, '--tf', 2.0)
+    run_example('water_at_rest', tmp_path, '--tf', 2.0)
     r = results(tmp_path)
     assert r['H_over_dx'] >= 40 and r['t_final'] >= 2.0 - 1e-9
     assert r['p_rms_error'] < 0.01, r['p_rms_error']
@@ -20,7 +20,7 @@ def test_hydrostatic_tank_matches_rho_g_depth_for_two_seconds(tmp_path):
 
 
 def test_dam_break_front_follows_the_converged_reference(tmp_path):
-    run_example('dam_break', tmp_path, '--tf', 0.7, '--disable-output')
+    run_example('water_dam_break', tmp_path, '--tf', 0.7, '--disable-output')
     r = results(tmp_path)
     assert r['L_over_dx'] >= 33
     assert r['T_max'] >= 2.8

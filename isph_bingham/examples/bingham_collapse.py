@@ -47,15 +47,15 @@ class BinghamCollapse(ISPHApp):
     scheme_defaults = dict(dx=0.01, rho0=2300.0, tau_y=50.0, eta_p=2.0,
                            beta=0.0002, viscous_step='implicit')
     solver_defaults = dict(dt=1e-3, tf=16.0, pfreq=500)
+    tracks_front = True
 
-    def add_user_options(self, group):
+    def add_scene_options(self, group):
         group.add_argument('--column-width', type=float, default=0.1,
                            help='column width [m]')
         group.add_argument('--column-height', type=float, default=0.1,
                            help='column height [m]')
         group.add_argument('--tank-width', type=float, default=0.6,
                            help='floor length from the back wall [m]')
-        self.add_front_options(group)
         group.add_argument('--back-wall', default='symmetric',
                            choices=('symmetric', 'no-slip'),
                            help='symmetric: the back wall is a symmetry plane '
@@ -63,10 +63,9 @@ class BinghamCollapse(ISPHApp):
                            'as lubrication theory assumes); no-slip: a solid '
                            'wall, which holds a film of material')
 
-    def consume_user_options(self):
+    def consume_scene_options(self):
         o = self.options
         self.a, self.b, self.W = o.column_width, o.column_height, o.tank_width
-        self.consume_front_options()
         if not self.a < self.W:
             raise InputError('--column-width %g m must be smaller than '
                              '--tank-width %g m' % (self.a, self.W))
@@ -79,13 +78,13 @@ class BinghamCollapse(ISPHApp):
     def create_particles(self):
         if self.symmetric:
             arrays = list(tank(2 * self.a, self.b, 2 * self.W, 1.5 * self.b,
-                               self.dx, self.rho0, self.hdx))
+                               self.dx, self.rho0, self.hdx, self.dim))
             for pa in arrays:
                 pa.x -= self.W       # column centred on the symmetry plane
             arrays[0].x += self.W - self.a
         else:
             arrays = list(tank(self.a, self.b, self.W, 1.5 * self.b, self.dx,
-                               self.rho0, self.hdx))
+                               self.rho0, self.hdx, self.dim))
         self.scheme.setup_properties(arrays)
         return arrays
 
@@ -98,24 +97,24 @@ class BinghamCollapse(ISPHApp):
     def observe(self, solver):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
-        self._front.append((solver.t, self.runout_of(f.x[:n])))
-        self.end_if_stopped(solver)
+        self.front.record(solver.t, self.runout_of(f.x[:n]))
 
     def post_process(self, info_fname):
         from pysph.solver.utils import load
-        self.read_info(info_fname)
-        if not self.output_files or not self._front:
+        self.load_run(info_fname)
+        if not self.output_files or not self.front.history:
             return
         f = load(self.output_files[-1])['arrays']['fluid']
         if self.symmetric:        # fold the two halves onto x >= 0
             f.x[:] = np.abs(f.x)
         s = self.scheme
-        t, z = map(np.array, zip(*self._front))
+        t, z = self.front.series()
+        window = self.front.window
         A = self.a * self.b
         xN = lubrication_runout(A, s.tau_y, s.rho0, self.g)
         xf = z[-1]
-        v_end = front_speed(t, z, self.window)
-        ts = stop_time(t, z, self.window)
+        v_end = front_speed(t, z, window)
+        ts = stop_time(t, z, window)
         # Final free surface: highest particle of each dx-wide column.
         edges = np.arange(0.0, xf + self.dx, self.dx)
         idx = np.digitize(f.x, edges) - 1
@@ -141,7 +140,7 @@ class BinghamCollapse(ISPHApp):
                    height_at_wall=float(hc[0]),
                    height_at_wall_exact=float(lubrication_profile(
                        0.0, xN, s.tau_y, s.rho0, self.g)),
-                   time=t[::20], front=z[::20], ppe=self.ppe_stats())
+                   time=t[::20], front=z[::20])
         self.write_results(res)
         self._plot(f, xc, hc, t, z, xN, res)
 

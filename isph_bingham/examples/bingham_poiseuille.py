@@ -34,7 +34,7 @@ from pysph.base.nnps import DomainManager
 from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.exact import (bingham_poiseuille, biviscosity_poiseuille,
                                 biviscosity_yield_surface)
-from isph_bingham.geometry import check_fits, lattice, make_array, wall_layers
+from isph_bingham.geometry import channel, wall_layers
 
 
 def yield_surface(ay, yielded):
@@ -57,13 +57,13 @@ def yield_surface(ay, yielded):
 
 class BinghamPoiseuille(ISPHApp):
     periodic = True
-    uses_gravity = False
+    gravity = None
     scheme_defaults = dict(dx=0.0025, rho0=2300.0, tau_y=20.0, eta_p=5.0,
                            beta=0.5, viscous_step='implicit', ppe_relax=0.01,
                            shift=2.0)
     solver_defaults = dict(dt=0.01, tf=5.0, pfreq=100)
 
-    def add_user_options(self, group):
+    def add_scene_options(self, group):
         group.add_argument('--half-width', type=float, default=0.05,
                            help='channel half-width H [m]')
         group.add_argument('--fx', type=float, default=0.4348,
@@ -71,7 +71,7 @@ class BinghamPoiseuille(ISPHApp):
         group.add_argument('--length-cells', type=int, default=12,
                            help='periodic length in particle spacings')
 
-    def consume_user_options(self):
+    def consume_scene_options(self):
         o = self.options
         self.H, self.fx, self.ncell = o.half_width, o.fx, o.length_cells
         require_min('--fx', self.fx, 0, 'm/s^2')
@@ -87,20 +87,8 @@ class BinghamPoiseuille(ISPHApp):
                              periodic_in_x=True)
 
     def create_particles(self):
-        dx, H = self.dx, self.H
-        check_fits('--half-width', H, dx, minimum=4)
-        Lx = self.ncell * dx
-        fx, fy = lattice([0.0, -H], [Lx, H], dx)
-        nl = wall_layers(self.hdx)
-        bot = lattice([0.0, -H - nl * dx], [Lx, -H], dx)
-        top = lattice([0.0, H], [Lx, H + nl * dx], dx)
-        sx = np.concatenate([bot[0], top[0]])
-        sy = np.concatenate([bot[1], top[1]])
-        first = np.abs(np.abs(sy) - (H + 0.5 * dx)) < 1e-9 * dx + 1e-12
-        mk = dict(dx=dx, rho0=self.rho0, hdx=self.hdx, dim=2)
-        arrays = [make_array('fluid', [fx, fy], **mk),
-                  make_array('boundary', [sx[first], sy[first]], **mk),
-                  make_array('wall', [sx[~first], sy[~first]], **mk)]
+        arrays = list(channel(self.H, self.ncell * self.dx, self.dx,
+                              self.rho0, self.hdx, self.dim))
         self.scheme.setup_properties(arrays)
         return arrays
 
@@ -118,7 +106,7 @@ class BinghamPoiseuille(ISPHApp):
 
     def post_process(self, info_fname):
         from pysph.solver.utils import load
-        self.read_info(info_fname)
+        self.load_run(info_fname)
         if not self.output_files:
             return
         data = load(self.output_files[-1])
@@ -146,7 +134,7 @@ class BinghamPoiseuille(ISPHApp):
                    yield_surface=ys, yield_surface_exact=yc,
                    yield_surface_error_over_dx=abs(ys - yc) / self.dx,
                    plug_half_width_bingham=min(s.tau_y / G, self.H),
-                   v_max=float(np.abs(f.v).max()), ppe=self.ppe_stats())
+                   v_max=float(np.abs(f.v).max()))
         self.write_results(res)
         self._plot(f, res)
 

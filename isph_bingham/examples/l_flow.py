@@ -43,8 +43,7 @@ import numpy as np
 from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_runout
-from isph_bingham.geometry import (check_fits, lattice, make_array,
-                                   solid_layers, wall_layers)
+from isph_bingham.geometry import l_box
 from isph_bingham.observables import STOP_SPEED, front_speed, stop_time
 
 LAYERS = ('lower', 'middle', 'upper')
@@ -60,8 +59,10 @@ class LFlow(ISPHApp):
     scheme_defaults = dict(dx=0.00625, rho0=2300.0, tau_y=150.0, eta_p=50.0,
                            beta=0.5, ppe_relax=0.015)
     solver_defaults = dict(dt=1e-4, tf=10.0, pfreq=2000)
+    tracks_front = True
+    front_end_wall = True
 
-    def add_user_options(self, group):
+    def add_scene_options(self, group):
         add = group.add_argument
         add('--hopper-width', type=float, default=0.1, help='hopper inner width [m]')
         add('--fill-height', type=float, default=0.5, help='concrete height in the hopper [m]')
@@ -70,14 +71,12 @@ class LFlow(ISPHApp):
         add('--channel-length', type=float, default=0.7, help='channel length from the gate [m]')
         add('--tracers', type=int, default=4, help='tracer columns per layer')
         add('--tracer-every', type=int, default=100, help='record tracers every N steps')
-        self.add_front_options(group, end_wall=True)
 
-    def consume_user_options(self):
+    def consume_scene_options(self):
         o = self.options
         self.wh, self.hf, self.hh = o.hopper_width, o.fill_height, o.hopper_height
         self.hc, self.lc = o.channel_height, o.channel_length
         self.ntr, self.tr_every = o.tracers, o.tracer_every
-        self.consume_front_options()
         if self.hf > self.hh:
             raise InputError('--fill-height %g m is above the hopper wall '
                              '(--hopper-height %g m)' % (self.hf, self.hh))
@@ -86,30 +85,23 @@ class LFlow(ISPHApp):
                              'height %g m' % (self.hc, self.hh))
         require_min('--tracer-every', self.tr_every, 1, strict=False)
         require_min('--tracers', self.ntr, 0, strict=False)
-        self._tracers = getattr(self, '_tracers', [])
+        # blocked at the end wall: the front particle's centre is there
+        self.front.end = self.wh + self.lc - 0.5 * self.dx
+        self.tracers = []         # (t, pid..., x..., y...) rows
+
+    def keep_histories(self, record):
+        record.keep_history('tracers', self.tracers)
 
     def velocity_scale(self):
         """Free fall from the top of the fill, sqrt(2 g H_fill)."""
         return float(np.sqrt(2 * self.g * self.hf))
 
     def create_particles(self):
-        dx = self.dx
-        for name, val in (('--hopper-width', self.wh), ('--fill-height', self.hf),
-                          ('--channel-height', self.hc),
-                          ('--channel-length', self.lc)):
-            check_fits(name, val, dx, minimum=3)
-        nl = wall_layers(self.hdx)
-        interior = [([0.0, 0.0], [self.wh, self.hh + 10 * nl * dx]),
-                    ([0.0, 0.0], [self.wh + self.lc, self.hc])]
-        (bx, by), (wx, wy) = solid_layers(interior, dx, nl,
-                                          ([0.0, 0.0], [self.wh + self.lc, self.hh]))
-        top = self.hh + nl * dx
-        keep_b, keep_w = by <= top, wy <= top
-        fx, fy = lattice([0.0, 0.0], [self.wh, self.hf], dx)
-        layer = np.minimum((3 * fy / self.hf).astype(int), 2).astype(float)
-        mk = dict(dx=dx, rho0=self.rho0, hdx=self.hdx, dim=2)
-        fluid = make_array('fluid', [fx, fy], layer=layer, **mk)
+        fluid, boundary, wall = l_box(self.wh, self.hh, self.hf, self.hc,
+                                      self.lc, self.dx, self.rho0, self.hdx,
+                                      self.dim)
         # Tracers: evenly spaced columns at the middle height of each layer.
+        fx, fy = fluid.x, fluid.y
         tracer = np.zeros(len(fx))
         cols = np.linspace(0, self.wh, self.ntr + 2)[1:-1]
         for k in range(3):
@@ -118,11 +110,8 @@ class LFlow(ISPHApp):
                 d = (fx - c) ** 2 + (fy - yk) ** 2
                 tracer[np.argmin(d)] = 1.0
         fluid.add_property('tracer', data=tracer)
-        arrays = [fluid,
-                  make_array('boundary', [bx[keep_b], by[keep_b]], **mk),
-                  make_array('wall', [wx[keep_w], wy[keep_w]], **mk)]
+        arrays = [fluid, boundary, wall]
         self.scheme.setup_properties(arrays)
-        self._x0 = np.column_stack([fx, fy])
         return arrays
 
     def observe(self, solver):
@@ -137,28 +126,28 @@ class LFlow(ISPHApp):
         order = inside[np.argsort(x[inside])]
         gaps = np.where(np.diff(x[order]) > 2 * self.dx)[0]
         k = order[gaps[0]] if len(gaps) else order[-1]
-        self._front.append((solver.t, float(f.x[k]) + 0.5 * self.dx,
-                            int(f.layer[k])))
-        self.end_if_stopped(solver, end=self.wh + self.lc - 0.5 * self.dx)
-        if solver.count % self.tr_every == 0 or not self._tracers:
+        self.front.record(solver.t, float(f.x[k]) + 0.5 * self.dx,
+                          int(f.layer[k]))
+        if solver.count % self.tr_every == 0 or not self.tracers:
             sel = np.where(f.tracer[:n] > 0.5)[0]
-            self._tracers.append((solver.t, f.pid[sel].copy(),
-                                  f.x[sel].copy(), f.y[sel].copy()))
+            self.tracers.append((solver.t, f.pid[sel].tolist(),
+                                 f.x[sel].tolist(), f.y[sel].tolist()))
 
     # Post-processing -----------------------------------------------------
     def post_process(self, info_fname):
         from pysph.solver.utils import load
-        self.read_info(info_fname)
-        if not self.output_files or not self._front:
+        self.load_run(info_fname)
+        if not self.output_files or not self.front.history:
             return
         s = self.scheme
-        t, z, flayer = map(np.array, zip(*self._front))
+        t, z, flayer = self.front.series()
+        window = self.front.window
         lf = z - self.wh
         data = [load(f)['arrays']['fluid'] for f in self.output_files]
         times = [load(f)['solver_data']['t'] for f in self.output_files]
         last = data[-1]
-        v_end = front_speed(t, lf, self.window)
-        ts = stop_time(t, lf, self.window)
+        v_end = front_speed(t, lf, window)
+        ts = stop_time(t, lf, window)
         at_end = lf >= self.lc - 0.5 * self.dx
         t_end_wall = float(t[np.argmax(at_end)]) if at_end.any() else None
         # Layer arrival order: the layers of the front particle, in the
@@ -204,7 +193,7 @@ class LFlow(ISPHApp):
                    mean_drop=float(np.mean(x0[:, 1] - last.y)),
                    lubrication_runout_from_back_wall=float(xN),
                    lubrication_l_flow=float(xN - self.wh),
-                   time=t[::50], l_flow=lf[::50], ppe=self.ppe_stats())
+                   time=t[::50], l_flow=lf[::50])
         self.write_results(res)
         tr_layer = last.layer[np.searchsorted(last.pid, trid)]
         np.savez(os.path.join(self.output_dir, 'tracers.npz'), t=trt, x=trx,
@@ -224,12 +213,13 @@ class LFlow(ISPHApp):
         return np.array([pos[int(p)] for p in arr.pid])
 
     def _tracer_arrays(self):
-        if not self._tracers:
+        if not self.tracers:
             return [np.zeros(0)] * 4
-        t = np.array([r[0] for r in self._tracers])
-        pid = self._tracers[0][1]
-        x = np.array([r[2][np.argsort(r[1])] for r in self._tracers])
-        y = np.array([r[3][np.argsort(r[1])] for r in self._tracers])
+        rows = [[np.asarray(c) for c in r] for r in self.tracers]
+        t = np.array([r[0] for r in rows])
+        pid = rows[0][1]
+        x = np.array([r[2][np.argsort(r[1])] for r in rows])
+        y = np.array([r[3][np.argsort(r[1])] for r in rows])
         return t, x, y, np.sort(pid)
 
     def _outline(self, ax):

@@ -9,8 +9,8 @@ Reference: surge front Z/L against T = t sqrt(2 g / L): Martin & Moyce (1952,
            benchmarks/pysph_dam_break.py, command inside the file).
 Cost:      defaults (dx = 0.03, 2178 fluid particles, T <= 3, about 330
            steps) take well under a minute on one core after compiling.
-Run:       isph-bingham run dam_break [--dx 0.03 --tf 0.7]
-           python -m isph_bingham.examples.dam_break
+Run:       isph-bingham run water_dam_break [--dx 0.03 --tf 0.7]
+           python -m isph_bingham.examples.water_dam_break
 Results:   results.json (front_rms_vs_reference, front_rms_vs_martin_moyce,
            T, Z_over_L, steps, dt) and dam_break_front.png.
 """
@@ -32,7 +32,7 @@ class DamBreak(ISPHApp):
     scheme_defaults = dict(dx=0.03, rho0=1000.0, eta_p=1e-3)
     solver_defaults = dict(dt=4e-3, tf=0.7, pfreq=40)
 
-    def add_user_options(self, group):
+    def add_scene_options(self, group):
         group.add_argument('--column-width', type=float, default=1.0,
                            help='water column width L [m]')
         group.add_argument('--column-height', type=float, default=2.0,
@@ -42,12 +42,15 @@ class DamBreak(ISPHApp):
         group.add_argument('--tank-height', type=float, default=4.0,
                            help='tank wall height [m]')
 
-    def consume_user_options(self):
+    def consume_scene_options(self):
         o = self.options
         self.L, self.Hc = o.column_width, o.column_height
         self.tank_w, self.tank_h = o.tank_width, o.tank_height
-        # (post_process re-reads the options: keep a front recorded so far)
-        self._front = getattr(self, '_front', [])
+        self.fronts = []          # (t, front, dt) rows, the first at t = 0
+        self._t0 = None
+
+    def keep_histories(self, record):
+        record.keep_history('front', self.fronts)
 
     def velocity_scale(self):
         """Free fall from the top of the column, sqrt(2 g H)."""
@@ -55,26 +58,27 @@ class DamBreak(ISPHApp):
 
     def create_particles(self):
         arrays = list(tank(self.L, self.Hc, self.tank_w, self.tank_h,
-                           self.dx, self.rho0, self.hdx))
+                           self.dx, self.rho0, self.hdx, self.dim))
         self.scheme.setup_properties(arrays)
         return arrays
 
     def pre_step(self, solver):
-        if not self._front:
+        if self._t0 is None:
             self._t0 = time.perf_counter()
-            self._front.append((solver.t, front(self.particles[0].x, self.dx),
+        if not self.fronts:
+            self.fronts.append((solver.t, front(self.particles[0].x, self.dx),
                                 solver.dt))
 
     def observe(self, solver):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
-        self._front.append((solver.t, front(f.x[:n], self.dx), solver.dt))
+        self.fronts.append((solver.t, front(f.x[:n], self.dx), solver.dt))
 
     def front_curve(self):
         """(T, Z/L) from this run, or from the dumps after --post-only."""
         g, L = self.g, self.L
-        if self._front:
-            t, z, _ = map(np.array, zip(*self._front))
+        if self.fronts:
+            t, z, _ = map(np.array, zip(*self.fronts))
         else:
             from pysph.solver.utils import iter_output
             t, z = [], []
@@ -85,24 +89,24 @@ class DamBreak(ISPHApp):
         return t * np.sqrt(2 * g / L), z / L
 
     def post_process(self, info_fname):
-        self.read_info(info_fname)
+        self.load_run(info_fname)
         T, Z = self.front_curve()
         if len(T) < 2:
             return
         exp = experiment()
         Tm, Zm = exp['martin_moyce']
-        res = dict(scene='dam_break', dx=self.dx, hdx=self.hdx,
+        res = dict(scene='water_dam_break', dx=self.dx, hdx=self.hdx,
                    L_over_dx=self.L / self.dx,
                    n_fluid=self.particles[0].get_number_of_particles()
                    if self.particles else None,
                    T=T, Z_over_L=Z, T_max=float(T.max()),
-                   front_rms_vs_martin_moyce=rms_difference(T, Z, Tm, Zm),
-                   ppe=self.ppe_stats())
-        if self._front:
-            dts = np.array([r[2] for r in self._front[1:]])
+                   front_rms_vs_martin_moyce=rms_difference(T, Z, Tm, Zm))
+        if len(self.fronts) > 1:
+            dts = np.array([r[2] for r in self.fronts[1:]])
             res.update(steps=len(dts), dt_min=float(dts.min()),
-                       dt_max=float(dts.max()), dt_mean=float(dts.mean()),
-                       wall_time=time.perf_counter() - self._t0)
+                       dt_max=float(dts.max()), dt_mean=float(dts.mean()))
+            if self._t0 is not None:
+                res['wall_time'] = time.perf_counter() - self._t0
         ref = None
         if os.path.exists(REFERENCE):
             with open(REFERENCE) as fp:

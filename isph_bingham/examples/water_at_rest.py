@@ -5,10 +5,10 @@ What:      a column of water of height H and width W at rest in a tank with
 Reference: p = rho0 g (H - y) (exact), u = 0, no particle crosses a wall.
 Cost:      defaults (H/dx = 40, 1600 particles, 2 s, dt = 2 ms, 1000 steps)
            take about a minute on one core, compilation included.
-Run:       isph-bingham run hydrostatic_tank [--height 1 --width 1 --dx 0.025]
-           python -m isph_bingham.examples.hydrostatic_tank --tf 2
+Run:       isph-bingham run water_at_rest [--height 1 --width 1 --dx 0.025]
+           python -m isph_bingham.examples.water_at_rest --tf 2
 Results:   results.json (p_rms_error, p_rms_error_all, u_max over every
-           step, escaped, ...) and hydrostatic_tank.png (pressure against
+           step, escaped, ...) and water_at_rest.png (pressure against
            depth; max |u| in time).
 
 The pressure error is RMS(p - rho0 g (H - y)) / (rho0 g H) over the interior
@@ -27,13 +27,13 @@ class HydrostaticTank(ISPHApp):
     scheme_defaults = dict(dx=0.025, rho0=1000.0, eta_p=1e-3)
     solver_defaults = dict(dt=2e-3, tf=2.0, pfreq=100)
 
-    def add_user_options(self, group):
+    def add_scene_options(self, group):
         group.add_argument('--height', type=float, default=1.0,
                            help='water depth H [m]')
         group.add_argument('--width', type=float, default=1.0,
                            help='tank (and water) width W [m]')
 
-    def consume_user_options(self):
+    def consume_scene_options(self):
         o = self.options
         self.H, self.W = o.height, o.width
 
@@ -44,14 +44,14 @@ class HydrostaticTank(ISPHApp):
 
     def create_particles(self):
         fluid, boundary, wall = tank(self.W, self.H, self.W, 1.2 * self.H,
-                                     self.dx, self.rho0, self.hdx)
+                                     self.dx, self.rho0, self.hdx, self.dim)
         arrays = [fluid, boundary, wall]
         self.scheme.setup_properties(arrays)
         return arrays
 
     def post_process(self, info_fname):
         from pysph.solver.utils import iter_output, load
-        self.read_info(info_fname)
+        self.load_run(info_fname)
         files = self.output_files
         if not files:
             return
@@ -88,7 +88,7 @@ class HydrostaticTank(ISPHApp):
         escaped = int(np.sum((f.x < -tol) | (f.x > W + tol) | (f.y < -tol)))
         u_ref = np.sqrt(g * H)
         res = dict(
-            scene='hydrostatic_tank', H=H, W=W, dx=self.dx, hdx=self.hdx,
+            scene='water_at_rest', H=H, W=W, dx=self.dx, hdx=self.hdx,
             H_over_dx=H / self.dx, n_fluid=len(f.x), t_final=data['solver_data']['t'],
             steps=data['solver_data']['count'],
             p_rms_error=err_int / scale, p_rms_error_all=err_all / scale,
@@ -98,7 +98,7 @@ class HydrostaticTank(ISPHApp):
             p_rms_error_max_over_dumps=float(max(p_err)) if p_err else None,
             time=t_series[::10], u_max_series=umax_series[::10],
             volume_error_series=vol[::10], dump_time=p_t,
-            p_rms_error_series=p_err, ppe=self.ppe_stats())
+            p_rms_error_series=p_err)
         self.write_results(res)
         self._plot(f, p_ex, interior, t_series, umax_series, u_ref)
 
@@ -122,7 +122,7 @@ class HydrostaticTank(ISPHApp):
         ax[1].set_ylabel(r'max $|u| / \sqrt{gH}$')
         ax[1].legend()
         fig.tight_layout()
-        fig.savefig(os.path.join(self.output_dir, 'hydrostatic_tank.png'),
+        fig.savefig(os.path.join(self.output_dir, 'water_at_rest.png'),
                     dpi=100)
         plt.close(fig)
 

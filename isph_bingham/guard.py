@@ -1,0 +1,124 @@
+"""The run guard: stop a run that went wrong, and keep its last good state.
+
+After every step :meth:`RunGuard.check` stops the run with
+:class:`errors.SimulationFault` on a NaN or on a moving particle that left
+the domain (the box of the solid particles grown by 2h, open on the side
+gravity points away from, where a splash may rise), naming the particles
+and the step. :meth:`RunGuard.keep` then copies the dumped properties of
+every array (a few arrays of N numbers: small beside a step); after a
+fault :meth:`RunGuard.restore` puts that state back into the particles and
+the solver, so that it can be dumped like any output and restarted from.
+
+Works for any dimension and any array names: it is handed the names of
+the moving arrays and the solid ones.
+"""
+import numpy as np
+
+from .errors import SimulationFault
+
+AXES = 'xyz'
+
+
+def domain_box(solids, dim, pad, gravity=(0.0, 0.0, 0.0)):
+    """(lo, hi) of the solid particles' box grown by ``pad`` in ``dim``
+    dimensions; the side opposite to gravity's largest component is open
+    (inf) so a splash may rise. With no solids the box is unbounded."""
+    lo, hi = np.full(dim, -np.inf), np.full(dim, np.inf)
+    pts = [[getattr(pa, AXES[k]) for pa in solids
+            if pa.get_number_of_particles()] for k in range(dim)]
+    if not pts[0]:
+        return lo, hi
+    for k in range(dim):
+        c = np.concatenate(pts[k])
+        lo[k], hi[k] = c.min() - pad, c.max() + pad
+    g = np.asarray(gravity, dtype=float)[:dim]
+    if np.any(g != 0):
+        k = int(np.argmax(np.abs(g)))
+        if g[k] < 0:
+            hi[k] = np.inf
+        else:
+            lo[k] = -np.inf
+    return lo, hi
+
+
+class RunGuard:
+    """Checks every step of a run and keeps the last state that passed."""
+
+    def __init__(self, moving, solids, dim, pad, gravity=(0.0, 0.0, 0.0)):
+        self.moving = list(moving)
+        self.solids = list(solids)
+        self.dim = dim
+        self.pad = float(pad)
+        self.gravity = tuple(gravity)
+        self.bounds = None
+        self.good = None          # (t, dt, count, {array: {prop: values}})
+        self.checked = 0
+
+    def bind(self, particles):
+        """Fix the domain from the solid arrays (they do not move)."""
+        by_name = {pa.name: pa for pa in particles}
+        self.bounds = domain_box([by_name[n] for n in self.solids], self.dim,
+                                 self.pad, self.gravity)
+
+    def check(self, particles, t, step):
+        """Raise SimulationFault on a NaN or an escaped particle of the
+        moving arrays; ``t`` and ``step`` are those of the step just done."""
+        lo, hi = self.bounds
+        for pa in particles:
+            if pa.name not in self.moving:
+                continue
+            n = pa.get_number_of_particles(real=True)
+            fields = [getattr(pa, k)[:n] for k in ('x', 'y', 'z', 'u', 'v',
+                                                    'w', 'p')]
+            bad = ~np.logical_and.reduce([np.isfinite(f) for f in fields])
+            if bad.any():
+                ids = np.where(bad)[0]
+                raise SimulationFault(
+                    'NaN in %s particle(s) %s at step %d (t = %.6g s)'
+                    % (pa.name, list(pa.pid[ids[:5]]), step, t))
+            pos = [getattr(pa, AXES[k])[:n] for k in range(self.dim)]
+            out = np.logical_or.reduce(
+                [(c < lo[k]) | (c > hi[k]) for k, c in enumerate(pos)])
+            if out.any():
+                ids = np.where(out)[0]
+                i = ids[0]
+                where = ', '.join('%.4g' % c[i] for c in pos)
+                box = '; '.join('%s in [%.4g, %.4g]' % (AXES[k], lo[k], hi[k])
+                                for k in range(self.dim))
+                raise SimulationFault(
+                    '%d %s particle(s) left the domain at step %d (t = %.6g '
+                    's), first: pid %d at (%s) m; domain %s'
+                    % (len(ids), pa.name, step, t, pa.pid[i], where, box))
+        self.checked += 1
+
+    def keep(self, particles, t, dt, count):
+        """Copy the dumped properties of every array after a good step."""
+        state = {}
+        for pa in particles:
+            n = pa.get_number_of_particles(real=True)
+            props = pa.output_property_arrays
+            # one get() for all: half the time of one call per property
+            vals = pa.get(*props) if len(props) > 1 else [pa.get(*props)]
+            state[pa.name] = dict(zip(props, [v[:n].copy() for v in vals]))
+        self.good = (t, dt, count, state)
+
+    def restore(self, particles, solver):
+        """Put the last good state back into the particles and the solver;
+        return its step count, or None when no step passed the checks."""
+        if self.good is None:
+            return None
+        t, dt, count, state = self.good
+        for pa in particles:
+            for k, v in state[pa.name].items():
+                pa.get(k)[:len(v)] = v
+        solver.t, solver.dt, solver.count = t, dt, count
+        return count
+
+    def summary(self):
+        lo, hi = self.bounds if self.bounds is not None else ([], [])
+        # JSON has no inf: an open side is null
+        return dict(steps_checked=self.checked,
+                    domain_lo=[float(v) if np.isfinite(v) else None
+                               for v in lo],
+                    domain_hi=[float(v) if np.isfinite(v) else None
+                               for v in hi])
