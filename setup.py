@@ -3,10 +3,12 @@ import numpy
 from Cython.Build import cythonize
 from setuptools import Extension, find_packages, setup
 
-ext = Extension('isph_bingham._ichol', ['isph_bingham/_ichol.pyx'],
-                include_dirs=[numpy.get_include()],
-                define_macros=[('NPY_NO_DEPRECATED_API',
-                                'NPY_1_7_API_VERSION')])
+# _assembly: strided rows -> CSR, orderings; _krylov: factorisations, CG
+exts = [Extension('isph_bingham.' + name, ['isph_bingham/%s.pyx' % name],
+                  include_dirs=[numpy.get_include()],
+                  define_macros=[('NPY_NO_DEPRECATED_API',
+                                  'NPY_1_7_API_VERSION')])
+        for name in ('_assembly', '_krylov')]
 
 setup(
     name='isph_bingham',
@@ -19,7 +21,7 @@ setup(
     python_requires='>=3.9',
     packages=find_packages(include=['isph_bingham', 'isph_bingham.*']),
     package_data={'isph_bingham': ['data/*.json']},
-    ext_modules=cythonize([ext], language_level=3),
+    ext_modules=cythonize(exts, language_level=3),
     install_requires=[
         'pysph>=1.0b2',   # the framework; 1.0b2 is the release that builds with Cython 3
         'compyle',

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from ._ichol import (FactorizationError, ichol0, lower_triangle, mdic, mic0,
-                     pcg_eisenstat, pcg_ic0, permute, rcm_order)
+from ._assembly import permute, rcm_order
+from ._krylov import (FactorizationError, ichol0, lower_triangle, mdic, mic0,
+                      pcg_eisenstat, pcg_ic0)
 from .errors import PPESolverError
 
 
@@ -182,7 +183,7 @@ class MICCG(ICCG):
 class MDICCG(LinearSolver):
     """CG preconditioned by modified diagonal incomplete Cholesky (MDIC),
     applied with Eisenstat's trick, on the matrix reordered by reverse
-    Cuthill-McKee (``_ichol.rcm_order``).
+    Cuthill-McKee (``_assembly.rcm_order``).
 
     M = (D + L) D^-1 (D + L^T) keeps A's own off-diagonals (L is A's strict
     lower part); only the diagonal D is computed, with ``omega`` of the

@@ -7,7 +7,7 @@ particle, its off-diagonal coefficients into the strided properties
 arrays are gathered in compiled code, the Dirichlet (``surf = 1``, p = 0)
 unknowns are eliminated, which leaves a symmetric positive definite
 matrix, the unknowns are numbered in reverse Cuthill-McKee order
-(compiled, :func:`isph_bingham._ichol.rcm_order`; an incomplete
+(compiled, :func:`isph_bingham._assembly.rcm_order`; an incomplete
 factorisation in that order is a better preconditioner than in the
 particle order, where the wall particles come after all the fluid),
 and the system is solved by a solver from :mod:`linear_solvers`.
@@ -17,7 +17,7 @@ import time
 import numpy as np
 import scipy.sparse as sp
 
-from ._ichol import assemble_rows
+from ._assembly import assemble_rows
 from .errors import StrideOverflowError
 from .linear_solvers import get_solver
 
@@ -113,7 +113,7 @@ class PPESystem:
     def assemble(self, arrays):
         """Return ``(A, b, rows, counts)`` for the real particles: A in CSR
         with sorted columns, built in compiled code straight from the
-        strided rows (:func:`isph_bingham._ichol.assemble_rows`), its
+        strided rows (:func:`isph_bingham._assembly.assemble_rows`), its
         unknowns in reverse Cuthill-McKee order (``order='rcm'``) or in
         particle order; ``rows[k]`` is the global row (particle) of
         unknown k."""

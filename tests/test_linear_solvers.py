@@ -5,7 +5,7 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg  # noqa: F401  (sp.linalg)
 
-from isph_bingham._ichol import ichol0
+from isph_bingham._krylov import ichol0
 from isph_bingham.errors import PPESolverError
 from isph_bingham.linear_solvers import SOLVERS, get_solver
 
@@ -193,7 +193,7 @@ def test_every_solver_solves_a_real_ppe_matrix(name):
 
 def test_compiled_rcm_order_reduces_the_bandwidth_like_scipys():
     from scipy.sparse.csgraph import reverse_cuthill_mckee
-    from isph_bingham._ichol import rcm_order
+    from isph_bingham._assembly import rcm_order
     # Given a scrambled 2D Poisson matrix (fixed golden-ratio permutation)
     # with the columns of each row in scrambled order too, and a second
     # piece of two isolated nodes
