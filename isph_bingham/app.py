@@ -339,7 +339,7 @@ class ISPHApp(Application):
         if self.guard is not None:
             parts['guard'] = self.guard.summary()
         if self.front is not None:
-            parts['front'] = self.front.summary()
+            parts['front_tracker'] = self.front.summary()
         return parts
 
     def write_results(self, results):

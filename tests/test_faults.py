@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pysph.solver.utils import get_files, load
 
-from conftest import assert_same_state, run_example
+from conftest import assert_same_state, results, run_example
 from isph_bingham.output import read_pvd
 
 
@@ -23,6 +23,14 @@ def test_restart_gives_the_uninterrupted_result(name, args, at, tmp_path):
     fb = get_files(str(b))
     assert load(fb[0])['solver_data']['count'] == at
     assert_same_state(files[-1], fb[-1])
+    # and results.json describes the whole run, not the segment after the
+    # restart: the histories before it were read back from the first run
+    ra, rb = results(a), results(b)
+    assert rb['monitor']['steps'] == ra['monitor']['steps']
+    assert rb['monitor']['pooled_u_max'] == ra['monitor']['pooled_u_max']
+    if 'front' in ra:
+        assert rb['front'] == ra['front'] and rb['time'] == ra['time']
+    assert rb['restart']['count'] == at and rb['restart']['history']
     # the restarted VTK series starts at the restart time
     times = sorted({t for t, _, _ in read_pvd(str(b / 'vtk' / (name + '.pvd')))})
     assert times[0] == pytest.approx(load(start)['solver_data']['t'])
