@@ -272,12 +272,14 @@ class ISPHApp(Application):
         self.guard.check(self.particles, t, solver.count + 1)
         self.guard.keep(self.particles, t, solver.dt, solver.count + 1)
         self.record.step(self.particles, t, solver.dt)
-        self.observe(solver)
+        self.observe(solver, t)
         if self.front is not None and self.front.should_stop(solver.count):
             solver.tf = solver.t + solver.dt
 
-    def observe(self, solver):
-        """Per-step hook of the scene (after the checks)."""
+    def observe(self, solver, t):
+        """Per-step hook of the scene, after the checks: the particles are
+        those at the end of the step, time ``t`` (PySPH advances
+        ``solver.t`` after the post-step callbacks)."""
 
     # After a fault -----------------------------------------------------
     def write_last_good(self):

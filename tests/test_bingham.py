@@ -16,7 +16,7 @@ from conftest import results, run_example
 def test_poiseuille_matches_the_exact_biviscosity_profile(tmp_path):
     run_example('bingham_poiseuille', tmp_path)
     r = results(tmp_path)
-    assert r['H_over_dx'] >= 20 and r['beta'] == 0.5
+    assert r['H_over_dx'] >= 20 and r['parameters']['beta'] == 0.5
     assert r['profile_error_biviscosity'] < 0.02, r['profile_error_biviscosity']
     assert r['yield_surface_error_over_dx'] < 1.0, r
     # the pseudo-plug is not the ideal plug: the error against ideal
@@ -27,7 +27,7 @@ def test_poiseuille_matches_the_exact_biviscosity_profile(tmp_path):
 def test_collapse_with_a_stiff_plug_arrests_at_the_lubrication_runout(tmp_path):
     run_example('bingham_collapse', tmp_path)
     r = results(tmp_path)
-    assert r['beta'] <= 0.01
+    assert r['parameters']['beta'] <= 0.01
     assert r['stopped'], r['front_speed_final']
     assert abs(r['runout_error']) < 0.10, r['runout_error']
 

@@ -94,10 +94,10 @@ class BinghamCollapse(ISPHApp):
             return 0.5 * (float(x.max()) - float(x.min())) + 0.5 * self.dx
         return float(x.max()) + 0.5 * self.dx
 
-    def observe(self, solver):
+    def observe(self, solver, t):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
-        self.front.record(solver.t, self.runout_of(f.x[:n]))
+        self.front.record(t, self.runout_of(f.x[:n]))
 
     def post_process(self, info_fname):
         from pysph.solver.utils import load
@@ -127,9 +127,8 @@ class BinghamCollapse(ISPHApp):
         xc, hc = np.array(xc), np.array(hc)
         h_th = lubrication_profile(xc, xf, s.tau_y, s.rho0, self.g)
         inner = xc < xf - 2 * self.dx
-        res = dict(scene='bingham_collapse', dx=self.dx, column_width=self.a,
-                   column_height=self.b, area=A, tau_y=s.tau_y, eta_p=s.eta_p,
-                   beta=s.beta, viscous_step=s.viscous_step,
+        res = dict(scene='bingham_collapse', column_width=self.a,
+                   column_height=self.b, area=A,
                    B=s.tau_y / (s.rho0 * self.g), t_final=float(t[-1]),
                    runout=float(xf), runout_exact=float(xN),
                    runout_error=float(xf / xN - 1),

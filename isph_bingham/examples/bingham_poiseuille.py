@@ -123,10 +123,8 @@ class BinghamPoiseuille(ISPHApp):
         ay = np.abs(f.y)
         ys = yield_surface(ay, f.yielded > 0.5)
         t = data['solver_data']['t']
-        res = dict(scene='bingham_poiseuille', H=self.H, dx=self.dx,
-                   H_over_dx=self.H / self.dx, fx=self.fx, G=G,
-                   tau_y=s.tau_y, eta_p=s.eta_p, beta=s.beta,
-                   viscous_step=s.viscous_step, t_final=t,
+        res = dict(scene='bingham_poiseuille', H=self.H,
+                   H_over_dx=self.H / self.dx, fx=self.fx, G=G, t_final=t,
                    steps=data['solver_data']['count'],
                    u_centre=float(f.u[np.argmin(ay)]), u_centre_exact=uc_bv,
                    profile_error_biviscosity=err_bv,

@@ -114,7 +114,7 @@ class LFlow(ISPHApp):
         self.scheme.setup_properties(arrays)
         return arrays
 
-    def observe(self, solver):
+    def observe(self, solver, t):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
         # the front of the main body: walking along x from the back wall,
@@ -126,11 +126,11 @@ class LFlow(ISPHApp):
         order = inside[np.argsort(x[inside])]
         gaps = np.where(np.diff(x[order]) > 2 * self.dx)[0]
         k = order[gaps[0]] if len(gaps) else order[-1]
-        self.front.record(solver.t, float(f.x[k]) + 0.5 * self.dx,
+        self.front.record(t, float(f.x[k]) + 0.5 * self.dx,
                           int(f.layer[k]))
         if solver.count % self.tr_every == 0 or not self.tracers:
             sel = np.where(f.tracer[:n] > 0.5)[0]
-            self.tracers.append((solver.t, f.pid[sel].tolist(),
+            self.tracers.append((t, f.pid[sel].tolist(),
                                  f.x[sel].tolist(), f.y[sel].tolist()))
 
     # Post-processing -----------------------------------------------------
@@ -178,9 +178,7 @@ class LFlow(ISPHApp):
         A = self.wh * self.hf
         xN = lubrication_runout(A, s.tau_y, s.rho0, self.g)
         trt, trx, try_, trid = self._tracer_arrays()
-        res = dict(scene='l_flow', dx=self.dx, n_fluid=len(last.x),
-                   tau_y=s.tau_y, eta_p=s.eta_p, beta=s.beta, rho0=s.rho0,
-                   viscous_step=s.viscous_step,
+        res = dict(scene='l_flow', n_fluid=len(last.x),
                    t_final=float(t[-1]), steps=len(t),
                    l_flow_final=float(lf[-1]), front_speed_final=v_end,
                    stopped=bool(abs(v_end) < STOP_SPEED), stop_time=ts,

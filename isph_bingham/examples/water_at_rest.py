@@ -88,7 +88,7 @@ class HydrostaticTank(ISPHApp):
         escaped = int(np.sum((f.x < -tol) | (f.x > W + tol) | (f.y < -tol)))
         u_ref = np.sqrt(g * H)
         res = dict(
-            scene='water_at_rest', H=H, W=W, dx=self.dx, hdx=self.hdx,
+            scene='water_at_rest', H=H, W=W,
             H_over_dx=H / self.dx, n_fluid=len(f.x), t_final=data['solver_data']['t'],
             steps=data['solver_data']['count'],
             p_rms_error=err_int / scale, p_rms_error_all=err_all / scale,

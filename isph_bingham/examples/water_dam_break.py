@@ -69,10 +69,10 @@ class DamBreak(ISPHApp):
             self.fronts.append((solver.t, front(self.particles[0].x, self.dx),
                                 solver.dt))
 
-    def observe(self, solver):
+    def observe(self, solver, t):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
-        self.fronts.append((solver.t, front(f.x[:n], self.dx), solver.dt))
+        self.fronts.append((t, front(f.x[:n], self.dx), solver.dt))
 
     def front_curve(self):
         """(T, Z/L) from this run, or from the dumps after --post-only."""
@@ -95,7 +95,7 @@ class DamBreak(ISPHApp):
             return
         exp = experiment()
         Tm, Zm = exp['martin_moyce']
-        res = dict(scene='water_dam_break', dx=self.dx, hdx=self.hdx,
+        res = dict(scene='water_dam_break',
                    L_over_dx=self.L / self.dx,
                    n_fluid=self.particles[0].get_number_of_particles()
                    if self.particles else None,
