@@ -2,35 +2,34 @@
 
 Runs the Bingham Poiseuille channel for beta = 0.5, 0.1, 0.01 (semi-implicit)
 and beta = 0.5 with the paper's explicit step, the column collapse with a
-stiff plug and with beta = 0.5, and the paper's L-flow test; writes
+stiff plug and with beta = 0.5, and the paper's L-flow test (each case
+records its own provenance: ``python benchmarks/validation_bingham.py
+LABEL ...`` reruns those cases only); writes
 benchmarks/results/validation_bingham.json and the figures in docs/figures
 that docs/validation.md shows.
 
-    python benchmarks/validation_bingham.py          # ~25 min on 2 cores
+    python benchmarks/validation_bingham.py [LABEL ...]
 """
-import json
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-FIG = os.path.join(ROOT, 'docs', 'figures')
-RES = os.path.join(HERE, 'results')
+from common import FIGURES as FIG, provenance, read_result, run_scene, \
+    scene_command, write_result
 
 KEYS = {
-    'bingham_poiseuille': ('beta', 'viscous_step', 'H_over_dx', 't_final',
+    'bingham_poiseuille': ('H_over_dx', 't_final',
                            'steps', 'u_centre', 'u_centre_exact',
                            'profile_error_biviscosity', 'profile_error_bingham',
                            'yield_surface', 'yield_surface_exact',
                            'yield_surface_error_over_dx'),
-    'bingham_collapse': ('beta', 'eta_p', 'tau_y', 'dx', 't_final', 'runout',
+    'bingham_collapse': ('t_final', 'runout',
                          'runout_exact', 'runout_error', 'stopped',
                          'stop_time', 'front_speed_final', 'shape_rms',
                          'height_at_wall', 'height_at_wall_exact'),
-    'l_flow': ('n_fluid', 'tau_y', 'eta_p', 'beta', 'viscous_step', 'steps',
+    'l_flow': ('n_fluid', 'steps',
                't_final', 'l_flow_final', 'stopped', 'stop_time',
                'end_wall_reached_time', 'front_speed_final',
                'arrival_order', 'first_lead_time', 'front_lead_fraction',
@@ -51,43 +50,42 @@ CASES = [
      ['bingham_collapse.png']),
     ('l_flow', 'l_flow', [], ['l_flow_snapshots.png', 'l_flow_pathlines.png',
                               'l_flow_value.png']),
-    ('l_flow_stiff', 'l_flow', ['--beta', '0.01', '--viscous-step',
-                                'implicit'], ['l_flow_value.png',
-                                              'l_flow_snapshots.png']),
 ]
 
 
 def main(only=None):
     os.makedirs(FIG, exist_ok=True)
-    os.makedirs(RES, exist_ok=True)
-    path = os.path.join(RES, 'validation_bingham.json')
-    out = json.load(open(path)) if os.path.exists(path) else {}
+    out = read_result('validation_bingham') or {}
+    out.pop('provenance', None)
     tmp = tempfile.mkdtemp(prefix='isph_bingham_val_')
     for label, name, args, figs in CASES:
         if only and label not in only:
             continue
         d = os.path.join(tmp, label)
-        cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', name] + args
-        print('$', ' '.join(cmd[1:]), '-d', d, flush=True)
         vtk = [] if label == 'l_flow' else ['--no-vtk']
-        subprocess.run(cmd + ['-d', d, '-q'] + vtk, check=True)
+        r, _ = run_scene(name, args + vtk, d)
         if label == 'l_flow':   # the README's picture, made by our viewer
             subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'view',
                             d, '--scalar', 'layer'], check=True)
             shutil.copy(os.path.join(d, 'view_layer.png'),
                         os.path.join(FIG, 'l_flow_view_layer.png'))
-        with open(os.path.join(d, 'results.json')) as f:
-            r = json.load(f)
-        out[label] = dict(command='isph-bingham run %s %s' % (name, ' '.join(args)),
+        p = r['parameters']
+        out[label] = dict(command=scene_command(name, args),
+                          parameters={k: p[k] for k in (
+                              'dx', 'tau_y', 'eta_p', 'beta', 'rho0',
+                              'viscous_step', 'rheology', 'eta_max')},
                           **{k: r.get(k) for k in KEYS[name]})
-        out[label]['run_time'] = r.get('monitor', {}).get('run_time')
+        out[label]['run_time'] = r['monitor'].get('run_time')
+        out[label]['dt_min'] = r['monitor'].get('dt_min')
+        out[label]['dt_max'] = r['monitor'].get('dt_max')
+        out[label]['provenance'] = provenance(
+            'python benchmarks/validation_bingham.py ' + label)
         for fig in figs:
             root, ext = os.path.splitext(fig)
             dest = fig if label in ('l_flow',) else '%s_%s%s' % (root, label, ext)
             shutil.copy(os.path.join(d, fig), os.path.join(FIG, dest))
-        with open(path, 'w') as f:
-            json.dump(out, f, indent=2)
-    print(json.dumps(out, indent=2))
+        write_result('validation_bingham', out,
+                     command='python benchmarks/validation_bingham.py')
     if os.environ.get('KEEP_RUNS') is None:
         shutil.rmtree(tmp)
 

@@ -1,19 +1,14 @@
-import json
-import os
-import subprocess
-import sys
-
 import pytest
+
+from isph_bingham.examples import read_results, run_in_subprocess
 
 
 def run_example(name, outdir, *args, check=True):
-    """Run ``isph-bingham run NAME`` in a subprocess; return (rc, stderr)."""
-    cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', name,
-           '-d', str(outdir), '-q'] + [str(a) for a in args]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=1800)
+    """Run ``isph-bingham run NAME`` in a subprocess; the CompletedProcess."""
+    p = run_in_subprocess(name, args, outdir, timeout=1800)
     if check and p.returncode != 0:
-        raise AssertionError('%s failed (%d):\n%s' % (' '.join(cmd),
-                                                       p.returncode, p.stderr))
+        raise AssertionError('%s %s failed (%d):\n%s' % (
+            name, ' '.join(map(str, args)), p.returncode, p.stderr))
     return p
 
 
@@ -31,8 +26,9 @@ def assert_same_state(fa, fb):
 
 
 def results(outdir):
-    with open(os.path.join(str(outdir), 'results.json')) as f:
-        return json.load(f)
+    r = read_results(outdir)
+    assert r is not None, 'no results.json in %s' % outdir
+    return r
 
 
 @pytest.fixture

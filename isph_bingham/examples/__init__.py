@@ -69,3 +69,25 @@ def run_script(path, argv=None):
     from isph_bingham.app import main
     name = resolve(os.path.splitext(os.path.basename(path))[0])
     return main(app_class(name), argv, fname=name)
+
+
+def run_in_subprocess(name, args, out, env=None, quiet=True, timeout=None):
+    """Run ``isph-bingham run NAME ARGS -d OUT`` in a fresh Python (what
+    the tests and benchmarks do, so that each run compiles and fails on
+    its own); return the CompletedProcess, output captured."""
+    import subprocess
+    cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', name,
+           '-d', str(out)] + (['-q'] if quiet else []) + [str(a) for a in args]
+    return subprocess.run(cmd, capture_output=True, text=True, env=env,
+                          timeout=timeout)
+
+
+def read_results(out):
+    """The results.json a run wrote into ``out``, or None."""
+    import json
+    import os
+    path = os.path.join(str(out), 'results.json')
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)

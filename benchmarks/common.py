@@ -1,0 +1,101 @@
+"""What every benchmark shares: running a scene, its values, provenance.
+
+- :func:`run_scene` runs ``isph-bingham run NAME`` in a subprocess and
+  returns its results.json (the one "run an example, read its results"
+  helper of the benchmarks and the tests);
+- :func:`scene` gives a scene's app with its options parsed and its scheme
+  configured (nothing compiled), so benchmarks read a scene's defaults,
+  h, time-step limits and velocity scale from the scene and the scheme
+  instead of typing them again;
+- :func:`write_result` writes a benchmark's JSON with the commit, the
+  command and the machine that made it (:func:`provenance`).
+"""
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+RESULTS = os.path.join(HERE, 'results')
+FIGURES = os.path.join(ROOT, 'docs', 'figures')
+sys.path.insert(0, ROOT)
+
+
+def scene(name, argv=()):
+    """The scene's configured app (isph_bingham.examples.configured)."""
+    from isph_bingham.examples import configured
+    return configured(name, argv)
+
+
+def scene_command(name, args=()):
+    """The command line of a run, as a user types it."""
+    return ' '.join(['isph-bingham', 'run', name] + [str(a) for a in args])
+
+
+def run_scene(name, args, out, env=None, check=True):
+    """Run scene ``name`` with ``args`` into ``out``; return (results or
+    None, the CompletedProcess). ``check``: raise on a failed run."""
+    from isph_bingham.examples import read_results, run_in_subprocess
+    print('$', scene_command(name, args), flush=True)
+    p = run_in_subprocess(name, args, out, env=env)
+    if check and p.returncode != 0:
+        raise RuntimeError('%s failed (%d): %s' % (
+            scene_command(name, args), p.returncode, p.stderr.strip()))
+    return read_results(out), p
+
+
+def git(*args):
+    try:
+        return subprocess.run(['git'] + list(args), cwd=ROOT, text=True,
+                              capture_output=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return None
+
+
+def provenance(command=None):
+    """Which code, command and machine made a result."""
+    dirty = git('status', '--porcelain', '--untracked-files=no', '--',
+                'isph_bingham', 'benchmarks', 'setup.py')
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open('/proc/cpuinfo') as f:
+            names = [ln.split(':', 1)[1].strip() for ln in f
+                     if ln.startswith('model name')]
+        cpu = names[0] if names else cpu
+    except OSError:
+        pass
+    import pysph
+    return dict(
+        commit=git('rev-parse', 'HEAD'), code_modified=bool(dirty),
+        command=command or ' '.join(['python'] + sys.argv),
+        date=time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime()),
+        machine=dict(cpu=cpu, cores=os.cpu_count(),
+                     system=platform.platform(),
+                     python=platform.python_version(),
+                     pysph=getattr(pysph, '__version__', None)))
+
+
+def write_result(name, data, command=None):
+    """benchmarks/results/NAME.json with the provenance of ``data``."""
+    os.makedirs(RESULTS, exist_ok=True)
+    out = dict(data)
+    out['provenance'] = provenance(command)
+    path = os.path.join(RESULTS, name + '.json')
+    with open(path + '.tmp', 'w') as f:
+        json.dump(out, f, indent=2, sort_keys=True)
+        f.write('\n')
+    os.replace(path + '.tmp', path)
+    print('wrote', os.path.relpath(path, ROOT))
+    return path
+
+
+def read_result(name):
+    """benchmarks/results/NAME.json, or None."""
+    path = os.path.join(RESULTS, name + '.json')
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
