@@ -18,16 +18,12 @@ exactly the commands above with -d) instead of running them again (about
 import argparse
 import json
 import os
-import subprocess
-import sys
 import tempfile
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-RES = os.path.join(HERE, 'results')
-FIG = os.path.join(ROOT, 'docs', 'figures')
+from common import FIGURES as FIG, read_results, run_scene, scene_command, \
+    scene, write_result
 RUNS = {'tank_long': ['water_at_rest', '--tf', '100', '--pfreq', '1000',
                       '--no-vtk'],
         'lflow10': ['l_flow', '--tf', '10', '--no-until-stop']}
@@ -57,20 +53,19 @@ def main():
     res = {}
     for key, args in RUNS.items():
         out = os.path.join(base, key)
-        cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run'] + args
-        if not a.reuse:
-            print('$', ' '.join(cmd[1:]), flush=True)
-            subprocess.run(cmd + ['-d', out, '-q'], check=True)
-        r = json.load(open(os.path.join(out, 'results.json')))
+        if a.reuse:
+            r = read_results(out)
+        else:
+            r, _ = run_scene(args[0], args[1:], out)
         t, umax, vol, arrays = series(out)
-        entry = dict(command='isph-bingham run ' + ' '.join(args),
+        entry = dict(command=scene_command(args[0], args[1:]),
                      steps=r['monitor']['steps'], t_end=r['monitor']['t_end'],
                      u_max_every_step=r['monitor']['u_max'],
                      volume_error_max_every_step=r['monitor']['volume_error_max'],
                      dump_time=t, u_max_dumps=umax, volume_error_dumps=vol,
                      ppe=r.get('ppe'))
         if key == 'tank_long':
-            H, g, rho = r['H'], 9.81, 1000.0
+            H, g = r['H'], scene(args[0], args[1:]).g
             entry.update(p_rms_error_dumps=[0.0] + list(r['p_rms_error_series']),
                          p_rms_error_final=r['p_rms_error'],
                          p_rms_error_max=r['p_rms_error_max_over_dumps'],
@@ -83,9 +78,8 @@ def main():
                          front_speed_final=r['front_speed_final'],
                          l_flow_time=r['time'], l_flow=r['l_flow'])
         res[key] = entry
-    os.makedirs(RES, exist_ok=True)
-    with open(os.path.join(RES, 'long_runs.json'), 'w') as f:
-        json.dump(res, f, indent=2, default=lambda x: np.asarray(x).tolist())
+    res = json.loads(json.dumps(res, default=lambda x: np.asarray(x).tolist()))
+    write_result('long_runs', res)
     plot(res, os.path.join(FIG, 'long_runs.png'))
     print(json.dumps({k: {kk: vv for kk, vv in v.items()
                           if not isinstance(vv, (list, np.ndarray))}
