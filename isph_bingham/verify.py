@@ -1,0 +1,129 @@
+"""The SPH operators against smooth analytic fields at several resolutions.
+
+On the unit square, a lattice of ``n x n`` particles (dx = 1/n, h = hdx
+dx, cubic spline) carries smooth fields of wavenumber k = 2 pi; each
+operator, compiled by PySPH exactly as a run uses it, is compared with the
+exact derivative on the particles farther than 3h from the edges:
+
+- ``velocity_gradient`` (StrainRateStress, eq. S3) of
+  u = sin(kx) cos(ky) / k: exact du/dx = cos(kx) cos(ky);
+- ``ppe_laplacian`` (PPERows, eq. 13) of p = sin(kx) sin(ky): the rows
+  give -<lap p>, exact 2 k^2 p;
+- ``pressure_gradient`` (PressureGradient, eqs. 8-9, symmetric) and
+  ``corrected_gradient`` (the kernel-corrected form, S6) of the same p;
+- ``stress_divergence`` (StrainRateStress + StressDivergence, S3-S4) and
+  ``laplacian_viscous`` (ViscousLaplacian, S4b) of the shear flow
+  u = sin(ky): exact (eta / rho) d2u/dy2 = -(eta / rho) k^2 sin(ky).
+
+The error of each is max |computed - exact| / max |exact|. Operators that
+are not first-order consistent on a lattice (the symmetric ones) keep a
+lattice error that does not vanish at fixed hdx: their error falls as
+h^2 at coarse resolution and levels off; the corrected gradient converges
+at second order. :func:`fitted_order` is the slope of log(error) against
+log(dx) (scikit-fem's and PyClaw's convention).
+"""
+import numpy as np
+
+K = 2.0 * np.pi
+RHO = 1000.0
+ETA = 2.0
+OPERATORS = ('velocity_gradient', 'ppe_laplacian', 'pressure_gradient',
+             'corrected_gradient', 'stress_divergence', 'laplacian_viscous')
+
+
+def fitted_order(dx, err):
+    """Least-squares slope of log(err) against log(dx)."""
+    return float(np.polyfit(np.log(dx), np.log(err), 1)[0])
+
+
+def _block(n, hdx):
+    from .geometry import lattice, make_array
+    from .scheme import ISPHBinghamScheme
+    dx = 1.0 / n
+    scheme = ISPHBinghamScheme(['fluid'], [], [], dim=2, dx=dx, hdx=hdx,
+                               rho0=RHO, viscous_operator='stress')
+    x, y = lattice([0.0, 0.0], [1.0, 1.0], dx)
+    pa = make_array('fluid', [x, y], dx, RHO, hdx, 2)
+    scheme.setup_properties([pa])
+    h = hdx * dx
+    inner = ((x > 3 * h) & (x < 1 - 3 * h) & (y > 3 * h) & (y < 1 - 3 * h))
+    return scheme, pa, inner
+
+
+def _evaluators(pa, scheme):
+    from pysph.base.kernels import CubicSpline
+    from pysph.sph.equation import Group
+    from pysph.tools.sph_evaluator import SPHEvaluator
+    from . import equations as eq
+    kernel = CubicSpline(dim=2)
+
+    def ev(name, groups):
+        return SPHEvaluator([pa], groups, dim=2, kernel=kernel)
+    first = ev('first', [
+        Group(name='v_rows', equations=[
+            eq.NumberDensity('fluid', ['fluid']),
+            eq.ZeroDivergence('fluid', None),
+            eq.PPERows('fluid', ['fluid'], rho0=RHO, stride=scheme.stride()),
+            eq.StrainRateStress('fluid', ['fluid'], tau_y=0.0, eta_p=ETA)]),
+        Group(name='v_divtau', equations=[
+            eq.StressDivergence('fluid', ['fluid'])])])
+    grad = ev('grad', [Group(name='v_gradp', equations=[
+        eq.PressureGradient('fluid', ['fluid'], surface_correction=1,
+                            dim=2)])])
+    lap = ev('lap', [Group(name='v_lap', equations=[
+        eq.ViscousLaplacian('fluid', ['fluid'], eta=ETA)])])
+    return first, grad, lap
+
+
+def _rel(computed, exact):
+    return float(np.abs(computed - exact).max() / np.abs(exact).max())
+
+
+def operator_errors(n, hdx=1.2):
+    """{operator: relative error} on an ``n x n`` lattice."""
+    scheme, pa, inner = _block(n, hdx)
+    first, grad, lap = _evaluators(pa, scheme)
+    x, y = pa.x, pa.y
+    out = {}
+    # velocity gradient and PPE rows
+    pa.u[:] = np.sin(K * x) * np.cos(K * y) / K
+    pa.v[:] = 0.0
+    first.evaluate(0.0, 1e-3)
+    g = pa.gradv.reshape(-1, 9)
+    out['velocity_gradient'] = _rel(g[inner, 0],
+                                    (np.cos(K * x) * np.cos(K * y))[inner])
+    p = np.sin(K * x) * np.sin(K * y)
+    S = scheme.stride()
+    col = pa.ppe_col.reshape(-1, S)
+    val = pa.ppe_val.reshape(-1, S)
+    used = np.arange(S)[None, :] < pa.ppe_nnz[:, None]
+    off = np.where(used, val * p[np.where(used, col, 0)], 0.0).sum(axis=1)
+    Ap = pa.ppe_diag * p - off                  # -<lap p>
+    out['ppe_laplacian'] = _rel(Ap[inner], (2 * K * K * p)[inner])
+    # pressure gradients: a = -(1/rho) grad p
+    exact_ax = -(K * np.cos(K * x) * np.sin(K * y)) / RHO
+    for name, surf in (('pressure_gradient', 0.0), ('corrected_gradient',
+                                                    1.0)):
+        pa.p[:] = p
+        pa.surf[:] = surf
+        grad.evaluate(0.0, 1e-3)
+        out[name] = _rel(pa.au[inner], exact_ax[inner])
+    pa.surf[:] = 0.0
+    # viscous terms of a shear flow u = sin(ky)
+    pa.u[:] = np.sin(K * y)
+    exact_visc = -(ETA / RHO) * K * K * np.sin(K * y)
+    first.evaluate(0.0, 1e-3)
+    out['stress_divergence'] = _rel(pa.au[inner], exact_visc[inner])
+    lap.evaluate(0.0, 1e-3)
+    out['laplacian_viscous'] = _rel(pa.au[inner], exact_visc[inner])
+    return out
+
+
+def convergence(ns=(16, 32, 64), hdx=1.2):
+    """Errors of every operator at each ``n`` and the fitted orders."""
+    rows = {n: operator_errors(n, hdx) for n in ns}
+    dx = [1.0 / n for n in ns]
+    return dict(n=list(ns), dx=dx, hdx=hdx,
+                errors={op: [rows[n][op] for n in ns] for op in OPERATORS},
+                order={op: fitted_order(dx, [rows[n][op] for n in ns])
+                       for op in OPERATORS})
