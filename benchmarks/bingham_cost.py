@@ -20,36 +20,24 @@ Writes benchmarks/results/bingham_cost.json and docs/figures/bingham_cost.png.
 import argparse
 import json
 import os
-import subprocess
-import sys
 import tempfile
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, ROOT)
-from isph_bingham.rheology import eta_0  # noqa: E402
-
-RES = os.path.join(HERE, 'results')
-FIG = os.path.join(ROOT, 'docs', 'figures')
-H = 0.05
-RHO, TAU_Y, ETA_P = 2300.0, 20.0, 5.0       # the Poiseuille defaults
+from common import FIGURES as FIG, run_scene, scene, scene_command, \
+    write_result
 
 
 def run(name, args, tmp, label):
-    out = os.path.join(tmp, label)
-    cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', name] + args + \
-        ['--no-vtk', '--pfreq', '100000000', '-d', out, '-q']
-    print('$', ' '.join(cmd[1:-3]), flush=True)
-    subprocess.run(cmd, check=True)
-    r = json.load(open(os.path.join(out, 'results.json')))
-    r['command'] = 'isph-bingham run %s %s' % (name, ' '.join(args))
+    r, _ = run_scene(name, args + ['--no-vtk', '--pfreq', '100000000'],
+                     os.path.join(tmp, label))
+    r['command'] = scene_command(name, args)
     return r
 
 
 def poiseuille(tmp, quick, max_explicit):
     rows = []
+    H = scene('bingham_poiseuille').H        # the scene's half-width
     for nh in ([10, 20] if quick else [10, 20, 40]):
         dx = H / nh
         for beta in ([0.5] if quick else [0.5, 0.1, 0.01]):
@@ -60,7 +48,8 @@ def poiseuille(tmp, quick, max_explicit):
                            beta=beta, viscous_step=step, tf=tf)
                 args = base + ['--viscous-step', step]
                 if step == 'explicit':
-                    lim = 0.125 * RHO * dx ** 2 / eta_0(ETA_P, beta)
+                    lim = scene('bingham_poiseuille', args).scheme.\
+                        viscous_dt_limit()
                     dt = 0.95 * lim
                     need = int(np.ceil(tf / dt))
                     row.update(dt=dt, steps_needed=need)
@@ -88,7 +77,8 @@ def collapse(tmp, quick):
     for dx in ([0.01, 0.005] if quick else [0.01, 0.005, 0.0025]):
         r = run('bingham_collapse', ['--dx', str(dx), '--until-stop'], tmp,
                 'c_%g' % dx)
-        row = dict(scene='bingham_collapse', dx=dx, beta=r['beta'],
+        row = dict(scene='bingham_collapse', dx=dx,
+                   beta=r['parameters']['beta'],
                    viscous_step='implicit', command=r['command'],
                    steps=r['monitor']['steps'],
                    run_time=r['monitor'].get('run_time'),
@@ -142,20 +132,6 @@ def plot(rows, path):
     plt.close(fig)
 
 
-def commit():
-    """The checked-out commit (with '+changes' if the tree is dirty)."""
-    root = os.path.dirname(HERE)
-    try:
-        h = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=root,
-                           capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(['git', 'status', '--porcelain', '--',
-                                'isph_bingham'], cwd=root, capture_output=True,
-                               text=True).stdout.strip()
-    except OSError:
-        return None
-    return (h + ('+changes' if dirty else '')) or None
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--quick', action='store_true')
@@ -163,9 +139,7 @@ def main():
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_bcost_')
     rows = poiseuille(tmp, a.quick, a.max_explicit_steps) + collapse(tmp, a.quick)
-    os.makedirs(RES, exist_ok=True)
-    with open(os.path.join(RES, 'bingham_cost.json'), 'w') as f:
-        json.dump(dict(rows=rows, commit=commit()), f, indent=2)
+    write_result('bingham_cost', dict(rows=rows))
     plot(rows, os.path.join(FIG, 'bingham_cost.png'))
 
 

@@ -55,8 +55,10 @@ CASES = [
 
 def main(only=None):
     os.makedirs(FIG, exist_ok=True)
-    out = read_result('validation_bingham') or {}
-    out.pop('provenance', None)
+    labels = [c[0] for c in CASES]
+    # cases of another run are kept, each with its own provenance
+    out = {k: v for k, v in (read_result('validation_bingham') or {}).items()
+           if k in labels}
     tmp = tempfile.mkdtemp(prefix='isph_bingham_val_')
     for label, name, args, figs in CASES:
         if only and label not in only:

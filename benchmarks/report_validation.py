@@ -1,0 +1,418 @@
+"""docs/validation.md, generated from the benchmark JSON files.
+
+Every number in docs/validation.md comes from benchmarks/results/*.json,
+each section names the script and command that made it and the commit
+the JSON records; a JSON that records no commit is flagged as stale.
+Called by ``python benchmarks/report.py``.
+"""
+from common import read_result
+
+STALE = ('**Stale:** this JSON records no commit (it was made before '
+         'the benchmarks recorded their provenance); rerun `%s`.')
+
+
+def prov(d, script):
+    """One line: which commit, command and machine made ``d``."""
+    p = (d or {}).get('provenance')
+    if not p or not p.get('commit'):
+        return STALE % script
+    m = p['machine']
+    return ('Made by `%s` at commit %s%s on %s (%d cores), Python %s, '
+            'PySPH %s, %s.' % (p['command'], p['commit'][:10],
+                               ' (with local changes)' if p['code_modified']
+                               else '', m['cpu'], m['cores'], m['python'],
+                               m['pysph'], p['date']))
+
+
+def pct(x, digits=2):
+    return '-' if x is None else '%.*f %%' % (digits, 100 * x)
+
+
+def g3(x):
+    return '-' if x is None else '%.3g' % x
+
+
+def tank(out):
+    vc = read_result('validation_core')
+    r = (vc or {}).get('water_at_rest')
+    out.append('## Water at rest\n')
+    if not r or 'parameters' not in r:
+        out.append('(no result: run `python benchmarks/validation_core.py`)\n')
+        return
+    p = r['parameters']
+    out.append('`%s` — water at rest in an open tank, dx = %g m (H/dx = %g, '
+               '%d fluid particles), %g s of physical time (%d steps). '
+               'Reference: p = rho g (H - y), u = 0.\n'
+               % (r['command'], p['dx'], r['H_over_dx'], r['n_fluid'],
+                  r['t_final'], r['steps']))
+    out.append('| quantity | measured | limit |')
+    out.append('|---|---|---|')
+    out.append('| RMS(p - rho g (H-y)) / (rho g H), interior (farther than '
+               '2h from surface and walls) | %s | 1 %% |'
+               % pct(r['p_rms_error']))
+    out.append('| same over every fluid particle | %s | |'
+               % pct(r['p_rms_error_all']))
+    out.append('| max \\|u\\| over every step / sqrt(gH) | %s (at t = %s s) '
+               '| 1 %% |' % (pct(r['u_max_over_sqrt_gH']),
+                             g3(r['u_max_time'])))
+    out.append('| particles through a wall | %d | 0 |\n' % r['escaped'])
+    out.append('Most of the pressure error is a constant offset: p = 0 is '
+               'imposed on the surface particles, whose centres lie dx/2 '
+               'below the surface. The test `tests/test_scenes.py` asserts '
+               'the limits on the same run.\n')
+    out.append('![water at rest](figures/water_at_rest.png)\n')
+    out.append(prov(vc, 'python benchmarks/validation_core.py') + '\n')
+
+
+def dam_break(out):
+    vc = read_result('validation_core')
+    if not vc or 'water_dam_break' not in vc:
+        out.append('## Dam break\n')
+        out.append(STALE % 'python benchmarks/validation_core.py')
+        return
+    r, w = vc['water_dam_break'], vc['pysph_wcsph']
+    p = r['parameters']
+    out.append('## Dam break\n')
+    out.append('`%s` — PySPH\'s `dam_break_2d` scene: a water column L = 1 m '
+               'wide and 2 m high in a tank 4 m wide, dx = %g m (L/dx = %.1f, '
+               '%d fluid particles). The time step follows the fluid speed: '
+               'dt = min(the example\'s 4 ms, 0.3 h / max|u|) (0.3 is '
+               'PySPH\'s `--cfl` default): %d steps, dt from %s to %s s. '
+               'Front Z = max x + dx/2 from the left wall, T = t sqrt(2g/L); '
+               'errors are RMS over the reference points with T <= 2.8. The '
+               'converged reference is %s (isph_bingham/data/'
+               'dam_break_reference.json, with the command that made it).\n'
+               % (r['command'], p['dx'], r['L_over_dx'], r['n_fluid'],
+                  r['steps'], g3(r['dt_min']), g3(r['dt_max']),
+                  r['reference']))
+    out.append('| scheme, dx = %g m | RMS vs converged | RMS vs Martin & '
+               'Moyce | steps | wall time |' % p['dx'])
+    out.append('|---|---|---|---|---|')
+    out.append('| ISPH-Bingham (ours) | **%.4f** (limit 0.05) | %.3f | %d | '
+               '%.3g s |' % (r['front_rms_vs_reference'],
+                             r['front_rms_vs_martin_moyce'], r['steps'],
+                             r['wall_time']))
+    out.append('| PySPH WCSPH (its example\'s settings) | %.4f | %.3f | %d | '
+               '%.3g s |\n' % (w['front_rms_vs_reference'],
+                               w['front_rms_vs_martin_moyce'], w['steps'],
+                               w['wall_time']))
+    out.append('The raw error against the experiment does not rank schemes: '
+               'every stable scheme runs ahead of Martin & Moyce (a time '
+               'offset of the experiment\'s release). The three-resolution '
+               'comparison with every PySPH scheme is in '
+               'docs/performance.md.\n')
+    out.append('![dam break front](figures/dam_break_front.png)\n')
+    out.append(prov(vc, 'python benchmarks/validation_core.py') + '\n')
+
+
+OPERATOR_TEXT = {
+    'velocity_gradient': 'velocity gradient (S3), du/dx',
+    'ppe_laplacian': 'PPE Laplacian (13)',
+    'pressure_gradient': 'symmetric pressure gradient (8)-(9)',
+    'corrected_gradient': 'kernel-corrected gradient (S6)',
+    'stress_divergence': 'stress divergence (S3)-(S4), shear flow',
+    'laplacian_viscous': 'one-pass viscous Laplacian (S4b), shear flow',
+}
+
+
+def operators(out):
+    oc = read_result('operator_convergence')
+    out.append('## Operators on smooth fields\n')
+    if not oc:
+        out.append('(no result: run `python benchmarks/'
+                   'operator_convergence.py`)\n')
+        return
+    out.append('Each operator, compiled as a run uses it, on a lattice of n '
+               'x n particles on the unit square (h = %g dx), against the '
+               'analytic derivative of a smooth field of wavenumber 2 pi '
+               '(isph_bingham/verify.py); max relative error over the '
+               'particles farther than 3h from the edges, and the order '
+               'fitted to log(error) against log(dx). `tests/'
+               'test_convergence.py` asserts the orders on n = 16, 32, 64; '
+               '`tests/test_operators.py` checks each operator on fields it '
+               'must reproduce (linear, quadratic, hydrostatic, Couette, '
+               'Poiseuille).\n' % oc['hdx'])
+    out.append('| operator | %s | fitted order |' % ' | '.join(
+        'n = %d' % n for n in oc['n']))
+    out.append('|---|%s---|' % ('---|' * len(oc['n'])))
+    for op, err in oc['errors'].items():
+        out.append('| %s | %s | %.2f |' % (OPERATOR_TEXT.get(op, op),
+                                           ' | '.join(pct(e) for e in err),
+                                           oc['order'][op]))
+    out.append('\nOnly the kernel-corrected gradient converges: it is exact '
+               'for linear fields. The symmetric operators keep the lattice '
+               'error of the cubic spline at fixed h/dx (the lattice sum of '
+               'x (x) grad W is not the identity), so their error falls as '
+               'h^2 at coarse resolution and then levels off; convergence '
+               'to zero would need h/dx to grow as well.\n')
+    out.append('![operator convergence](figures/operator_convergence.png)\n')
+    out.append(prov(oc, 'python benchmarks/operator_convergence.py') + '\n')
+
+
+def poiseuille(out):
+    vb = read_result('validation_bingham') or {}
+    cases = [(k, v) for k, v in vb.items() if k.startswith('poiseuille')
+             and 'parameters' in v]
+    out.append('## Bingham plane Poiseuille\n')
+    if not cases:
+        return
+    c0 = cases[0][1]
+    p = c0['parameters']
+    out.append('`isph-bingham run bingham_poiseuille` — a channel periodic '
+               'in x, no-slip walls, driven by a body force, started from '
+               'rest; %g particles across the half-width, tau_y = %g Pa, '
+               'eta_p = %g Pa s, rho0 = %g. Errors: L2 over the particles of '
+               'u - u_exact relative to the exact centre-line speed; the '
+               'yield surface is the |y| that best separates plug from '
+               'yielded particles.\n' % (c0['H_over_dx'], p['tau_y'],
+                                         p['eta_p'], p['rho0']))
+    out.append('| run | beta | step | t [s] | steps | L2 vs exact '
+               'bi-viscosity | L2 vs ideal Bingham | yield surface: computed '
+               '/ exact [mm] | error [dx] |')
+    out.append('|---|---|---|---|---|---|---|---|---|')
+    for k, r in cases:
+        q = r['parameters']
+        out.append('| `%s` | %g | %s | %g | %d | %s | %s | %.2f / %.2f | '
+                   '%.2f |' % (r['command'], q['beta'], q['viscous_step'],
+                               r['t_final'], r['steps'],
+                               pct(r['profile_error_biviscosity']),
+                               pct(r['profile_error_bingham'], 1),
+                               1000 * r['yield_surface'],
+                               1000 * r['yield_surface_exact'],
+                               r['yield_surface_error_over_dx']))
+    out.append('\nThe bi-viscosity law switches at tau = tau_y (1 + 2 beta): '
+               'at beta = 0.5 the pseudo-plug is wide and the profile far '
+               'from the ideal Bingham one; as beta falls the two exact '
+               'profiles approach each other. The tests assert the limits of '
+               'the default run (2 % L2, yield surface within one dx).\n')
+    for k in ('poiseuille_beta0.5', 'poiseuille_beta0.01'):
+        if k in vb:
+            out.append('![%s](figures/bingham_poiseuille_%s.png)' % (k, k))
+    out.append('')
+    out.append(prov(vb.get(cases[0][0]), 'python benchmarks/'
+                    'validation_bingham.py') + '\n')
+    bc = read_result('bingham_cost')
+    rows = [r for r in (bc or {}).get('rows', [])
+            if r.get('scene') == 'bingham_poiseuille' and
+            r.get('viscous_step') == 'implicit' and 'error' in r]
+    if rows:
+        out.append('Resolution (`python benchmarks/bingham_cost.py`, '
+                   'semi-implicit; L2 against the exact bi-viscosity '
+                   'profile):\n')
+        res = sorted({r['H_over_dx'] for r in rows})
+        out.append('| beta | %s |' % ' | '.join('H/dx = %g' % h for h in res))
+        out.append('|---|%s' % ('---|' * len(res)))
+        for beta in sorted({r['beta'] for r in rows}, reverse=True):
+            cell = {r['H_over_dx']: r['error'] for r in rows
+                    if r['beta'] == beta}
+            out.append('| %g | %s |' % (beta, ' | '.join(
+                pct(cell.get(h)) for h in res)))
+        out.append('\n' + prov(bc, 'python benchmarks/bingham_cost.py') +
+                   '\n')
+
+
+def collapse(out):
+    vb = read_result('validation_bingham') or {}
+    cases = [(k, v) for k, v in vb.items() if k.startswith('collapse')
+             and 'parameters' in v]
+    out.append('## Bingham column collapse\n')
+    if not cases:
+        return
+    p = cases[0][1]['parameters']
+    out.append('`isph-bingham run bingham_collapse` — a square column against '
+               'a back wall that is a symmetry plane, on a no-slip floor, '
+               'rho0 = %g, tau_y = %g Pa, eta_p = %g Pa s, semi-implicit '
+               'viscous step, run until the front stops (speed below 1 mm/s '
+               'over 0.2 s). Reference: 2D lubrication theory of the '
+               'arrested layer, x_N = (3A / (2 sqrt(2B)))^(2/3), h = '
+               'sqrt(2B (x_N - x)), B = tau_y / (rho0 g).\n'
+               % (p['rho0'], p['tau_y'], p['eta_p']))
+    out.append('| run | beta | dx [mm] | runout [m] | x_N [m] | vs x_N | '
+               'stopped at [s] | surface RMS vs h(x) [mm] | height at the '
+               'wall: computed / theory [mm] |')
+    out.append('|---|---|---|---|---|---|---|---|---|')
+    for k, r in cases:
+        q = r['parameters']
+        out.append('| `%s` | %g | %g | %.3f | %.3f | %+.1f %% | %s | %.1f | '
+                   '%.1f / %.1f |' % (
+                       r['command'], q['beta'], 1000 * q['dx'], r['runout'],
+                       r['runout_exact'], 100 * r['runout_error'],
+                       g3(r['stop_time']) if r['stopped'] else 'not stopped',
+                       1000 * r['shape_rms'], 1000 * r['height_at_wall'],
+                       1000 * r['height_at_wall_exact']))
+    bc = read_result('bingham_cost')
+    rows = sorted((r for r in (bc or {}).get('rows', [])
+                   if r.get('scene') == 'bingham_collapse' and 'error' in r),
+                  key=lambda r: -r['dx'])
+    if rows:
+        out.append('\nResolution (`python benchmarks/bingham_cost.py`, the '
+                   'default stiff plug):\n')
+        out.append('| dx [mm] | runout error | stopped | time loop [s] |')
+        out.append('|---|---|---|---|')
+        for r in rows:
+            out.append('| %g | %+.1f %% | %s | %.3g |' % (
+                1000 * r['dx'], 100 * r['runout_error'], r.get('stopped'),
+                r['run_time']))
+        out.append('\n' + prov(bc, 'python benchmarks/bingham_cost.py'))
+    out.append('\nLubrication theory is itself an approximation of order '
+               'h / x_N here, so agreement within a few per cent at one '
+               'resolution is no proof of convergence; the dx study above '
+               'is the evidence. With beta = 0.5 the bi-viscosity "plug" is '
+               'a fluid twice as viscous as the yielded material and the '
+               'layer creeps on: the model at the paper\'s beta does not '
+               'arrest.\n')
+    out.append('![collapse stiff](figures/bingham_collapse_collapse_stiff.png)'
+               '\n')
+    out.append(prov(vb.get(cases[0][0]), 'python benchmarks/'
+                    'validation_bingham.py') + '\n')
+
+
+def l_flow(out):
+    vb = read_result('validation_bingham') or {}
+    r = vb.get('l_flow')
+    out.append('## L-flow test (the paper)\n')
+    if not r or 'parameters' not in r:
+        out.append(STALE % 'python benchmarks/validation_bingham.py l_flow')
+        return
+    p = r['parameters']
+    out.append('`%s` — the paper\'s L-box: a hopper 100 mm wide filled to '
+               '500 mm (%d particles at dx = %g mm), the gate at its foot '
+               'removed at t = 0, a channel 150 mm high and 700 mm long, '
+               'no-slip walls, rho0 = %g, tau_y = %g Pa, eta_p = %g Pa s, '
+               'beta = %g, %s viscous step (the paper\'s), dt from %s to %s '
+               's, run until the front stops or has stayed at the end wall '
+               'for 0.2 s.\n' % (r['command'], r['n_fluid'],
+                                 1000 * p['dx'], p['rho0'], p['tau_y'],
+                                 p['eta_p'], p['beta'], p['viscous_step'],
+                                 g3(r['dt_min']), g3(r['dt_max'])))
+    out.append('| quantity | measured |')
+    out.append('|---|---|')
+    out.append('| steps, time loop | %d, %.0f s |' % (r['steps'],
+                                                     r['run_time'] or 0))
+    out.append('| front reaches the end of the channel | %s |' % (
+        't = %.2f s' % r['end_wall_reached_time']
+        if r['end_wall_reached_time'] is not None else 'no'))
+    out.append('| final L-flow value | %.1f mm (%s) |' % (
+        1000 * r['l_flow_final'], 'stopped at %.2f s' % r['stop_time']
+        if r['stopped'] and r['stop_time'] else 'run ended at %.2f s'
+        % r['t_final']))
+    out.append('| 2D arrested estimate (lubrication, same tau_y and area) | '
+               '%.0f mm |' % (1000 * r['lubrication_l_flow']))
+    order = ', then '.join(r['arrival_order'])
+    out.append('| layers leading the front, in order of arrival | %s |'
+               % order)
+    out.append('| share of the run each layer leads | %s |' % ', '.join(
+        '%s %.0f %%' % (k, 100 * v)
+        for k, v in r['front_lead_fraction'].items()))
+    out.append('| stagnation zone: particles of the hopper\'s lower corner '
+               'that moved less than dx | %.2g m^2, %.1f %% of that region |'
+               % (r['stagnation_area'],
+                  100 * r['stagnation_fraction_of_corner']))
+    out.append('| mean downward displacement, within 2 dx of the back wall '
+               '/ all | %.0f mm / %.0f mm |' % (1000 * r['back_wall_mean_drop'],
+                                                1000 * r['mean_drop']))
+    out.append('| particles outside the box | %d |\n' % r['escaped'])
+    out.append('![L-flow snapshots](figures/l_flow_snapshots.png)')
+    out.append('![L-flow pathlines](figures/l_flow_pathlines.png)')
+    out.append('![L-flow value](figures/l_flow_value.png)\n')
+    out.append('The arrested estimate assumes a rigid plug; with beta = 0.5 '
+               'the bi-viscosity plug is a fluid of twice the plastic '
+               'viscosity and keeps creeping, and the estimate ignores the '
+               'channel roof, the material left on the hopper walls and '
+               'inertia. The front position of a single run early on is '
+               'chaotic (a change of p within the solver tolerance moves '
+               'it), so early values are no robust observable.\n')
+    out.append(prov(r, 'python benchmarks/validation_bingham.py l_flow') +
+               '\n')
+
+
+def long_runs(out):
+    lr = read_result('long_runs')
+    out.append('## Long runs\n')
+    if not lr:
+        return
+    tk, lf = lr['tank_long'], lr['lflow10']
+    out.append('`python benchmarks/long_runs.py` runs `%s` and `%s`. Volume '
+               'error: n0 / mean(n*) - 1 over the particles off the free '
+               'surface, every step.\n' % (tk['command'], lf['command']))
+    out.append('| run | steps | particles through a wall | largest volume '
+               'error | max \\|u\\| | pressure error |')
+    out.append('|---|---|---|---|---|---|')
+    out.append('| water at rest, %g s | %d | %d | %s | %.3g m/s = %s of '
+               'sqrt(gH) | %s at the end, at most %s |' % (
+                   tk['t_end'], tk['steps'], tk['escaped'],
+                   pct(tk['volume_error_max_every_step'], 3),
+                   tk['u_max_every_step'],
+                   pct(tk['u_max_every_step'] / tk['u_scale'], 1),
+                   pct(tk['p_rms_error_final']), pct(tk['p_rms_error_max'])))
+    out.append('| L-flow, paper settings, %g s | %d | %d | %s | %.3g m/s | '
+               '(no exact pressure) |\n' % (
+                   lf['t_end'], lf['steps'], lf['escaped'],
+                   pct(lf['volume_error_max_every_step'], 3),
+                   lf['u_max_every_step']))
+    out.append('![long runs](figures/long_runs.png)\n')
+    out.append(prov(lr, 'python benchmarks/long_runs.py') + '\n')
+
+
+def stability(out):
+    sm = read_result('stability_map')
+    out.append('## Stability map: where methods fail\n')
+    if not sm:
+        return
+    out.append('`python benchmarks/stability_map.py`: every cell is one run '
+               'at a fixed time step (`--no-adaptive-timestep`; ours also '
+               '`--no-dt-check`) of the Bingham collapse or the L-flow, for '
+               'several beta, with our explicit and semi-implicit viscous '
+               'steps and with PySPH\'s WCSPH and EDAC as Newtonian fluids of '
+               'viscosity eta_0 (PySPH has no yield-stress viscosity; the '
+               'same particles). Failed: NaN, a particle out of the domain, '
+               'a PPE that does not converge, or a volume error above %s at '
+               'any step.\n' % pct(sm['volume_limit'], 0))
+    out.append('| scene | method | beta | largest stable dt [s] | smallest '
+               'failed dt [s] | explicit viscous limit [s] | CFL limit h/U '
+               '[s] |')
+    out.append('|---|---|---|---|---|---|---|')
+    for scene, methods in sm['boundary'].items():
+        for method, betas in methods.items():
+            for beta, b in betas.items():
+                lim = sm['limits'][scene][beta]
+                out.append('| %s | %s | %s | %s | %s | %.2g | %.2g |' % (
+                    scene, method, beta, g3(b['largest_stable_dt']),
+                    g3(b['smallest_failed_dt']), lim['explicit_viscous'],
+                    lim['cfl']))
+    out.append('\n![stability map](figures/stability_map.png)\n')
+    out.append(prov(sm, 'python benchmarks/stability_map.py') + '\n')
+
+
+def faults(out):
+    out.append('## Bad input, faults, restart and determinism\n')
+    out.append('Tests: `tests/test_cli.py`, `tests/test_faults.py`, '
+               '`tests/test_determinism.py` (all in the default suite).\n')
+    out.append('- Bad input: each parametrised case asserts exit status 2, '
+               'one line on stderr and the message naming the parameter, the '
+               'value and the allowed range; everything is refused before '
+               'anything is compiled.')
+    out.append('- A PPE that does not converge names the step, the time, '
+               'the solver, the residual, the iterations and the tolerance.')
+    out.append('- A particle leaving the domain: the run stops with one line '
+               'naming the step and the particle, and writes its last good '
+               'state (npz and VTK), from which it restarts.')
+    out.append('- Restart: a run restarted from an output file ends with '
+               'output files identical, bit for bit, to the uninterrupted '
+               'run\'s, and its results.json covers the whole run (the '
+               'histories before the restart are read back).')
+    out.append('- Determinism: two serial runs write identical files.\n')
+
+
+def build():
+    out = ['# Validation', '',
+           '<!-- generated by `python benchmarks/report.py` from '
+           'benchmarks/results/*.json; edit benchmarks/report_validation.py, '
+           'not this file -->', '',
+           'Every number here comes from a JSON file written by a script in '
+           'benchmarks/; each section names the command and the commit '
+           'that made it. All runs are serial.', '']
+    for part in (tank, dam_break, operators, poiseuille, collapse, l_flow,
+                 long_runs, stability, faults):
+        part(out)
+    return out
