@@ -22,8 +22,10 @@ import tempfile
 
 import numpy as np
 
-from common import FIGURES as FIG, read_results, run_scene, scene_command, \
-    scene, write_result
+from common import FIGURES as FIG, run_scene, scene, scene_command, \
+    write_result
+
+from isph_bingham.examples import read_results
 RUNS = {'tank_long': ['water_at_rest', '--tf', '100', '--pfreq', '1000',
                       '--no-vtk'],
         'lflow10': ['l_flow', '--tf', '10', '--no-until-stop']}
