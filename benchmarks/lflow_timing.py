@@ -17,6 +17,7 @@ import os
 import subprocess
 import sys
 import tempfile
+from common import write_result  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RES = os.path.join(HERE, 'results')
@@ -67,9 +68,7 @@ def main():
         f = run(['--no-vtk', '--openmp'], os.path.join(tmp, 'omp'), env)
         rows.append(row('to the stop, --openmp', f,
                         'isph-bingham run l_flow --openmp'))
-    os.makedirs(RES, exist_ok=True)
-    with open(os.path.join(RES, 'lflow_timing.json'), 'w') as fp:
-        json.dump(res, fp, indent=2)
+    write_result('lflow_timing', res, command=res['command'])
     print(json.dumps(res, indent=2))
 
 

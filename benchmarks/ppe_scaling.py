@@ -25,6 +25,7 @@ import time
 
 import numpy as np
 import scipy.sparse as sp
+from common import write_result  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -145,9 +146,7 @@ def main():
                                 us_small=rr[0][1], us_large=rr[-1][1],
                                 growth=rr[-1][1] / rr[0][1])
     res = dict(rows=rows, growth_of_time_per_unknown=growth)
-    os.makedirs(RES, exist_ok=True)
-    with open(os.path.join(RES, 'ppe_scaling.json'), 'w') as f:
-        json.dump(res, f, indent=2)
+    write_result('ppe_scaling', res)
     plot(rows, os.path.join(FIG, 'ppe_scaling.png'))
     print(json.dumps(growth, indent=2))
 

@@ -18,6 +18,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from common import write_result  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -65,10 +66,7 @@ def main(args):
                n_fluid=n, ms_per_step=per_step,
                ppe_fraction=top.get('ppe_solve', 0.0) / run_time,
                ppe=res.get('ppe'))
-    os.makedirs(os.path.join(HERE, 'results'), exist_ok=True)
-    with open(os.path.join(HERE, 'results', 'profile_step%s.json' % label),
-              'w') as f:
-        json.dump(out, f, indent=2)
+    write_result('profile_step' + label, out, command=out['command'])
     print('%-55s %10s' % ('part', 'ms/step'))
     for k, v in sorted(per_step.items(), key=lambda kv: -kv[1]):
         print('%-55s %10.3f' % (k, v))

@@ -40,6 +40,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 from isph_bingham.observables import experiment, rms_difference  # noqa: E402
+from common import write_result  # noqa: E402
 
 RES = os.path.join(HERE, 'results')
 FIG = os.path.join(ROOT, 'docs', 'figures')
@@ -273,9 +274,7 @@ def main():
         dxs = sorted({r['dx'] for r in rows}, reverse=True)
     res = dict(tf=TF, rows=rows, ratios=ratios(rows, dxs),
                reference=ref['label'])
-    os.makedirs(RES, exist_ok=True)
-    with open(path, 'w') as f:
-        json.dump(res, f, indent=2)
+    write_result('speed_accuracy', res)
     plot(rows, os.path.join(FIG, 'speed_accuracy.png'))
     print(json.dumps(res['ratios'], indent=2))
 

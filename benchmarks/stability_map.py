@@ -34,7 +34,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
-from isph_bingham.rheology import eta_0  # noqa: E402
+from common import scene as configured, write_result  # noqa: E402
 
 RES = os.path.join(HERE, 'results')
 FIG = os.path.join(ROOT, 'docs', 'figures')
@@ -43,14 +43,23 @@ METHODS = ('explicit', 'implicit', 'wcsph', 'edac')
 SCENES = {
     'bingham_collapse': dict(tf=0.2, dts=[3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2],
                              betas=[0.5, 0.1, 0.01, 0.001],
-                             args=['--dx', '0.005'],
-                             tau_y=50.0, eta_p=2.0, rho0=2300.0, dx=0.005,
-                             U=np.sqrt(2 * 9.81 * 0.1)),
+                             args=['--dx', '0.005']),
     'l_flow': dict(tf=0.1, dts=[3e-5, 1e-4, 3e-4, 1e-3, 3e-3],
-                   betas=[0.5, 0.1, 0.01], args=['--tracers', '0'],
-                   tau_y=150.0, eta_p=50.0, rho0=2300.0, dx=0.00625,
-                   U=np.sqrt(2 * 9.81 * 0.5)),
+                   betas=[0.5, 0.1, 0.01], args=['--tracers', '0']),
 }
+
+
+def material(scene, beta=None):
+    """The scene's material, dx and velocity scale, read from the scene
+    (with --beta BETA and the viscous step explicit, for its limit)."""
+    sc = SCENES[scene]
+    extra = [] if beta is None else ['--beta', str(beta), '--viscous-step',
+                                     'explicit', '--no-dt-check']
+    app = configured(scene, sc['args'] + extra)
+    s = app.scheme
+    return dict(tau_y=s.tau_y, eta_p=s.eta_p, rho0=s.rho0, dx=s.dx, h=s.h,
+                U=app.velocity_scale(), eta_max=s.eta_max,
+                viscous_dt_limit=s.viscous_dt_limit())
 
 
 def cell(scene, method, beta, dt, tmp):
@@ -59,7 +68,7 @@ def cell(scene, method, beta, dt, tmp):
     common = ['--timestep', str(dt), '--no-adaptive-timestep', '--tf',
               str(sc['tf']), '-d', out, '-q']
     row = dict(scene=scene, method=method, beta=beta, dt=dt,
-               eta_0=float(eta_0(sc['eta_p'], beta)))
+               eta_0=float(material(scene, beta)['eta_max']))
     if method in ('explicit', 'implicit'):
         cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', scene,
                '--beta', str(beta), '--viscous-step', method, '--no-dt-check',
@@ -104,11 +113,10 @@ def cell(scene, method, beta, dt, tmp):
 
 
 def limits(scene, beta):
-    sc = SCENES[scene]
-    visc = 0.125 * sc['rho0'] * sc['dx'] ** 2 / eta_0(sc['eta_p'], beta)
-    cfl = 1.2 * sc['dx'] / sc['U']
-    acoustic = 0.25 * 1.2 * sc['dx'] / (10 * sc['U'])
-    return float(visc), float(cfl), float(acoustic)
+    m = material(scene, beta)
+    # the peers' acoustic limit: 0.25 h / c0 with c0 = 10 U (pysph_peer.py)
+    return (float(m['viscous_dt_limit']), float(m['h'] / m['U']),
+            float(0.25 * m['h'] / (10 * m['U'])))
 
 
 def boundary(rows, scene, method):
@@ -182,11 +190,9 @@ def main():
                                 limits(s, b))) for b in SCENES[s]['betas']}
            for s in a.scenes}
     res = dict(volume_limit=VOLUME_LIMIT, rows=rows, boundary=summary,
-               limits=lim, scenes={s: {k: v for k, v in SCENES[s].items()}
+               limits=lim, scenes={s: dict(SCENES[s], **material(s))
                                    for s in a.scenes})
-    os.makedirs(RES, exist_ok=True)
-    with open(os.path.join(RES, 'stability_map.json'), 'w') as f:
-        json.dump(res, f, indent=2, default=float)
+    write_result('stability_map', json.loads(json.dumps(res, default=float)))
     plot(rows, a.scenes, os.path.join(FIG, 'stability_map.png'))
     print(json.dumps(summary, indent=2))
 

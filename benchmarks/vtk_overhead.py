@@ -16,6 +16,7 @@ import tempfile
 import time
 
 import numpy as np
+from common import write_result  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -51,9 +52,7 @@ def main(repeat=3):
                median=med,
                overhead_during_run=med['with_vtk'] / med['without_vtk'] - 1,
                convert_over_run=med['convert'] / med['without_vtk'])
-    os.makedirs(os.path.join(HERE, 'results'), exist_ok=True)
-    with open(os.path.join(HERE, 'results', 'vtk_overhead.json'), 'w') as f:
-        json.dump(res, f, indent=2)
+    write_result('vtk_overhead', res, command=res['command'])
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
