@@ -1,4 +1,4 @@
-"""SPH equations of the ISPH-Bingham projection method (SPEC.md section 3).
+"""SPH equations of the ISPH-Bingham projection method (docs/theory.md, "Discretisation").
 
 Sections, in the order a time step uses them:
 
@@ -66,7 +66,7 @@ class GhostVelocity(Equation):
 class StrainRateStress(Equation):
     r"""**Velocity gradient, strain rate, Pi, effective viscosity and stress**
 
-    SPEC.md section 3 step 1 and eq. (17):
+    Step 1 of the projection (docs/theory.md) and eq. (17):
 
     .. math::
         L_i = \sum_j V_j (\mathbf{u}_j - \mathbf{u}_i)\otimes\nabla_i W_{ij},
@@ -321,7 +321,7 @@ class FluidNumberDensity(Equation):
 
 
 class NumberDensity(Equation):
-    r"""**Particle number density** (SPEC.md section 3, self term included)
+    r"""**Particle number density** (docs/theory.md, eq. (S2), self term included)
 
     .. math:: n_i = \sum_j W(|\mathbf{x}_i - \mathbf{x}_j|, h)
 

@@ -25,7 +25,7 @@ def biviscosity_yield_surface(H, G, tau_y, eta_p, beta):
 
 
 def biviscosity_poiseuille(y, H, G, tau_y, eta_p, beta):
-    """Bi-viscosity law (SPEC eqs. 14-16): yielded (Bingham) for
+    """Bi-viscosity law (eqs. 14-16 of docs/theory.md): yielded (Bingham) for
     |y| >= yc, Newtonian with eta_0 in the pseudo-plug |y| < yc."""
     a = np.minimum(np.abs(np.asarray(y, float)), H)
     yc = biviscosity_yield_surface(H, G, tau_y, eta_p, beta)

@@ -1,4 +1,4 @@
-"""The projection time step (paper Fig. 3, SPEC.md section 3).
+"""The projection time step (the paper's Fig. 3, docs/theory.md).
 
 ``one_timestep`` is pasted by PySPH into generated Cython; the global PPE
 solve is Python, reached through ``self.integrator`` (this object).

@@ -1,7 +1,7 @@
 """Neighbour lists kept over several position sets (a Verlet skin).
 
 A projection step evaluates its neighbour loops at two sets of positions,
-x^n and x* (SPEC.md section 3), and PySPH's neighbour cache builds the
+x^n and x* (docs/theory.md, "Discretisation"), and PySPH's neighbour cache builds the
 neighbour lists of every pair of arrays again for each set. With a skin the
 lists are built with a search radius (1 + skin) times the kernel's; they
 then hold every pair closer than the kernel radius for as long as no

@@ -10,6 +10,16 @@ import numpy as np
 
 from .output import read_pvd
 
+#: arrays whose values are categories: name -> ((value, label, colour), ...)
+CATEGORIES = {
+    'layer': ((0, 'lower', 'tab:red'), (1, 'middle', 'tab:green'),
+              (2, 'upper', 'tab:blue')),
+    'yielded': ((0, 'plug', 'lightsteelblue'), (1, 'yielded', 'firebrick')),
+    'surf': ((0, 'interior', 'lightgray'), (1, 'free surface', 'black')),
+    'kind': ((0, 'fluid', 'tab:blue'), (1, 'boundary', 'gray'),
+             (2, 'wall', 'lightgray')),
+}
+
 
 def _pv(offscreen=True):
     import pyvista as pv
@@ -32,22 +42,52 @@ def frames(pvd_path):
     return dict(sorted(out.items()))
 
 
+def _categorical(pl, mesh, scalar, point_size):
+    """One colour per category of ``scalar`` and a legend naming them (a
+    continuous colour bar would read 0.0 ... 2.0 for three layers)."""
+    data = np.rint(np.asarray(mesh.point_data[scalar])).astype(int)
+    legend = []
+    for value, label, colour in CATEGORIES[scalar]:
+        sel = np.where(data == value)[0]
+        if len(sel):
+            pl.add_points(mesh.extract_points(sel, adjacent_cells=False),
+                          color=colour, point_size=point_size,
+                          render_points_as_spheres=True)
+            legend.append([label, colour])
+    if legend:
+        pl.add_legend(legend, bcolor='white', face='circle',
+                      size=(0.16, 0.05 * len(legend) + 0.02), loc='upper right')
+
+
 def _scene(pl, files, scalar, clim, point_size):
     pv = _pv()
     for part, f in sorted(files.items()):
         mesh = pv.read(f)
-        if part == 'fluid' and scalar in mesh.point_data:
+        if part == 'fluid' and scalar in mesh.point_data and \
+                scalar in CATEGORIES:
+            _categorical(pl, mesh, scalar, point_size)
+        elif part == 'fluid' and scalar in mesh.point_data:
             data = mesh.point_data[scalar]
             if data.ndim == 2:
                 data = np.linalg.norm(data, axis=1)
             pl.add_points(mesh, scalars=data, clim=clim, point_size=point_size,
                           render_points_as_spheres=True, cmap='viridis',
-                          scalar_bar_args=dict(title=scalar))
+                          scalar_bar_args=dict(title=scalar, vertical=False,
+                                               position_x=0.25,
+                                               position_y=0.04, width=0.5))
         else:
             pl.add_points(mesh, color='lightgray' if part == 'wall' else 'gray',
                           point_size=point_size * 0.8)
     pl.view_xy()
     pl.camera.parallel_projection = True
+    # leave room above and below the particles for the title and the bar
+    pl.camera.zoom(0.85)
+
+
+def _title(pl, t, scalar):
+    """A title inside the window, top left, in a font that fits it."""
+    pl.add_text('t = %.4g s   %s' % (t, scalar), position='upper_left',
+                font_size=10)
 
 
 def _clim(frames_, scalar):
@@ -74,7 +114,7 @@ def snapshot(pvd_path, png, scalar='p', time=None, size=(1000, 700),
     t = times[-1] if time is None else times[np.argmin(abs(times - time))]
     pl = pv.Plotter(off_screen=True, window_size=size)
     _scene(pl, fr[t], scalar, None, point_size)
-    pl.add_text('t = %.4g s   %s' % (t, scalar), font_size=10)
+    _title(pl, t, scalar)
     pl.screenshot(png)
     pl.close()
     return png
@@ -91,7 +131,7 @@ def animate(pvd_path, gif, scalar='p', size=(800, 560), point_size=5.0,
     for t, files in fr.items():
         pl.clear()
         _scene(pl, files, scalar, clim, point_size)
-        pl.add_text('t = %.4g s   %s' % (t, scalar), font_size=10)
+        _title(pl, t, scalar)
         pl.write_frame()
     pl.close()
     return gif

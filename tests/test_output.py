@@ -110,3 +110,19 @@ def test_view_of_a_missing_directory_is_one_line(tmp_path):
     p = subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'view',
                         str(tmp_path / 'nope')], capture_output=True, text=True)
     assert p.returncode == 2 and p.stderr.startswith('error: ')
+
+
+def test_categorical_fields_get_one_colour_per_category(run, tmp_path):
+    # the dam break's free-surface flag: two categories, two colours from
+    # viewer.CATEGORIES, and none of the continuous map's yellow end
+    from matplotlib.colors import to_rgb
+    png = viewer.snapshot(os.path.join(run, 'vtk', 'water_dam_break.pvd'),
+                          str(tmp_path / 'c.png'), scalar='surf')
+    img = np.asarray(pv.read(png).point_data.active_scalars)[:, :3]
+    colours = {tuple(int(255 * c + 0.5) for c in to_rgb(col))
+               for _, _, col in viewer.CATEGORIES['surf']}
+
+    def present(rgb):
+        return bool((np.abs(img.astype(int) - rgb).sum(axis=1) < 30).any())
+    assert all(present(c) for c in colours)
+    assert not present((253, 231, 37))          # viridis' top colour

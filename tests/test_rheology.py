@@ -1,4 +1,4 @@
-"""The viscosity laws of SPEC.md section 2 on arrays."""
+"""The viscosity laws (docs/theory.md, rheology.LAWS) on arrays."""
 import numpy as np
 import pytest
 
