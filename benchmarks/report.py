@@ -456,6 +456,70 @@ def vtk(out):
     out.append('![vtk overhead](figures/vtk_overhead.png)\n')
 
 
+README = os.path.join(ROOT, 'README.md')
+EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
+    ('l_flow', 'the paper\'s L-box, a concrete column released into a '
+     'channel, until the front stops', 'the paper\'s findings; 2D arrested '
+     'runout', ('validation_bingham', 'l_flow')),
+    ('bingham_poiseuille', 'periodic channel, body force', 'exact ideal-'
+     'Bingham and bi-viscosity profiles', ('validation_bingham',
+                                          'poiseuille_beta0.5')),
+    ('bingham_collapse', 'yield-stress column slumps and arrests (until the '
+     'front stops)', 'lubrication-theory runout and shape',
+     ('validation_bingham', 'collapse_stiff')),
+    ('water_at_rest', 'water at rest in an open tank, 2 s', 'p = rho g (H - '
+     'y), u = 0', ('validation_core', 'water_at_rest')),
+    ('water_dam_break', 'water column L x 2L in a 4L tank', 'Martin & Moyce '
+     '(1952), converged PySPH EDAC front', ('validation_core',
+                                           'water_dam_break')),
+)
+
+
+def duration(s):
+    return '-' if s is None else ('%.0f s' % s if s < 120 else
+                                  '%.1f min' % (s / 60.0))
+
+
+def readme_blocks():
+    """The README's generated blocks: the examples table, the L-flow run."""
+    rows = ['| example | scene | reference | time loop of the default run |',
+            '|---|---|---|---|']
+    for name, what, ref, (js, key) in EXAMPLES:
+        r = (read_result(js) or {}).get(key) or {}
+        rows.append('| `%s` | %s | %s | %s |' % (name, what, ref,
+                                                 duration(r.get('run_time'))))
+    rows.append('\n(Serial, on the machine and at the commit that '
+                'docs/validation.md names for each run; the first run of a '
+                'new equation set also compiles it.)')
+    lf = (read_result('validation_bingham') or {}).get('l_flow') or {}
+    text = []
+    if 'parameters' in lf:
+        p = lf['parameters']
+        end = lf.get('end_wall_reached_time')
+        text.append('At tau_y = %g Pa, eta_p = %g Pa s, beta = %g and %d '
+                    'particles it %s, %d steps in a %s time loop '
+                    '(docs/validation.md).' % (
+                        p['tau_y'], p['eta_p'], p['beta'], lf['n_fluid'],
+                        'reaches the end of the channel at t = %.2f s' % end
+                        if end is not None else 'stops at %.0f mm'
+                        % (1000 * lf['l_flow_final']),
+                        lf['steps'], duration(lf.get('run_time'))))
+    return dict(examples=rows, l_flow=text)
+
+
+def fill_readme():
+    with open(README) as f:
+        s = f.read()
+    for key, lines in readme_blocks().items():
+        a = s.index('<!-- begin %s' % key)
+        a = s.index('-->', a) + 3
+        b = s.index('<!-- end %s -->' % key)
+        s = s[:a] + '\n' + '\n'.join(lines) + '\n' + s[b:]
+    with open(README, 'w') as f:
+        f.write(s)
+    print('wrote README.md (generated blocks)')
+
+
 def write(path, lines):
     with open(path, 'w') as f:
         f.write('\n'.join(lines).rstrip() + '\n')
@@ -480,6 +544,7 @@ def main(extra=None):
             out.extend(provenance_lines(LOADED) + [''])
     write(OUT, out)
     write(VALIDATION, report_validation.build())
+    fill_readme()
 
 
 if __name__ == '__main__':

@@ -42,6 +42,7 @@ def main():
     out['water_at_rest'] = dict(command=scene_command('water_at_rest'),
                                 parameters=r['parameters'],
                                 u_max_time=r['monitor']['u_max_time'],
+                                run_time=r['monitor']['run_time'],
                                 **{k: r.get(k) for k in TANK_KEYS})
     shutil.copy(os.path.join(d, 'water_at_rest.png'), FIGURES)
 
@@ -52,6 +53,7 @@ def main():
     out['water_dam_break'] = dict(command=scene_command('water_dam_break',
                                                         args),
                                   parameters=r['parameters'],
+                                  run_time=r['monitor']['run_time'],
                                   **{k: r.get(k) for k in DAM_KEYS})
 
     d = os.path.join(tmp, 'wcsph')

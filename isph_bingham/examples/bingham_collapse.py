@@ -15,14 +15,13 @@ Reference: 2D lubrication theory of an arrested yield-stress layer:
            eta_0 = 2501 eta_p = 5000 Pa s), so that the creep of the
            bi-viscosity plug, at most 2 beta tau_y h / eta_p, is below
            1 mm/s, and the slump arrests within a second.
-Cost:      defaults (dx = 10 mm, 200 particles, dt <= 1 ms, until the
-           front stops (--until-stop, at most --tf 16 s): 1.6 s, 1600 steps)
-           about 10 s on one core. dx = 10 mm is the coarsest resolution
-           whose runout meets the 10 % target on the chart of
-           benchmarks/bingham_cost.py (+0.4 %; dx = 5 and 2.5 mm give +5.4
-           and +7.3 %: the error does not shrink with dx, it approaches
-           the lubrication approximation's own error at this aspect ratio,
-           h/x_N ~ 0.1).
+Cost:      defaults: dx = 10 mm, dt <= 1 ms, until the front stops
+           (--until-stop, at most --tf 16 s); the time loop is in the
+           README's table. dx = 10 mm is the coarsest resolution whose
+           runout meets the 10 % target on the chart of
+           benchmarks/bingham_cost.py (docs/validation.md: the error does
+           not shrink with dx, it approaches the lubrication
+           approximation's own error at this aspect ratio).
 Run:       isph-bingham run bingham_collapse [--beta 0.5] [--tau-y 50]
 Results:   results.json (runout, runout_exact, runout_error, stopped,
            stop_time, front_speed_final, shape_rms, creep_speed) and

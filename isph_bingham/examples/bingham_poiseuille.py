@@ -9,14 +9,14 @@ Reference: exact ideal-Bingham profile (plug y0 = tau_y/G, G = rho0 fx)
            u = [G(H^2-y^2) - 2 tau_y (H-|y|)]/(2 eta_p), and the exact
            bi-viscosity profile (pseudo-plug |y| < yc = tau_y(1+2 beta)/G with
            viscosity eta_0), isph_bingham.exact.
-Cost:      defaults (20 particles across H, 480 fluid particles, semi-
-           implicit viscous step, 5 s, ~700 steps) about 30 s on one core.
+Cost:      defaults: 20 particles across H, semi-implicit viscous step,
+           5 s of flow; the time loop is in the README's table.
            The density part of the PPE source is weighted 0.01 here: in a
            shear flow the lattice's number density flickers as layers slide
            past each other, and a stronger density correction turns that
            into velocity noise; Fickian particle shifting (--shift 2) keeps
-           the lattice regular (without it the velocity noise grows and the
-           error at 5 s doubles). Measured in docs/validation.md.
+           the lattice regular (without it the velocity noise grows).
+           Measured in docs/validation.md.
 Run:       isph-bingham run bingham_poiseuille [--beta 0.01] [--viscous-step explicit]
 Results:   results.json (profile_error_biviscosity, profile_error_bingham,
            yield_surface, yield_surface_exact, ...) and

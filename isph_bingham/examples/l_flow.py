@@ -13,11 +13,9 @@ Reference: the paper's qualitative findings (little vertical motion near the
            the 2D arrested runout of lubrication theory for the same tau_y
            and volume (isph_bingham.exact.lubrication_runout).
 Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
-           (at the paper's settings it reaches the end of the channel at
-           about 7.1-7.5 s: some 74 000-77 000 steps, about 6 minutes on
-           one core);
-           --tf 3 --no-until-stop for a look at the first 3 s (30 000
-           steps, about 3 minutes).
+           (the README's table and docs/validation.md give the steps and
+           the time loop); --tf 3 --no-until-stop for a look at the first
+           3 s (30 000 steps).
 Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 10]
 Results:   results.json (l_flow_final, stop_time, l_flow series, layer
            arrival order, stagnation_area, ...), l_flow_snapshots.png

@@ -3,8 +3,8 @@
 What:      a column of water of height H and width W at rest in a tank with
            no-slip walls, under gravity g.
 Reference: p = rho0 g (H - y) (exact), u = 0, no particle crosses a wall.
-Cost:      defaults (H/dx = 40, 1600 particles, 2 s, dt = 2 ms, 1000 steps)
-           take about a minute on one core, compilation included.
+Cost:      defaults: H/dx = 40, 2 s at dt = 2 ms (1000 steps); the time
+           loop is in the README's table.
 Run:       isph-bingham run water_at_rest [--height 1 --width 1 --dx 0.025]
            python -m isph_bingham.examples.water_at_rest --tf 2
 Results:   results.json (p_rms_error, p_rms_error_all, u_max over every

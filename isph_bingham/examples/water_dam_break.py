@@ -7,8 +7,8 @@ Reference: surge front Z/L against T = t sqrt(2 g / L): Martin & Moyce (1952,
            pysph.examples.db_exp_data; and the converged front of PySPH's
            EDAC scheme (isph_bingham/data/dam_break_reference.json, made by
            benchmarks/pysph_dam_break.py, command inside the file).
-Cost:      defaults (dx = 0.03, 2178 fluid particles, T <= 3, about 330
-           steps) take well under a minute on one core after compiling.
+Cost:      defaults: dx = 0.03 m, T <= 3; the time loop is in the README's
+           table.
 Run:       isph-bingham run water_dam_break [--dx 0.03 --tf 0.7]
            python -m isph_bingham.examples.water_dam_break
 Results:   results.json (front_rms_vs_reference, front_rms_vs_martin_moyce,
