@@ -31,20 +31,15 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
 VOLUME_LIMIT = 0.05
+# our scheme's default h / dx (the scenes keep it)
+from isph_bingham.scheme import PARAMETERS  # noqa: E402
+HDX = PARAMETERS['hdx'][1]
 
 
 def scene_app(name, argv):
     """Our example app with its options parsed (nothing compiled)."""
-    import importlib
-    mod = importlib.import_module('isph_bingham.examples.' + name)
-    cls = [c for c in vars(mod).values() if isinstance(c, type) and
-           c.__module__ == mod.__name__ and hasattr(c, 'create_particles')][0]
-    ex = cls()
-    ex.options = ex.arg_parse.parse_args(argv)
-    ex.scheme.consume_user_options(ex.options)
-    ex.consume_user_options()
-    ex.g = ex.options.g
-    return ex
+    from common import scene
+    return scene(name, argv)
 
 
 class Peer(Application):
@@ -61,7 +56,7 @@ class Peer(Application):
         o = self.options
         self.ex = scene_app(o.scene, o.scene_args.split())
         self.dx, self.rho0 = self.ex.dx, self.ex.rho0
-        self.h = 1.2 * self.dx
+        self.h = self.ex.scheme.h       # h = hdx dx, as in our run
         self.U = self.ex.velocity_scale()
         self.c0 = 10 * self.U
         self.nu = o.eta / self.rho0
@@ -69,7 +64,7 @@ class Peer(Application):
     def create_scheme(self):
         kw = dict(fluids=['fluid'], solids=['boundary'], dim=2, rho0=1.0,
                   c0=1.0)
-        wcsph = WCSPHScheme(h0=1.0, hdx=1.2, alpha=0.1, **kw)
+        wcsph = WCSPHScheme(h0=1.0, hdx=HDX, alpha=0.1, **kw)
         edac = EDACScheme(nu=0.0, h=1.0, pb=0.0, clamp_p=True, **kw)
         return SchemeChooser(default='wcsph', wcsph=wcsph, edac=edac)
 
