@@ -149,11 +149,18 @@ def operators(out):
     out.append(prov(oc, 'python benchmarks/operator_convergence.py') + '\n')
 
 
-def poiseuille(out):
+def bingham_cases(prefix, title, out):
+    """(validation_bingham.json, [(label, case)] of the cases whose label
+    starts with ``prefix`` and that record their parameters); writes the
+    section title."""
     vb = read_result('validation_bingham') or {}
-    cases = [(k, v) for k, v in vb.items() if k.startswith('poiseuille')
-             and 'parameters' in v]
-    out.append('## Bingham plane Poiseuille\n')
+    out.append('## %s\n' % title)
+    return vb, [(k, v) for k, v in vb.items() if k.startswith(prefix) and
+                'parameters' in v]
+
+
+def poiseuille(out):
+    vb, cases = bingham_cases('poiseuille', 'Bingham plane Poiseuille', out)
     if not cases:
         return
     c0 = cases[0][1]
@@ -212,10 +219,7 @@ def poiseuille(out):
 
 
 def collapse(out):
-    vb = read_result('validation_bingham') or {}
-    cases = [(k, v) for k, v in vb.items() if k.startswith('collapse')
-             and 'parameters' in v]
-    out.append('## Bingham column collapse\n')
+    vb, cases = bingham_cases('collapse', 'Bingham column collapse', out)
     if not cases:
         return
     p = cases[0][1]['parameters']
