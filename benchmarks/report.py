@@ -231,59 +231,6 @@ def profiles(out):
                        d['ppe'].get('solver_used_last', '?'))
         for _, d in rows))
     out.append('')
-    before = [(label, load(os.path.join('before', name)))
-              for label, name in (('dx = 0.06', 'profile_step_dx0.06'),
-                                  ('dx = 0.03', 'profile_step'),
-                                  ('dx = 0.014', 'profile_step_n1e4'))]
-    now = dict((label.split('dam break ')[1], d) for label, d in rows)
-    pairs = [(l, b, now.get(l)) for l, b in before if b and now.get(l)]
-    if pairs:
-        out.append('The same commands at commit e9939bc, before the changes '
-                   'below (benchmarks/results/before/, ms per step):\n')
-        out.append('| run | total then | total now | PPE then | PPE now |')
-        out.append('|---|---|---|---|---|')
-        key = 'PPE assembly + solve (Python, ppe_solve)'
-        for l, b, n in pairs:
-            out.append('| %s | %.3g | %.3g (%.2fx faster) | %.3g | %.3g |' % (
-                l, 1e3 * b['run_time'] / b['steps'],
-                1e3 * n['run_time'] / n['steps'],
-                (b['run_time'] / b['steps']) / (n['run_time'] / n['steps']),
-                b['ms_per_step'][key], n['ms_per_step'][key]))
-        out.append('\n"Then" was measured on an earlier day on this shared '
-                   'machine: compare the ratios with that in mind. What '
-                   'changed: PySPH\'s neighbour cache is on by default '
-                   '(each pair of arrays is searched once per set of '
-                   'positions instead of once per group), the kernel-gradient '
-                   'correction of the free-surface particles is summed in '
-                   'the pressure-gradient loop instead of a pass of its own, '
-                   'the stress loops run over dim x dim components, and the '
-                   'PPE matrix is assembled in compiled code straight from '
-                   'each array\'s rows; with these the output is the same to '
-                   'the last bit (a dam break at dx = 0.06 to t = 0.3 s, its '
-                   'last dump compared before and after each change). Then '
-                   'water\'s viscous term became the one-pass Laplacian '
-                   '(S4b), which changes the front slightly (below). Last, '
-                   'the PPE unknowns are numbered in reverse Cuthill-McKee '
-                   'order and solved by MDIC-CG (eq. S10) instead of ICCG: '
-                   'the pressure changes within the solver tolerance. '
-                   'Then the neighbour lists are searched to 1.05 kernel '
-                   'radii and kept until a particle has moved half the '
-                   'margin (`--nnps-skin 0.05`, isph_bingham/neighbours.py): '
-                   'the lists of the predicted positions x* serve the next '
-                   'step\'s viscous loops, so a step searches once instead '
-                   'of twice, and the same pairs enter every sum (the '
-                   'pressure changes by rounding only). Since then the '
-                   'lists are built inside `nnps.update`, on one thread in '
-                   'a serial run; before, each was built by the first group '
-                   'that used it and counted in that group\'s time. Last, '
-                   'the reverse Cuthill-McKee order is computed by the '
-                   'compiled assembly instead of SciPy (the same bandwidth, '
-                   'half the time), and a rebuild keeps the lists between '
-                   'arrays that have not moved (walls at rest).\n')
-    for name in ('profile_step_n1e4', 'profile_step'):
-        if load(name):
-            out.append('![profile](figures/%s.png)\n' % name)
-            break
 
 
 def lflow(out):
