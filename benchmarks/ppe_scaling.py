@@ -53,12 +53,12 @@ def load_system(path):
 
 def dump(dx, path, steps=3):
     """Run our dam break for ``steps`` steps and save its last PPE."""
-    from isph_bingham.examples.water_dam_break import DamBreak
+    from isph_bingham.examples import app_class
     out = tempfile.mkdtemp(prefix='isph_ppe_dump_')
-    app = DamBreak()
+    app = app_class('water_dam_break')(fname='water_dam_break')
     app.run(['--dx', str(dx), '--max-steps', str(steps), '--disable-output',
              '--no-vtk', '-q', '-d', out])
-    A, b = app.solver.integrator.ppe.last_matrix
+    A, b = app.solver.integrator.last_ppe_system()
     save_system(path, A, b, scene='water_dam_break', dx=dx, step=steps,
                 t=float(app.solver.t))
 

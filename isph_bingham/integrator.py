@@ -195,6 +195,10 @@ class ProjectionIntegrator(Integrator):
         return float(min(st.dt_max, dt_cfl, st.dt_visc))
 
     # Report ----------------------------------------------------------------
+    def last_ppe_system(self):
+        """(A, b) of the last PPE solved (benchmarks time solvers on it)."""
+        return self.settings.ppe.last_matrix
+
     def summary(self):
         """The PPE solves, the implicit viscous solves and the neighbour
         lists of this run (for results.json)."""
