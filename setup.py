@@ -34,7 +34,8 @@ setup(
         'pyamg',          # algebraic multigrid PPE solver
         'imageio',        # GIF animations of a run (PyVista's open_gif)
     ],
-    extras_require={'test': ['pytest']},
+    extras_require={'test': ['pytest'],
+                    'automate': ['automan']},   # python automate.py
     entry_points={'console_scripts': ['isph-bingham=isph_bingham.cli:main']},
     classifiers=['Programming Language :: Python :: 3',
                  'Topic :: Scientific/Engineering :: Physics'],
