@@ -101,11 +101,12 @@ def test_front_tracker_stops_on_speed_and_at_an_end_wall():
         if f.should_stop(k):
             break
     assert 0.65 <= t <= 0.72, t         # at rest from t = 0.5
-    # blocked at an end wall: stops a window after reaching it
+    # at an end wall: stops a window after reaching it, even while its
+    # leading particle still creeps (5 mm/s, faster than the speed rule)
     g = FrontTracker(window=0.2, end=0.3, check_every=1)
     for k in range(200):
         t = 0.01 * k
-        g.record(t, min(0.6 * t, 0.3) + 1e-3 * (k % 2))   # jitter at the wall
+        g.record(t, 0.6 * t if t < 0.5 else 0.3 + 0.005 * (t - 0.5))
         if g.should_stop(k):
             break
     assert g.t_at_end == pytest.approx(0.5) and t == pytest.approx(0.7)
