@@ -18,6 +18,95 @@ import numpy as np
 from .errors import InputError
 from .observables import STOP_SPEED, front_speed, stop_time
 
+#: the late approach starts where the windowed speed falls below this
+#: fraction of its peak
+LATE_FRACTION = 0.1
+#: a front whose speed over the last window is above this fraction of the
+#: speed over the window before is creeping, not coming to rest (an
+#: algebraic approach t^-n, n >= 0.2, slows by more than that per window
+#: once t is a few windows)
+CREEP_RATIO = 0.9
+
+
+def arrest_estimate(t, z, window, late_fraction=LATE_FRACTION):
+    """Where a decelerating front comes to rest, from its late history.
+
+    A yield-stress front approaches rest algebraically (about as 1/t), so
+    its position when a speed threshold fires is short of where it stops.
+    On the late part of the history (from where the speed over ``window``
+    falls below ``late_fraction`` of its peak) it fits both the
+    algebraic approach ``z_inf - c t^-n`` (c >= 0, 0.2 <= n <= 6) and the
+    exponential one ``z_inf - c exp(-t / tau)`` by least squares and keeps
+    the one with the smaller residual; it does so again on the last half
+    of that part. It returns ``dict(final=z_inf, band=[low, high],
+    law=..., exponent=n or None, fit_from=t_a, residual=rms)``: ``low`` is
+    the last position (the front does not go back), ``high`` the larger of
+    the two windows' z_inf plus twice its fitted standard error.
+
+    A front that creeps at a steady speed (a regularised plug is a very
+    viscous fluid) has no rest position: when the speed over the last
+    window is more than ``CREEP_RATIO`` of the speed over the window
+    before, the result is ``dict(final=None, band=None, law='creeping',
+    creep_speed=v)``. None when the history is too short to judge.
+    """
+    from scipy.optimize import curve_fit
+    t, z = np.asarray(t, float), np.asarray(z, float)
+    if len(t) < 20 or t[-1] - t[0] < 2 * window or t[-1] <= 0:
+        return None
+    # windowed speed at a few dozen points, to find the late approach
+    probe = np.unique(np.searchsorted(t, np.linspace(t[0] + window, t[-1],
+                                                     50)))
+    speed = np.array([abs(front_speed(t[:k + 1], z[:k + 1], window))
+                      for k in probe])
+    peak = int(np.nanargmax(speed))
+    late = np.where(speed[peak:] < late_fraction * speed[peak])[0]
+    start = probe[peak + late[0]] if len(late) else probe[-1]
+    start = min(start, len(t) - 20)
+    start = max(start, int(np.searchsorted(t, 1e-12)))
+
+    def power(tt, z_inf, c, n):
+        return z_inf - c * tt ** -n
+
+    def expo(tt, z_inf, c, tau):
+        return z_inf - c * np.exp(-tt / tau)
+
+    v_last = abs(front_speed(t, z, window))
+    k = int(np.searchsorted(t, t[-1] - window))
+    v_prev = abs(front_speed(t[:k + 1], z[:k + 1], window))
+    if v_last > CREEP_RATIO * v_prev and v_last > 0:
+        return dict(final=None, band=None, law='creeping', exponent=None,
+                    fit_from=None, residual=None, creep_speed=v_last)
+    fits = []
+    for a in (start, start + (len(t) - start) // 2):
+        tt, zz = t[a:], z[a:]
+        if len(tt) < 10 or tt[0] <= 0:
+            continue
+        gap = max(zz[-1] - zz[0], 1e-9)
+        best = None
+        for law, f, p0, hi3 in (
+                ('power', power, (zz[-1], gap * tt[0], 1.0), 6.0),
+                ('exponential', expo, (zz[-1], gap * np.exp(1.0),
+                                       tt[-1] - tt[0]), np.inf)):
+            try:
+                par, cov = curve_fit(f, tt, zz, p0=p0, bounds=(
+                    (zz[-1], 0.0, 0.2 if law == 'power' else 1e-6),
+                    (np.inf, np.inf, hi3)), maxfev=5000)
+            except (RuntimeError, ValueError):
+                continue
+            rms = float(np.sqrt(np.mean((f(tt, *par) - zz) ** 2)))
+            err = float(np.sqrt(max(cov[0, 0], 0.0))) if np.all(
+                np.isfinite(cov)) else 0.0
+            if best is None or rms < best[3]:
+                best = (law, par, err, rms, float(tt[0]))
+        if best is not None:
+            fits.append(best)
+    if not fits:
+        return None
+    law, par, err, rms, t_a = fits[0]
+    high = max(f[1][0] + 2 * f[2] for f in fits)
+    return dict(final=float(par[0]), band=[float(z[-1]), float(high)],
+                law=law, exponent=float(par[2]) if law == 'power' else None,
+                fit_from=t_a, residual=rms, creep_speed=None)
 
 class FrontTracker:
     """History of a front position and the rule that ends the run."""
@@ -82,8 +171,19 @@ class FrontTracker:
             return {}
         t, z = self.series()[:2]
         v = front_speed(t, z, self.window)
+        arrest = None
+        if self.t_at_end is None:
+            arrest = arrest_estimate(t, z, self.window)
+        elif self.end is not None:       # blocked: the wall is the answer
+            arrest = dict(final=float(self.end), band=[float(self.end)] * 2,
+                          law='end wall', exponent=None, fit_from=None,
+                          residual=None)
         return dict(front_final=float(z[-1]), front_speed_final=v,
                     stopped=bool(abs(v) < self.speed),
                     stop_time=stop_time(t, z, self.window, self.speed),
+                    stop_rule='speed below %g m/s over %g s%s' % (
+                        self.speed, self.window, ', or a window at the end '
+                        'wall' if self.end is not None else ''),
                     end_wall_reached_time=self.t_at_end,
-                    speed_window=self.window, stop_speed=self.speed)
+                    arrest=arrest, speed_window=self.window,
+                    stop_speed=self.speed)

@@ -139,3 +139,32 @@ def test_record_histories_survive_a_restart(tmp_path):
     with open(a.history_path, 'a') as fh:
         fh.write(json.dumps(dict(count=8, rows={'front': [[0.8, 8.0]]}))[:20])
     assert len(read_history(a.history_path, np.inf)['front']) == 6
+
+
+@pytest.mark.parametrize('truth, decay', [
+    (0.50, lambda t: 0.02 / t),              # the algebraic 1/t approach
+    (0.50, lambda t: 0.01 / t ** 2),
+    (0.40, lambda t: 0.1 * np.exp(-2 * t)),  # faster than any power law
+])
+def test_arrest_estimate_brackets_where_the_front_comes_to_rest(truth, decay):
+    from isph_bingham.front import arrest_estimate
+    # a front that runs out at 1 m/s and then decays to rest at `truth`;
+    # the history ends early, where a 1 mm/s rule would have stopped it
+    t = np.arange(1, 3001) * 1e-3
+    z = np.where(t < 0.3, truth * t / 0.3, truth - decay(t) + decay(0.3))
+    z = np.minimum(z, truth - decay(t))
+    a = arrest_estimate(t, z, window=0.2)
+    assert a is not None
+    lo, hi = a['band']
+    assert lo == z[-1] and lo <= truth <= hi, (a, truth)
+    # and the band is narrower than the distance still to go
+    assert hi - lo < 2 * (truth - z[-1]) + 1e-6
+
+
+def test_a_creeping_front_has_no_rest_position():
+    from isph_bingham.front import arrest_estimate
+    t = np.arange(1, 4001) * 1e-3
+    z = 0.5 - 0.02 / np.maximum(t, 0.3) + 2e-3 * t     # 2 mm/s for ever
+    a = arrest_estimate(t, z, window=0.2)
+    assert a['law'] == 'creeping' and a['final'] is None
+    assert a['creep_speed'] == pytest.approx(2e-3 + 0.02 / 4.0 ** 2, rel=0.2)

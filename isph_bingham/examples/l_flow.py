@@ -17,7 +17,7 @@ Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
            the time loop); --tf 3 --no-until-stop for a look at the first
            3 s (30 000 steps).
 Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 10]
-Results:   results.json (l_flow_final, stop_time, l_flow series, layer
+Results:   results.json (l_flow_final, stop_time, time_to_500, l_flow series, layer
            arrival order, stagnation_area, ...), l_flow_snapshots.png
            (coloured by layer, like the paper's Fig. 11),
            l_flow_pathlines.png (tracers of the upper, middle and lower
@@ -148,6 +148,9 @@ class LFlow(ISPHApp):
         ts = stop_time(t, lf, window)
         at_end = lf >= self.lc - 0.5 * self.dx
         t_end_wall = float(t[np.argmax(at_end)]) if at_end.any() else None
+        # the test's second observable: when the front passes 500 mm
+        past500 = lf >= 0.5
+        t500 = float(t[np.argmax(past500)]) if past500.any() else None
         # Layer arrival order: the layers of the front particle, in the
         # order in which each first leads the front after the gate.
         order, first_lead = [], {}
@@ -180,7 +183,7 @@ class LFlow(ISPHApp):
                    t_final=float(t[-1]), steps=len(t),
                    l_flow_final=float(lf[-1]), front_speed_final=v_end,
                    stopped=bool(abs(v_end) < STOP_SPEED), stop_time=ts,
-                   end_wall_reached_time=t_end_wall,
+                   end_wall_reached_time=t_end_wall, time_to_500=t500,
                    arrival_order=order, first_lead_time=first_lead,
                    front_lead_fraction=lead_fraction, escaped=escaped,
                    stagnation_area=area,
