@@ -14,20 +14,14 @@ and with --openmp (all cores); --full-openmp also runs the whole case with
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
-from common import write_result  # noqa: E402
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-RES = os.path.join(HERE, 'results')
+from common import run_scene, write_result
 
 
 def run(args, out, env=None):
-    cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', 'l_flow'] + args
-    print('$', ' '.join(cmd[1:]), flush=True)
-    subprocess.run(cmd + ['-d', out, '-q'], check=True, env=env)
-    return json.load(open(os.path.join(out, 'results.json')))
+    return run_scene('l_flow', args, out, env=env)[0]
 
 
 def row(label, r, command):

@@ -14,11 +14,10 @@ import csv
 import json
 import os
 import re
-import subprocess
 import sys
 import tempfile
 import time
-from common import write_result  # noqa: E402
+from common import run_scene, write_result  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -30,12 +29,10 @@ def main(args):
         label, args = '_' + args[1], args[2:]
     args = args or ['water_dam_break', '--dx', '0.03', '--tf', '0.7']
     d = tempfile.mkdtemp(prefix='isph_profile_')
-    cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run'] + args + \
-        ['-d', d, '-q', '--no-vtk', '--disable-output']
-    subprocess.run(cmd + ['--max-steps', '2'], check=True,
-                   stdout=subprocess.DEVNULL)               # compile first
+    opts = args[1:] + ['--no-vtk', '--disable-output']
+    run_scene(args[0], opts + ['--max-steps', '2'], d)       # compile first
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    run_scene(args[0], opts, d)
     wall = time.perf_counter() - t0
     rows = list(csv.DictReader(open(os.path.join(d, 'profile_info.csv'))))
     res = json.load(open(os.path.join(d, 'results.json')))

@@ -16,17 +16,20 @@ import tempfile
 import time
 
 import numpy as np
-from common import write_result  # noqa: E402
+from common import run_scene, write_result  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
 def run(args, d):
+    """Wall time of a whole process: a run of a scene, or `vtk` on one."""
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, '-m', 'isph_bingham.cli'] + args +
-                   (['-d', d, '-q'] if args[0] == 'run' else [d]),
-                   check=True, stdout=subprocess.DEVNULL)
+    if args[0] == 'run':
+        run_scene(args[1], args[2:], d)
+    else:
+        subprocess.run([sys.executable, '-m', 'isph_bingham.cli'] + args +
+                       [d], check=True, stdout=subprocess.DEVNULL)
     return time.perf_counter() - t0
 
 
