@@ -108,9 +108,7 @@ def speed_accuracy(out):
                'first error column. Its dx divides the 1 x 2 m column: the '
                'lattice holds floor(L / dx) cells, so at dx = 0.06 and 0.03 '
                'every scheme\'s column is 0.96 and 0.99 m wide, and 1 m at '
-               'dx = 0.02 and in the reference (until commit b580960 the '
-               'reference was EDAC at dx = 0.015, a 0.99 x 1.995 m column '
-               'whose front trailed by 0.017 RMS).\n' % (d['tf'], d['reference']))
+               'dx = 0.02 and in the reference.\n' % (d['tf'], d['reference']))
     out.append('| scheme | dx | fluid particles | steps | mean dt [ms] | '
                'wall time [s] | peer: default / cached neighbours [s] | '
                'us / particle / step | error vs converged | '
@@ -209,8 +207,8 @@ def profiles(out):
     if not rows:
         return
     out.append('## Where a step goes\n')
-    out.append('`python benchmarks/profile_step.py [--label L] water_dam_break --dx '
-               'DX --tf 0.64`, from PySPH\'s own profiler (ms per step):\n')
+    out.append('From PySPH\'s own profiler (ms per step); the commands: %s.\n'
+               % ', '.join('`%s`' % d['command'] for _, d in rows))
     parts = []
     for _, d in rows:
         for k in d['ms_per_step']:
@@ -398,8 +396,8 @@ def vtk(out):
     out.append('| `isph-bingham vtk` on the finished run (a new process, '
                'PyVista import included) | %.3g s (%.0f %% of the run) |'
                % (m['convert'], 100 * d['convert_over_run']))
-    out.append('\nFiles are uncompressed binary XML: zlib made each write 2.5 '
-               'times slower.\n')
+    out.append('\nFiles are uncompressed binary XML: zlib compression made '
+               'each write several times slower.\n')
     out.append('![vtk overhead](figures/vtk_overhead.png)\n')
 
 
