@@ -57,8 +57,10 @@ def git(*args):
 
 def provenance(command=None):
     """Which code, command and machine made a result."""
+    # the code: results and figures a run writes do not count
     dirty = git('status', '--porcelain', '--untracked-files=no', '--',
-                'isph_bingham', 'benchmarks', 'setup.py')
+                'isph_bingham', 'benchmarks', 'setup.py',
+                ':!benchmarks/results')
     cpu = platform.processor() or platform.machine()
     try:
         with open('/proc/cpuinfo') as f:
@@ -70,7 +72,9 @@ def provenance(command=None):
     import pysph
     return dict(
         commit=git('rev-parse', 'HEAD'), code_modified=bool(dirty),
-        command=command or ' '.join(['python'] + sys.argv),
+        command=command or ' '.join(
+            ['python', 'benchmarks/' + os.path.basename(sys.argv[0])] +
+            sys.argv[1:]),
         date=time.strftime('%Y-%m-%d %H:%M:%S UTC', time.gmtime()),
         machine=dict(cpu=cpu, cores=os.cpu_count(),
                      system=platform.platform(),
