@@ -183,6 +183,22 @@ class ISPHBinghamScheme(Scheme):
             self.viscous_operator == 'laplacian' or
             (self.viscous_operator == 'auto' and self.tau_y == 0.0))
 
+    def regularisation(self):
+        """What stands in for the rigid plug of an ideal Bingham material:
+        the law, its regularising parameter and the largest viscosity it
+        gives, as a multiple of eta_p (None for a Newtonian fluid)."""
+        if self.tau_y <= 0:
+            return None
+        from .rheology import critical_shear_rate
+        out = dict(law=self.rheology, eta_max_over_eta_p=self.eta_max /
+                   self.eta_p)
+        if self.rheology == 'biviscosity':
+            out.update(beta=self.beta, critical_shear_rate=critical_shear_rate(
+                self.tau_y, self.eta_p, self.beta))
+        else:
+            out.update(m_reg=self.m_reg)
+        return out
+
     def viscous_dt_limit(self):
         """Explicit viscous limit 0.125 rho0 dx^2 / eta_max (inf if off)."""
         if self.viscous_step != 'explicit':
@@ -239,6 +255,7 @@ class ISPHBinghamScheme(Scheme):
         """Every scheme parameter as the run uses it, and the derived
         scales (for results.json)."""
         out = {name: getattr(self, name) for name in PARAMETERS}
+        out.update(regularisation=self.regularisation())
         out.update(dim=self.dim, h=self.h, eta_max=self.eta_max,
                    viscous_dt_limit=self.viscous_dt_limit(),
                    ppe_stride_used=self.stride(), fluids=self.fluids,
