@@ -23,7 +23,8 @@ class StepSettings:
     :class:`viscous.ViscousSystem` of the implicit step, or None;
     ``fluids``, ``solids``: array names; ``ppe_arrays``: the arrays in the
     PPE, fluid first; ``all_arrays``: every array, in global numbering
-    order; ``dim``; ``h``: smoothing length [m]; ``dt_visc``: explicit
+    order; ``dim``; ``h``: smoothing length [m]; ``dt_force``: the body-
+    force limit 0.25 sqrt(h / |g|) [s] (inf without one); ``dt_visc``: explicit
     viscous limit [s] (inf when implicit); ``dt_max``: the largest time
     step [s]; ``skin``: keep the neighbour lists with this skin (0: no).
     """
@@ -36,6 +37,7 @@ class StepSettings:
     dim: int
     h: float
     dt_visc: float
+    dt_force: float
     dt_max: float
     skin: float
 
@@ -181,7 +183,8 @@ class ProjectionIntegrator(Integrator):
                 [arrays[n] for n in self.settings.ppe_arrays], t, dt)
 
     def compute_time_step(self, dt, cfl):
-        """dt = min(dt_max, cfl h / max|u|, explicit viscous limit)."""
+        """dt = min(dt_max, cfl h / max|u|, explicit viscous limit,
+        body-force limit)."""
         st = self.settings
         umax = 0.0
         arrays = self._arrays()
@@ -192,7 +195,7 @@ class ProjectionIntegrator(Integrator):
                 u2 = pa.u[:n] ** 2 + pa.v[:n] ** 2 + pa.w[:n] ** 2
                 umax = max(umax, float(np.sqrt(u2.max())))
         dt_cfl = cfl * st.h / umax if umax > 0 else np.inf
-        return float(min(st.dt_max, dt_cfl, st.dt_visc))
+        return float(min(st.dt_max, dt_cfl, st.dt_visc, st.dt_force))
 
     # Report ----------------------------------------------------------------
     def last_ppe_system(self):

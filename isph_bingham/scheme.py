@@ -199,6 +199,15 @@ class ISPHBinghamScheme(Scheme):
             out.update(m_reg=self.m_reg)
         return out
 
+    def body_force_dt_limit(self):
+        """0.25 sqrt(h / |g|): a particle starting at rest moves by at most
+        h / 32 in a step under the body force (the force condition of
+        Monaghan 1992 and Morris et al. 1997); inf without a body force.
+        The adaptive step keeps below it, which matters once a flow has
+        slowed and the CFL limit no longer binds."""
+        g = float(np.sqrt(self.gx ** 2 + self.gy ** 2 + self.gz ** 2))
+        return 0.25 * np.sqrt(self.h / g) if g > 0 else np.inf
+
     def viscous_dt_limit(self):
         """Explicit viscous limit 0.125 rho0 dx^2 / eta_max (inf if off)."""
         if self.viscous_step != 'explicit':
@@ -249,6 +258,7 @@ class ISPHBinghamScheme(Scheme):
             all_arrays=self.fluids + self.boundaries + self.walls,
             solids=list(self.solids), dim=self.dim, h=self.h,
             dt_visc=self.viscous_dt_limit(), dt_max=float(dt_max),
+            dt_force=self.body_force_dt_limit(),
             skin=self.nnps_skin if keep_neighbours else 0.0)
 
     def resolved_parameters(self):
@@ -258,6 +268,7 @@ class ISPHBinghamScheme(Scheme):
         out.update(regularisation=self.regularisation())
         out.update(dim=self.dim, h=self.h, eta_max=self.eta_max,
                    viscous_dt_limit=self.viscous_dt_limit(),
+                   body_force_dt_limit=self.body_force_dt_limit(),
                    ppe_stride_used=self.stride(), fluids=self.fluids,
                    boundaries=self.boundaries, walls=self.walls)
         return {k: (None if isinstance(v, float) and not np.isfinite(v)

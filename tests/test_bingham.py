@@ -70,3 +70,13 @@ def test_l_flow_paper_settings_run_to_the_stop(tmp_path):
     assert r['end_wall_reached_time'] is not None
     assert r['l_flow_final'] > r['lubrication_l_flow']
     assert r['t_final'] < 9.0
+
+
+def test_adaptive_step_keeps_below_the_body_force_limit(tmp_path):
+    # a ceiling far above every limit: at rest the CFL limit is infinite,
+    # and the first steps are set by 0.25 sqrt(h / g) alone
+    run_example('bingham_collapse', tmp_path, '--timestep', 0.05,
+                '--no-dt-check', '--tf', 0.05, '--no-vtk', '--pfreq', 1000)
+    r = results(tmp_path)
+    h = 1.2 * 0.01                                 # hdx dx of the scene
+    assert r['monitor']['dt_max'] == pytest.approx(0.25 * (h / 9.81) ** 0.5)
