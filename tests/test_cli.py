@@ -88,9 +88,11 @@ def test_unknown_example_is_refused():
 
 
 def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path):
-    # dt = 50 s at rest: the fluid falls through the floor in the first step
+    # a fixed dt = 50 s at rest: the fluid falls through the floor in the
+    # first step (an adaptive dt would keep below the body-force limit)
     p = run_example('water_at_rest', tmp_path, '--timestep', 50, '--tf',
-                    1000, '--no-dt-check', check=False)
+                    1000, '--no-dt-check', '--no-adaptive-timestep',
+                    check=False)
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1, p.stderr
