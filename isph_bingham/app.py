@@ -32,7 +32,7 @@ from .errors import (InputError, ISPHError, PPESolverError, SimulationFault,
                      StrideOverflowError)
 from .front import FrontTracker
 from .guard import RunGuard
-from .record import RunRecord, jsonable
+from .record import RunRecord
 from .scheme import ISPHBinghamScheme
 
 
@@ -207,11 +207,8 @@ class ISPHApp(Application):
         self.guard = RunGuard(s.fluids, s.solids, self.dim, 2 * s.h,
                               self.g_vector)
         self.guard.bind(self.particles)
-        self.record = RunRecord(self.output_dir, self.fname, s.fluids)
+        self.record = self._new_record()
         self.record.parameters = s.resolved_parameters()
-        if self.front is not None:
-            self.record.keep_history('front', self.front.history)
-        self.keep_histories(self.record)
         t0, count0 = 0.0, 0
         if self.restart_file is not None:
             self.restore(self.restart_file)
@@ -230,6 +227,15 @@ class ISPHApp(Application):
                 listeners.insert(0, lambda sv: self.vtk.write(
                     sv.particles, sv.t, sv.count))
             solver.dump_listeners.extend(listeners)
+
+    def _new_record(self):
+        """A run record holding every history of this run: the front's
+        and the scene's own (:meth:`keep_histories`)."""
+        record = RunRecord(self.output_dir, self.fname, self.scheme.fluids)
+        if self.front is not None:
+            record.keep_history('front', self.front.history)
+        self.keep_histories(record)
+        return record
 
     def keep_histories(self, record):
         """Hand the record the scene's own per-step histories (lists of
@@ -308,11 +314,7 @@ class ISPHApp(Application):
             return
         self.read_info(info_fname)
         from .record import read_history
-        self.record = RunRecord(self.output_dir, self.fname,
-                                self.scheme.fluids)
-        if self.front is not None:
-            self.record.keep_history('front', self.front.history)
-        self.keep_histories(self.record)
+        self.record = self._new_record()
         old = read_history(self.record.history_path, np.inf) or {}
         for name, rows in self.record.histories.items():
             rows[:] = old.get(name, [])
@@ -333,11 +335,9 @@ class ISPHApp(Application):
         integ = getattr(self.solver, 'integrator', None)
         if integ is not None:
             parts.update(integ.summary())
-        else:
-            parts['neighbour_lists'] = dict(kept=False, why=self.skin_off)
-        lists = parts['neighbour_lists']
-        if not lists.get('kept'):
-            lists.update(skin=self.scheme.nnps_skin, why=self.skin_off)
+        # the integrator reports kept lists; why they were not is ours
+        parts.setdefault('neighbour_lists', dict(
+            skin=self.scheme.nnps_skin, kept=False, why=self.skin_off))
         if self.guard is not None:
             parts['guard'] = self.guard.summary()
         if self.front is not None:
@@ -346,8 +346,7 @@ class ISPHApp(Application):
 
     def write_results(self, results):
         """results.json: the scene's observables and every part's summary."""
-        return self.record.write_results(jsonable(results),
-                                         self.parts_summary())
+        return self.record.write_results(results, self.parts_summary())
 
     def monitor_series(self, volume=False):
         return self.record.monitor_series(volume)

@@ -203,13 +203,12 @@ class ProjectionIntegrator(Integrator):
         return self.settings.ppe.last_matrix
 
     def summary(self):
-        """The PPE solves, the implicit viscous solves and the neighbour
-        lists of this run (for results.json)."""
+        """The PPE solves, the implicit viscous solves and, where they were
+        kept, the neighbour lists of this run (for results.json)."""
         st = self.settings
         out = dict(ppe=st.ppe.summary())
         if st.viscous is not None:
             out['viscous'] = st.viscous.summary()
-        skin = self.skin
-        out['neighbour_lists'] = dict(skin=st.skin, kept=False) \
-            if skin is None else skin.summary()
+        if self.skin is not None:
+            out['neighbour_lists'] = self.skin.summary()
         return out
