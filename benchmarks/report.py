@@ -405,7 +405,7 @@ README = os.path.join(ROOT, 'README.md')
 EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('l_flow', 'the paper\'s L-box, a concrete column released into a '
      'channel, until the front stops', 'the paper\'s findings; 2D arrested '
-     'runout', ('validation_bingham', 'l_flow')),
+     'runout', ('lflow_convergence', 'dx 6.25 mm')),
     ('bingham_poiseuille', 'periodic channel, body force', 'exact ideal-'
      'Bingham and bi-viscosity profiles', ('validation_bingham',
                                           'poiseuille_beta0.5')),
@@ -430,25 +430,29 @@ def readme_blocks():
     rows = ['| example | scene | reference | time loop of the default run |',
             '|---|---|---|---|']
     for name, what, ref, (js, key) in EXAMPLES:
-        r = (read_result(js) or {}).get(key) or {}
+        d = read_result(js) or {}
+        r = d.get('cases', d).get(key) or {}
         rows.append('| `%s` | %s | %s | %s |' % (name, what, ref,
                                                  duration(r.get('run_time'))))
     rows.append('\n(Serial, on the machine and at the commit that '
                 'docs/validation.md names for each run; the first run of a '
                 'new equation set also compiles it.)')
-    lf = (read_result('validation_bingham') or {}).get('l_flow') or {}
+    cases = (read_result('lflow_convergence') or {}).get('cases') or {}
+    lf, pp = cases.get('dx 6.25 mm'), cases.get('paper settings, dx 6.25 mm')
     text = []
-    if 'parameters' in lf:
-        p = lf['parameters']
+    if lf:
         end = lf.get('end_wall_reached_time')
-        text.append('At tau_y = %g Pa, eta_p = %g Pa s, beta = %g and %d '
-                    'particles it %s, %d steps in a %s time loop '
-                    '(docs/validation.md).' % (
-                        p['tau_y'], p['eta_p'], p['beta'], lf['n_fluid'],
-                        'reaches the end of the channel at t = %.2f s' % end
-                        if end is not None else 'stops at %.0f mm'
-                        % (1000 * lf['l_flow_final']),
-                        lf['steps'], duration(lf.get('run_time'))))
+        text.append('At tau_y = 150 Pa, eta_p = 50 Pa s and 1280 particles it '
+                    '%s, %d steps in a %s time loop%s (docs/validation.md).'
+                    % ('reaches the end of the channel at t = %.1f s' % end
+                       if end is not None else 'stops at %.0f mm'
+                       % (1000 * lf['l_flow_final']), lf['steps'],
+                       duration(lf.get('run_time')),
+                       '; the paper\'s settings (`--paper`) take %d steps '
+                       'and %s to the end wall at t = %.2f s' % (
+                           pp['steps'], duration(pp['run_time']),
+                           pp['end_wall_reached_time'])
+                       if pp and pp.get('end_wall_reached_time') else ''))
     return dict(examples=rows, l_flow=text)
 
 

@@ -112,6 +112,10 @@ OPERATOR_TEXT = {
     'corrected_gradient': 'kernel-corrected gradient (S6)',
     'stress_divergence': 'stress divergence (S3)-(S4), shear flow',
     'laplacian_viscous': 'one-pass viscous Laplacian (S4b), shear flow',
+    'full_viscous': 'implicit rows + transpose part (S8, S8b), manufactured '
+                    'variable viscosity',
+    'implicit_no_transpose': 'implicit rows alone (S8), same case',
+    'explicit_stress': 'explicit stress divergence (S3)-(S4), same case',
 }
 
 
@@ -274,7 +278,7 @@ def collapse(out):
 def l_flow(out):
     vb = read_result('validation_bingham') or {}
     r = vb.get('l_flow')
-    out.append('## L-flow test (the paper)\n')
+    out.append('## L-flow test (the paper\'s settings)\n')
     if not r or 'parameters' not in r:
         out.append(STALE % 'python benchmarks/validation_bingham.py l_flow')
         return
@@ -328,6 +332,49 @@ def l_flow(out):
                'it), so early values are no robust observable.\n')
     out.append(prov(r, 'python benchmarks/validation_bingham.py l_flow') +
                '\n')
+
+
+def l_flow_converged(out):
+    d = read_result('lflow_convergence')
+    out.append('## L-flow test with the converged settings\n')
+    if not d:
+        out.append(STALE % 'python benchmarks/lflow_convergence.py')
+        return
+    out.append('The default run (implicit viscous step, the regularisation '
+               'from the fill height (docs/theory.md, S10), dt adaptive up '
+               'to a 0.01 s ceiling) at the paper\'s material, against dx, '
+               'the critical strain rate gamma_c and the dt ceiling, and the '
+               'paper\'s settings (`--paper`). L-flow values in mm; the last '
+               'columns are relative to the finest dx at the same time.\n')
+    times = [str(t) for t in d['times']]
+    out.append('| case | beta | %s | to 500 mm [s] | L-flow speed [m/s] | '
+               'end wall [s] | steps | time loop [s] | %s |' % (
+                   ' | '.join('t = %s s' % t for t in times),
+                   ' | '.join('vs finest, %s s' % t for t in times)))
+    out.append('|---|---|%s---|---|---|---|---|%s' % (
+        '---|' * len(times), '---|' * len(times)))
+    for r in d['rows']:
+        at = r['l_flow_at']
+        out.append('| %s | %.3g | %s | %s | %s | %s | %d | %.0f | %s |' % (
+            r['label'], r['beta'], ' | '.join(
+                '%.0f' % (1000 * at[t]) if at[t] is not None else '-'
+                for t in times), g3(r['time_to_500']), g3(r['l_flow_speed']),
+            g3(r['end_wall_reached_time']), r['steps'], r['run_time'],
+            ' | '.join(pct(r['diff_vs_finest'][t])
+                       if r['diff_vs_finest'][t] is not None else '-'
+                       for t in times)))
+    if 'steps_per_second_ratio' in d:
+        out.append('\nThe paper\'s settings take %.0fx more steps per '
+                   'simulated second than the default at the same dx.'
+                   % d['steps_per_second_ratio'])
+    out.append('\nNo case arrests before the end wall: after the first '
+               'seconds the front moves on at a few mm/s for tens of '
+               'seconds, far above the creep that the regularisation allows '
+               '(gamma_c H = 0.1 mm/s; the case ten times stiffer moves the '
+               'same way), so its origin is numerical and not yet found; the '
+               'end-wall time is therefore no converged answer.\n')
+    out.append('![L-flow convergence](figures/lflow_convergence.png)\n')
+    out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
 
 
 def long_runs(out):
@@ -417,6 +464,6 @@ def build():
            'benchmarks/; each section names the command and the commit '
            'that made it. All runs are serial.', '']
     for part in (tank, dam_break, operators, poiseuille, collapse, l_flow,
-                 long_runs, stability, faults):
+                 l_flow_converged, long_runs, stability, faults):
         part(out)
     return out

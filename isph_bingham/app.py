@@ -168,13 +168,43 @@ class ISPHApp(Application):
         """Values the example derives from its own options."""
         return {}
 
+    def height_scale(self):
+        """The depth [m] of the material at rest, for the default
+        regularisation (None: the scene keeps its given beta or m)."""
+        return None
+
+    def default_regularisation(self):
+        """Set the law's regularising parameter from the scene's scales
+        (rheology.scale_rate) unless the command line gives it: a plug of
+        the scene's depth creeps at most at CREEP_FRACTION x the stop
+        speed. Recorded in results.json as parameters.regularisation."""
+        from .observables import STOP_SPEED
+        from .rheology import CREEP_FRACTION, get_law, regularise, scale_rate
+        s, H = self.scheme, self.height_scale()
+        law = get_law(s.rheology)
+        given = [p for p in law.parameters
+                 if getattr(self.options, p, None) is not None]
+        if H is None or s.tau_y <= 0 or given:
+            return
+        rate = scale_rate(STOP_SPEED, H)
+        s.configure(**regularise(law, s.tau_y, s.eta_p, rate))
+        s.regularisation_rule = (
+            'scene scales: gamma_c = %g x %g m/s / H, H = %g m'
+            % (CREEP_FRACTION, STOP_SPEED, H))
+
     def configure_scheme(self):
         body = dict(zip(('gx', 'gy', 'gz'), map(float, self.g_vector)))
         body.update(self.scheme_overrides())
         self.scheme.configure(**body)
+        self.default_regularisation()
         o = self.options
         kw = dict(self.solver_defaults)
-        U = self.velocity_scale()
+        # with the adaptive step (the default) dt is the ceiling and the
+        # step keeps below the CFL limit on the actual speeds; a fixed dt
+        # is checked against the CFL limit on the scene's velocity scale
+        adaptive = kw.get('adaptive_timestep', True) \
+            if o.adaptive_timestep is None else o.adaptive_timestep
+        U = None if adaptive else self.velocity_scale()
         if o.time_step is None:
             # the example's default dt follows the limits of the chosen dx
             # and material; a --timestep the user gives is checked instead

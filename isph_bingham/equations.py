@@ -232,6 +232,52 @@ class ViscousLaplacian(BodyForce):
             d_aw[d_idx] += c * (s_w[s_idx] - d_w[d_idx])
 
 
+class ViscousTranspose(Equation):
+    r"""**The transpose part of the variable-viscosity stress**, explicit
+
+    The implicit rows (:class:`ViscousRows`) are
+    :math:`\nabla\cdot(\eta\nabla\mathbf{u})/\rho`; the divergence of
+    the full stress :math:`2\eta D` adds the divergence of
+    :math:`S = \eta(\nabla\mathbf{u})^T`, taken here from the current
+    velocities (lagged, as eta_eff is) in the symmetric form of
+    :class:`StressDivergence`:
+
+    .. math::
+        \left(\frac{\nabla\cdot S}{\rho}\right)_i = \sum_j m_j
+        \left(\frac{S_i}{\rho_i^2} + \frac{S_j}{\rho_j^2}\right)
+        \cdot\nabla_i W_{ij},\qquad S_i = \eta_i L_i^T
+
+    with ``gradv`` (L) and ``eta_eff`` of :class:`StrainRateStress`. Adds
+    to ``au, av, aw`` (after the body force). Each particle's S is bounded
+    by its stress, not by the regularisation: where eta is large (a plug)
+    |L| is below the critical rate, so eta |L| stays of order tau_y +
+    eta_p |L|. (The form grad(eta) . L^T, with the viscosity difference of a
+    plug neighbour times the strain rate of a yielded particle, is not, and
+    throws particles out at a stiff regularisation.)
+    """
+
+    def __init__(self, dest, sources, dim=3):
+        self.dim = dim
+        super().__init__(dest, sources)
+
+    def loop(self, d_idx, s_idx, s_m, d_rho, s_rho, d_eta_eff, s_eta_eff,
+             d_gradv, s_gradv, d_au, d_av, d_aw, DWIJ):
+        a, b = declare('int', 2)
+        acc = declare('matrix(3)')
+        ci = d_eta_eff[d_idx] / (d_rho[d_idx] * d_rho[d_idx])
+        cj = s_eta_eff[s_idx] / (s_rho[s_idx] * s_rho[s_idx])
+        for a in range(3):
+            acc[a] = 0.0
+        # S_ab = eta L_ba, L_ba = gradv[3 b + a]
+        for a in range(self.dim):
+            for b in range(self.dim):
+                acc[a] += (ci * d_gradv[9 * d_idx + 3 * b + a] +
+                           cj * s_gradv[9 * s_idx + 3 * b + a]) * DWIJ[b]
+        d_au[d_idx] += s_m[s_idx] * acc[0]
+        d_av[d_idx] += s_m[s_idx] * acc[1]
+        d_aw[d_idx] += s_m[s_idx] * acc[2]
+
+
 class StridedRows(Equation):
     r"""Base of the equations that write matrix rows into the strided
     properties ``ppe_col``/``ppe_val`` (``stride`` entries per row),

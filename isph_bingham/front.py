@@ -2,13 +2,14 @@
 
 A :class:`FrontTracker` owns the history of a front, one row
 ``(t, z, extra...)`` per step, and decides when the run may end: with
-``until_stop`` it ends once the front has moved slower than ``speed``
-(the slope of a least-squares line, :func:`observables.front_speed`)
-over the last ``window`` seconds, or, with an end wall at ``end``, once
-the front has stayed at that wall for a whole window (blocked there, its
-leading particle only jitters). The speed is fitted every
-``check_every`` steps, on the last window only, so the check costs
-nothing beside a step.
+``until_stop`` it ends once the front is slower than ``speed`` over the
+last ``window`` seconds and the arrested estimate of the history so far
+(:func:`arrest_estimate`, a fit of the late approach to rest) places the
+rest position within ``tol`` (1 %) of the final position, or, with an end
+wall at ``end``, once the front has stayed at that wall for a whole
+window (blocked there, its leading particle only jitters). A fixed speed
+threshold would fire early: the late approach to rest is algebraic. The
+fit is made every ``check_every`` steps on at most ``FIT_POINTS`` points.
 
 The scene measures the front; the tracker never looks at particles, so
 it works for any dimension and any array.
@@ -21,11 +22,18 @@ from .observables import STOP_SPEED, front_speed, stop_time
 #: the late approach starts where the windowed speed falls below this
 #: fraction of its peak
 LATE_FRACTION = 0.1
-#: a front whose speed over the last window is above this fraction of the
-#: speed over the window before is creeping, not coming to rest (an
-#: algebraic approach t^-n, n >= 0.2, slows by more than that per window
-#: once t is a few windows)
-CREEP_RATIO = 0.9
+#: a front whose mean speed over the last quarter of its history is above
+#: this fraction of the speed over the quarter before is creeping, not
+#: coming to rest: an algebraic approach z_inf - c t^-n (n >= 0.2) slows
+#: between those quarters by (7/5)^-(n+1) <= 0.67, an exponential one by
+#: more, a steady creep not at all. (A window of fixed length cannot tell:
+#: late in a slow algebraic approach the speed hardly changes over it.)
+CREEP_RATIO = 0.8
+#: the run may stop once the arrested estimate's band is narrower than
+#: this fraction of the final position
+ARREST_TOL = 0.01
+#: the fits use at most this many points of the history, evenly in time
+FIT_POINTS = 400
 
 
 def arrest_estimate(t, z, window, late_fraction=LATE_FRACTION):
@@ -44,20 +52,29 @@ def arrest_estimate(t, z, window, late_fraction=LATE_FRACTION):
     the two windows' z_inf plus twice its fitted standard error.
 
     A front that creeps at a steady speed (a regularised plug is a very
-    viscous fluid) has no rest position: when the speed over the last
-    window is more than ``CREEP_RATIO`` of the speed over the window
-    before, the result is ``dict(final=None, band=None, law='creeping',
+    viscous fluid) has no rest position: when the mean speed over the last
+    quarter of the history is more than ``CREEP_RATIO`` of the speed over
+    the quarter before, the result is ``dict(final=None, band=None, law='creeping',
     creep_speed=v)``. None when the history is too short to judge.
     """
     from scipy.optimize import curve_fit
     t, z = np.asarray(t, float), np.asarray(z, float)
     if len(t) < 20 or t[-1] - t[0] < 2 * window or t[-1] <= 0:
         return None
+    if len(t) > FIT_POINTS:
+        keep = np.unique(np.searchsorted(t, np.linspace(t[0], t[-1],
+                                                        FIT_POINTS)))
+        keep[-1] = len(t) - 1
+        t, z = t[keep], z[keep]
+        # a window holds a few of the kept points
+        window = max(window, 4.0 * (t[-1] - t[0]) / FIT_POINTS)
     # windowed speed at a few dozen points, to find the late approach
     probe = np.unique(np.searchsorted(t, np.linspace(t[0] + window, t[-1],
                                                      50)))
     speed = np.array([abs(front_speed(t[:k + 1], z[:k + 1], window))
                       for k in probe])
+    if not np.isfinite(speed).any():
+        return None
     peak = int(np.nanargmax(speed))
     late = np.where(speed[peak:] < late_fraction * speed[peak])[0]
     start = probe[peak + late[0]] if len(late) else probe[-1]
@@ -70,9 +87,10 @@ def arrest_estimate(t, z, window, late_fraction=LATE_FRACTION):
     def expo(tt, z_inf, c, tau):
         return z_inf - c * np.exp(-tt / tau)
 
-    v_last = abs(front_speed(t, z, window))
-    k = int(np.searchsorted(t, t[-1] - window))
-    v_prev = abs(front_speed(t[:k + 1], z[:k + 1], window))
+    quarter = 0.25 * (t[-1] - t[0])
+    v_last = abs(front_speed(t, z, quarter))
+    k = int(np.searchsorted(t, t[-1] - quarter))
+    v_prev = abs(front_speed(t[:k + 1], z[:k + 1], quarter))
     if v_last > CREEP_RATIO * v_prev and v_last > 0:
         return dict(final=None, band=None, law='creeping', exponent=None,
                     fit_from=None, residual=None, creep_speed=v_last)
@@ -114,7 +132,7 @@ class FrontTracker:
     name = 'front'
 
     def __init__(self, window=0.2, until_stop=True, end=None,
-                 speed=STOP_SPEED, check_every=100):
+                 speed=STOP_SPEED, check_every=100, tol=ARREST_TOL):
         if not (np.isfinite(window) and window > 0):
             raise InputError('--speed-window = %r s is outside the allowed '
                              'range (0, inf)' % (window,))
@@ -123,6 +141,7 @@ class FrontTracker:
         self.end = end
         self.speed = float(speed)
         self.check_every = int(check_every)
+        self.tol = float(tol)
         self.history = []
         self.t_at_end = None
 
@@ -157,7 +176,23 @@ class FrontTracker:
             k -= 1
         tt = np.array([r[0] for r in hist[k:]])
         zz = np.array([r[1] for r in hist[k:]])
-        return abs(front_speed(tt, zz, self.window)) < self.speed
+        # both: slower than the stop speed (a fit alone can be fooled by a
+        # jittering front) and the rest position known to tol
+        if abs(front_speed(tt, zz, self.window)) >= self.speed:
+            return False
+        return self.arrested()
+
+    def arrested(self, estimate=None):
+        """True when the arrested estimate of the history so far has a
+        band narrower than ``tol`` x its final position: what is left of
+        the motion is known to that accuracy."""
+        if estimate is None:
+            t, z = self.series()[:2]
+            estimate = arrest_estimate(t, z, self.window)
+        if not estimate or estimate.get('final') is None:
+            return False
+        lo, hi = estimate['band']
+        return hi - lo <= self.tol * abs(estimate['final'])
 
     def series(self):
         """Columns of the history as arrays: (t, z, extra...)."""
@@ -178,12 +213,17 @@ class FrontTracker:
             arrest = dict(final=float(self.end), band=[float(self.end)] * 2,
                           law='end wall', exponent=None, fit_from=None,
                           residual=None)
+        at_wall = self.t_at_end is not None and self.end is not None
         return dict(front_final=float(z[-1]), front_speed_final=v,
-                    stopped=bool(abs(v) < self.speed),
+                    stopped=bool(at_wall or (abs(v) < self.speed and
+                                             self.arrested(arrest))),
                     stop_time=stop_time(t, z, self.window, self.speed),
-                    stop_rule='speed below %g m/s over %g s%s' % (
-                        self.speed, self.window, ', or a window at the end '
-                        'wall' if self.end is not None else ''),
+                    stop_rule='speed below %g m/s over %g s and the band of '
+                    'the arrested estimate (a fit of the late history) '
+                    'narrower than %g of the final position%s' % (
+                        self.speed, self.window, self.tol,
+                        ', or the front at the end wall for %g s'
+                        % self.window if self.end is not None else ''),
                     end_wall_reached_time=self.t_at_end,
                     arrest=arrest, speed_window=self.window,
                     stop_speed=self.speed)

@@ -106,6 +106,10 @@ class Law:
     parameters: Tuple[str, ...]
     max_viscosity: Callable
     description: str
+    #: (tau_y, eta_p, gamma_c) -> {parameter: value} giving the critical
+    #: strain rate gamma_c, below which the law is a plug of viscosity
+    #: about tau_y / gamma_c
+    from_rate: Callable = None
 
 
 def eta_0(eta_p, beta):
@@ -117,10 +121,13 @@ LAWS = {law.name: law for law in (
     Law('biviscosity', 0, biviscosity_viscosity, biviscosity_yielded,
         ('beta',), lambda tau_y, eta_p, beta, m_reg: eta_0(eta_p, beta),
         'bi-viscosity (the paper, eqs. 14-16): eta_0 below the critical '
-        'rate 2 beta tau_y / eta_p'),
+        'rate 2 beta tau_y / eta_p',
+        lambda tau_y, eta_p, gamma_c: dict(beta=gamma_c * eta_p /
+                                           (2.0 * tau_y))),
     Law('papanastasiou', 1, papanastasiou_viscosity, papanastasiou_yielded,
         ('m_reg',), lambda tau_y, eta_p, beta, m_reg: eta_p + tau_y * m_reg,
-        'Papanastasiou: eta_p + tau_y (1 - exp(-m gamma)) / gamma'),
+        'Papanastasiou: eta_p + tau_y (1 - exp(-m gamma)) / gamma',
+        lambda tau_y, eta_p, gamma_c: dict(m_reg=1.0 / gamma_c)),
 )}
 
 
@@ -154,6 +161,25 @@ def yielded(Pi, tau_y, eta_p, beta=0.5, law='biviscosity', m_reg=1000.0):
 def critical_shear_rate(tau_y, eta_p, beta):
     """gamma_c = sqrt(Pi_c) = 2 beta tau_y / eta_p [1/s]."""
     return 2.0 * beta * tau_y / eta_p
+
+
+#: the default regularisation bounds the creep of the unyielded material,
+#: gamma_c H, by this fraction of the stop speed (docs/theory.md)
+CREEP_FRACTION = 0.1
+
+
+def scale_rate(stop_speed, height, fraction=CREEP_FRACTION):
+    """The critical strain rate gamma_c = fraction stop_speed / height
+    [1/s]: a plug of depth ``height`` [m] that is held at its yield stress
+    creeps, at most, at gamma_c height = fraction x the speed at which a
+    front counts as stopped."""
+    return fraction * stop_speed / height
+
+
+def regularise(law, tau_y, eta_p, gamma_c):
+    """{parameter: value} of ``law`` for the critical strain rate
+    ``gamma_c`` [1/s] (beta for bi-viscosity, m for Papanastasiou)."""
+    return get_law(law).from_rate(tau_y, eta_p, gamma_c)
 
 
 def max_viscosity(tau_y, eta_p, beta, law='biviscosity', m_reg=1000.0):

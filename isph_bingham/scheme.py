@@ -45,6 +45,11 @@ PARAMETERS = {
                          'stress, two passes), laplacian (Morris et al., one '
                          'pass, constant viscosity only), auto (laplacian '
                          'when tau_y = 0)', ('auto', 'stress', 'laplacian')),
+    'viscous_transpose': (bool, False, '-',
+                          'with --viscous-step implicit, add the transpose '
+                          'part of div(2 eta D), (grad u)^T grad eta, from '
+                          'the current velocities (without it the step is '
+                          'div(eta grad u) only)', None),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
     'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: mdiccg below 5e4 '
@@ -120,6 +125,9 @@ class ISPHBinghamScheme(Scheme):
         self.dim = dim
         self.periodic = periodic
         self.solver = None
+        #: how the regularising parameter was chosen (the app may set it
+        #: from the scene's scales, rheology.scale_rate)
+        self.regularisation_rule = 'given'
         for name, spec in PARAMETERS.items():
             setattr(self, name, spec[1])
         self.configure(**kw)
@@ -191,12 +199,12 @@ class ISPHBinghamScheme(Scheme):
             return None
         from .rheology import critical_shear_rate
         out = dict(law=self.rheology, eta_max_over_eta_p=self.eta_max /
-                   self.eta_p)
+                   self.eta_p, rule=self.regularisation_rule)
         if self.rheology == 'biviscosity':
             out.update(beta=self.beta, critical_shear_rate=critical_shear_rate(
                 self.tau_y, self.eta_p, self.beta))
         else:
-            out.update(m_reg=self.m_reg)
+            out.update(m_reg=self.m_reg, critical_shear_rate=1.0 / self.m_reg)
         return out
 
     def body_force_dt_limit(self):
@@ -327,9 +335,13 @@ class ISPHBinghamScheme(Scheme):
                                         dim=self.dim, **g)
                     for f in self.fluids]))
             else:
-                viscous.append(Group(name='body_force', equations=[
-                    eq.BodyForce(dest=f, sources=None, **g)
-                    for f in self.fluids]))
+                body = [eq.BodyForce(dest=f, sources=None, **g)
+                        for f in self.fluids]
+                if self.viscous_step == 'implicit' and self.viscous_transpose:
+                    body += [eq.ViscousTranspose(dest=f, sources=everything,
+                                                 dim=self.dim)
+                             for f in self.fluids]
+                viscous.append(Group(name='body_force', equations=body))
         if self.viscous_step == 'implicit':
             viscous.append(Group(name='viscous_rows', equations=[
                 eq.ViscousRows(dest=f, sources=everything,

@@ -15,6 +15,17 @@ exact derivative on the particles farther than 3h from the edges:
   ``laplacian_viscous`` (ViscousLaplacian, S4b) of the shear flow
   u = sin(ky): exact (eta / rho) d2u/dy2 = -(eta / rho) k^2 sin(ky).
 
+- ``full_viscous``, ``implicit_no_transpose`` and ``explicit_stress``:
+  the manufactured variable-viscosity case. The cellular flow
+  u = sin(kx) cos(ky) / k, v = -cos(kx) sin(ky) / k (divergence-free)
+  with the prescribed viscosity eta = ETA (2 + sin(kx + ky)); exact
+  div(2 eta D(u)) / rho from SymPy. ``full_viscous`` is the implicit
+  step's operator, its rows (ViscousRows, S8) applied to u plus the
+  transpose part (ViscousTranspose, S8b); ``implicit_no_transpose`` the
+  rows alone (div(eta grad u), which this flow tells apart: its transpose
+  part is as large as the rest); ``explicit_stress`` Sakai's explicit
+  operator (StrainRateStress + StressDivergence) with the same eta.
+
 The error of each is max |computed - exact| / max |exact|. Operators that
 are not first-order consistent on a lattice (the symmetric ones) keep a
 lattice error that does not vanish at fixed hdx: their error falls as
@@ -28,7 +39,8 @@ K = 2.0 * np.pi
 RHO = 1000.0
 ETA = 2.0
 OPERATORS = ('velocity_gradient', 'ppe_laplacian', 'pressure_gradient',
-             'corrected_gradient', 'stress_divergence', 'laplacian_viscous')
+             'corrected_gradient', 'stress_divergence', 'laplacian_viscous',
+             'full_viscous', 'implicit_no_transpose', 'explicit_stress')
 
 
 def fitted_order(dx, err):
@@ -75,6 +87,85 @@ def _evaluators(pa, scheme):
     return first, grad, lap
 
 
+def manufactured():
+    """(u, v, eta, ax, ay) of the manufactured variable-viscosity case as
+    NumPy functions of (x, y); (ax, ay) = div(2 eta D(u)) / rho, exact."""
+    import sympy as sy
+    x, y = sy.symbols('x y')
+    k = sy.Symbol('k')
+    u = sy.sin(k * x) * sy.cos(k * y) / k
+    v = -sy.cos(k * x) * sy.sin(k * y) / k
+    eta = ETA * (2 + sy.sin(k * x + k * y))
+    vel, X = (u, v), (x, y)
+    D = [[(sy.diff(vel[a], X[b]) + sy.diff(vel[b], X[a])) / 2
+          for b in range(2)] for a in range(2)]
+    acc = [sum(sy.diff(2 * eta * D[a][b], X[b]) for b in range(2)) / RHO
+           for a in range(2)]
+    return [sy.lambdify((x, y), e.subs(k, K), 'numpy')
+            for e in (u, v, eta) + tuple(acc)]
+
+
+def _viscous_evaluators(pa, scheme):
+    """(gradient, explicit divergence, implicit rows + transpose) of
+    the variable-viscosity case; eta_eff and tau are set between them."""
+    from pysph.base.kernels import CubicSpline
+    from pysph.sph.equation import Group
+    from pysph.tools.sph_evaluator import SPHEvaluator
+    from . import equations as eq
+    kernel = CubicSpline(dim=2)
+    src = ['fluid']
+
+    def ev(groups):
+        return SPHEvaluator([pa], groups, dim=2, kernel=kernel)
+    grad = ev([Group(name='m_grad', equations=[
+        eq.StrainRateStress('fluid', src, tau_y=0.0, eta_p=ETA, dim=2)])])
+    div = ev([Group(name='m_divtau', equations=[
+        eq.StressDivergence('fluid', src, dim=2)])])
+    rows = ev([Group(name='m_rows', equations=[
+        eq.BodyForce('fluid', None),
+        eq.ViscousRows('fluid', src, stride=scheme.stride()),
+        eq.ViscousTranspose('fluid', src, dim=2)])])
+    return grad, div, rows
+
+
+def apply_rows(pa, stride, f):
+    """sum_j c_ij (f_j - f_i) of the strided rows of ``pa``."""
+    col = pa.ppe_col.reshape(-1, stride)
+    val = pa.ppe_val.reshape(-1, stride)
+    used = np.arange(stride)[None, :] < pa.ppe_nnz[:, None]
+    off = np.where(used, val * f[np.where(used, col, 0)], 0.0).sum(axis=1)
+    return off - pa.ppe_diag * f
+
+
+def variable_viscosity_errors(n, hdx=1.2):
+    """{operator: relative error} of the manufactured variable-viscosity
+    case on an ``n x n`` lattice."""
+    scheme, pa, inner = _block(n, hdx)
+    grad, div, rows = _viscous_evaluators(pa, scheme)
+    fu, fv, feta, fax, fay = manufactured()
+    x, y = pa.x, pa.y
+    pa.u[:], pa.v[:], pa.w[:] = fu(x, y), fv(x, y), 0.0
+    ex = np.column_stack([fax(x, y), fay(x, y)])[inner]
+
+    def rel(ax, ay):
+        err = np.column_stack([ax, ay])[inner] - ex
+        return float(np.abs(err).max() / np.abs(ex).max())
+    grad.evaluate(0.0, 1e-3)
+    eta = feta(x, y)
+    pa.eta_eff[:] = eta
+    L = pa.gradv.reshape(-1, 9)
+    pa.tau[:] = (eta[:, None] * (L + L.reshape(-1, 3, 3).transpose(
+        0, 2, 1).reshape(-1, 9))).ravel()
+    div.evaluate(0.0, 1e-3)
+    out = dict(explicit_stress=rel(pa.au, pa.av))
+    rows.evaluate(0.0, 1e-3)
+    S = scheme.stride()
+    lu, lv = apply_rows(pa, S, pa.u), apply_rows(pa, S, pa.v)
+    out['implicit_no_transpose'] = rel(lu, lv)
+    out['full_viscous'] = rel(lu + pa.au, lv + pa.av)
+    return out
+
+
 def _rel(computed, exact):
     return float(np.abs(computed - exact).max() / np.abs(exact).max())
 
@@ -94,11 +185,7 @@ def operator_errors(n, hdx=1.2):
                                     (np.cos(K * x) * np.cos(K * y))[inner])
     p = np.sin(K * x) * np.sin(K * y)
     S = scheme.stride()
-    col = pa.ppe_col.reshape(-1, S)
-    val = pa.ppe_val.reshape(-1, S)
-    used = np.arange(S)[None, :] < pa.ppe_nnz[:, None]
-    off = np.where(used, val * p[np.where(used, col, 0)], 0.0).sum(axis=1)
-    Ap = pa.ppe_diag * p - off                  # -<lap p>
+    Ap = -apply_rows(pa, S, p)                  # -<lap p>
     out['ppe_laplacian'] = _rel(Ap[inner], (2 * K * K * p)[inner])
     # pressure gradients: a = -(1/rho) grad p
     exact_ax = -(K * np.cos(K * x) * np.sin(K * y)) / RHO
@@ -116,6 +203,7 @@ def operator_errors(n, hdx=1.2):
     out['stress_divergence'] = _rel(pa.au[inner], exact_visc[inner])
     lap.evaluate(0.0, 1e-3)
     out['laplacian_viscous'] = _rel(pa.au[inner], exact_visc[inner])
+    out.update(variable_viscosity_errors(n, hdx))
     return out
 
 

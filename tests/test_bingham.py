@@ -58,10 +58,30 @@ def test_l_flow_start_is_clean_and_led_by_the_lower_layer(tmp_path):
     assert 0.05 < r['l_flow_final'] < r['lubrication_l_flow']
 
 
+def test_l_flow_beyond_its_start_at_a_coarse_resolution(tmp_path):
+    # the converged settings (implicit step, regularisation from the
+    # scene's depth, adaptive dt) for 8 s at dx = 12.5 mm: about 1000 steps
+    run_example('l_flow', tmp_path, '--dx', 0.0125, '--tf', 8, '--no-vtk',
+                '--pfreq', 100000)
+    r = results(tmp_path)
+    assert r['escaped'] == 0 and r['guard']['steps_checked'] == r['steps']
+    assert r['arrival_order'][0] == 'lower'
+    reg = r['parameters']['regularisation']
+    assert reg['rule'].startswith('scene scales')
+    # a plug of the fill's depth creeps at most at 1/10 of the stop speed
+    assert reg['critical_shear_rate'] * 0.5 == pytest.approx(1e-4)
+    # well past the paper's first metres of flow, short of the arrested
+    # estimate, and still moving towards it (a plug of viscosity 2 eta_p,
+    # the paper's beta, is past 600 mm by then)
+    assert 0.45 < r['l_flow_last'] < r['lubrication_l_flow']
+    assert r['time_to_500'] is not None and 3.0 < r['time_to_500'] < 8.0
+    assert r['steps'] < 2000
+
+
 @pytest.mark.slow
 def test_l_flow_paper_settings_run_to_the_stop(tmp_path):
-    # the default run: until the front stops (here: at the end wall)
-    run_example('l_flow', tmp_path, '--no-vtk')
+    # the paper's settings: until the front stops (here: at the end wall)
+    run_example('l_flow', tmp_path, '--paper', '--no-vtk')
     r = results(tmp_path)
     assert r['escaped'] == 0
     assert r['arrival_order'][:2] == ['lower', 'middle']

@@ -13,7 +13,7 @@ from conftest import results, run_example
 
 SMOKE = {'water_at_rest': ['--tf', 0.02], 'water_dam_break': ['--tf', 0.02],
          'bingham_poiseuille': ['--tf', 0.05], 'bingham_collapse': ['--tf', 0.02],
-         'l_flow': ['--tf', 0.002, '--tracer-every', 5]}
+         'l_flow': ['--tf', 0.03, '--tracer-every', 2]}
 
 
 def test_every_example_has_a_smoke_run():
@@ -67,7 +67,8 @@ def test_list_names_every_example():
     (['--ppe-solver', 'gauss'], "--ppe-solver 'gauss' is not one of"),
     (['--gravity', '0', 'nan'], '--gravity 0.0 nan: every component must be'),
     (['--tf', '-1'], '--tf = -1.0 s is outside the allowed range (0, inf)'),
-    (['--timestep', '0.02'], 'exceeds the CFL limit h / U = 0.00958 s'),
+    (['--timestep', '0.02', '--no-adaptive-timestep'],
+     'exceeds the CFL limit h / U = 0.00958 s'),
     (['--timestep', '-1'], '--timestep = -1.0 s is outside the allowed range'),
     (['--cfl', '0'], '--cfl = 0.0 is outside the allowed range (0, 1]'),
     (['--viscous-operator', 'laplacian', '--tau-y', '10'],

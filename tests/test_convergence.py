@@ -59,3 +59,23 @@ def test_second_derivatives_fall_to_a_lattice_plateau(conv, op):
     assert err[2] < 0.03, err
     # not converging to zero: the fitted order is below one
     assert conv['order'][op] < 1.0, conv['order'][op]
+
+
+def test_full_viscous_operator_matches_the_manufactured_solution(conv):
+    """The implicit step's operator (rows + transpose part) on a flow with
+    a spatially varying viscosity: it falls to the lattice plateau of the
+    second derivatives; without the transpose part (ViscousTranspose off)
+    it stays an order of magnitude off, so this fails if the term is
+    dropped or wrong."""
+    full = conv['errors']['full_viscous']
+    bare = conv['errors']['implicit_no_transpose']
+    assert full[0] > full[1] > full[2], full
+    assert full[2] < 0.02, full
+    assert min(bare) > 0.1, bare
+    assert conv['order']['full_viscous'] > 0.9, conv['order']['full_viscous']
+
+
+def test_explicit_stress_operator_converges_on_the_manufactured_solution(conv):
+    err = conv['errors']['explicit_stress']
+    assert err[0] > err[1] > err[2], err
+    assert err[2] < 0.04, err

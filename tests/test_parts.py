@@ -92,15 +92,17 @@ def test_guard_restores_the_last_good_state():
         (0.5, 0.01, 50)
 
 
-def test_front_tracker_stops_on_speed_and_at_an_end_wall():
-    # a front at 0.5 m/s, then at rest: stops once a whole window is still
+def test_front_tracker_stops_at_rest_and_at_an_end_wall():
+    # a front at 0.5 m/s, then at rest: stops once the fit of its late
+    # history places the rest position within 1 %, before a whole window
+    # of stillness has passed
     f = FrontTracker(window=0.2, check_every=1)
     for k in range(100):
         t = 0.01 * k
         f.record(t, min(0.5 * t, 0.25))
         if f.should_stop(k):
             break
-    assert 0.65 <= t <= 0.72, t         # at rest from t = 0.5
+    assert 0.5 < t <= 0.7, t            # at rest from t = 0.5
     # at an end wall: stops a window after reaching it, even while its
     # leading particle still creeps (5 mm/s, faster than the speed rule)
     g = FrontTracker(window=0.2, end=0.3, check_every=1)
@@ -163,8 +165,21 @@ def test_arrest_estimate_brackets_where_the_front_comes_to_rest(truth, decay):
 
 def test_a_creeping_front_has_no_rest_position():
     from isph_bingham.front import arrest_estimate
-    t = np.arange(1, 4001) * 1e-3
+    t = np.arange(1, 8001) * 1e-3
     z = 0.5 - 0.02 / np.maximum(t, 0.3) + 2e-3 * t     # 2 mm/s for ever
     a = arrest_estimate(t, z, window=0.2)
     assert a['law'] == 'creeping' and a['final'] is None
-    assert a['creep_speed'] == pytest.approx(2e-3 + 0.02 / 4.0 ** 2, rel=0.2)
+    assert a['creep_speed'] == pytest.approx(2e-3 + 0.02 / 7.0 ** 2, rel=0.2)
+
+
+def test_a_slow_algebraic_approach_is_not_taken_for_creep():
+    # late in a slow approach (n = 0.3) the speed hardly changes over a
+    # fixed window (by 2 % over 0.2 s at t = 10 s): the quarters of the
+    # history tell it from a creep
+    from isph_bingham.front import arrest_estimate
+    t = np.arange(1, 10001) * 1e-3
+    z = 0.65 - 0.2 * np.maximum(t, 0.5) ** -0.3
+    a = arrest_estimate(t, z, window=0.2)
+    assert a['law'] != 'creeping', a
+    lo, hi = a['band']
+    assert lo <= 0.65 <= hi + 1e-6, a

@@ -39,7 +39,7 @@ from isph_bingham.app import ISPHApp, main
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_profile, lubrication_runout
 from isph_bingham.geometry import tank
-from isph_bingham.observables import STOP_SPEED, front_speed, stop_time
+from isph_bingham.observables import front_speed, stop_time
 
 
 class BinghamCollapse(ISPHApp):
@@ -114,6 +114,8 @@ class BinghamCollapse(ISPHApp):
         xf = z[-1]
         v_end = front_speed(t, z, window)
         ts = stop_time(t, z, window)
+        fs = self.front.summary()
+        arrest = fs['arrest'] or {}
         # Final free surface: highest particle of each dx-wide column.
         edges = np.arange(0.0, xf + self.dx, self.dx)
         idx = np.digitize(f.x, edges) - 1
@@ -131,8 +133,11 @@ class BinghamCollapse(ISPHApp):
                    B=s.tau_y / (s.rho0 * self.g), t_final=float(t[-1]),
                    runout=float(xf), runout_exact=float(xN),
                    runout_error=float(xf / xN - 1),
-                   front_speed_final=v_end,
-                   stopped=bool(abs(v_end) < STOP_SPEED),
+                   runout_final=arrest.get('final'),
+                   runout_band=arrest.get('band'),
+                   arrest_law=arrest.get('law'),
+                   front_speed_final=v_end, stopped=fs['stopped'],
+                   stop_rule=fs['stop_rule'],
                    stop_time=ts, creep_speed=v_end,
                    shape_rms=float(np.sqrt(np.mean((hc - h_th)[inner] ** 2))),
                    height_at_wall=float(hc[0]),

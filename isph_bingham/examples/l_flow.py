@@ -5,34 +5,44 @@ What:      a 2D L-box: a hopper (inner width --hopper-width, 100 mm) filled
            instantly at t = 0, and a horizontal channel (--channel-height
            150 mm, --channel-length 700 mm from the gate) with no-slip walls.
            Concrete: bi-viscosity Bingham, tau_y 150 Pa, eta_p 50 Pa s,
-           beta 0.5, rho0 2300 kg/m^3; dx = 6.25 mm gives the paper's 1280
-           particles (16 x 80); dt = 1e-4 s as in the paper.
+           rho0 2300 kg/m^3; dx = 6.25 mm gives the paper's 1280 particles
+           (16 x 80).
+Settings:  by default the semi-implicit viscous step, the critical strain
+           rate from the fill height (a plug that deep creeps at most at a
+           tenth of the 1 mm/s stop speed: beta = 3.3e-5 at this material;
+           docs/theory.md) and an adaptive dt that follows the CFL and
+           body-force limits up to a 0.01 s ceiling. --paper gives the
+           paper's own settings: explicit step, beta = 0.5 (a "plug" of
+           viscosity 2 eta_p that never stops), dt = 1e-4 s.
 Reference: the paper's qualitative findings (little vertical motion near the
            back wall, a stagnation zone at the lower corner of the hopper,
            the front fed by the lower, then middle, then upper layer), and
            the 2D arrested runout of lubrication theory for the same tau_y
            and volume (isph_bingham.exact.lubrication_runout).
-Cost:      defaults: 1280 particles at dt = 1e-4 s until the front stops
-           (the README's table and docs/validation.md give the steps and
-           the time loop); --tf 3 --no-until-stop for a look at the first
-           3 s (30 000 steps).
-Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50 --tf 10]
-Results:   results.json (l_flow_final, stop_time, time_to_500, l_flow series, layer
-           arrival order, stagnation_area, ...), l_flow_snapshots.png
-           (coloured by layer, like the paper's Fig. 11),
-           l_flow_pathlines.png (tracers of the upper, middle and lower
-           layers, like Fig. 13), l_flow_value.png (L-flow value in time),
-           tracers.npz and tracer_pathlines.vtp (tracer positions, every
-           --tracer-every steps; polylines for ParaView).
+Cost:      the README's table and docs/validation.md give the steps and the
+           time loop of the default and of --paper.
+Run:       isph-bingham run l_flow [--tau-y 150 --eta-p 50] [--paper]
+Results:   results.json (l_flow_final and l_flow_final_band [m]: where the
+           front comes to rest, from a fit of its late history, or the end
+           wall; l_flow_last, stopped, stop_rule, time_to_500, l_flow_speed,
+           the l_flow series, layer arrival order, stagnation_area,
+           regularisation, ...), l_flow_snapshots.png (coloured by layer,
+           like the paper's Fig. 11), l_flow_pathlines.png (tracers of the
+           upper, middle and lower layers, like Fig. 13), l_flow_value.png
+           (L-flow value in time), tracers.npz and tracer_pathlines.vtp
+           (tracer positions, every --tracer-every steps; polylines for
+           ParaView).
 
 The L-flow value is the front of the main body (walking along x from the
 back wall, the body ends at the first gap wider than 2 dx, so splashes and
 particles thrown over the walls do not count), plus dx/2, minus the gate
-position; the front has stopped when its speed, the slope of a
-least-squares line over the last --speed-window seconds, is below 1 mm/s.
-With --until-stop (the default) the run ends then, or once the front has
-been at the end wall of the channel for a whole window (it is blocked; its
-leading particle only jitters there by about 1 mm), or at --tf.
+position. The L-flow speed is the mean speed of the front from 100 to 300
+mm. With --until-stop (the default) the run ends once the front is slower
+than 1 mm/s over --speed-window and the fit of its late history
+(isph_bingham.front.arrest_estimate) places its rest position within 1 %,
+or once the front has been at the end wall of the channel for a whole
+window (it is blocked; its leading particle only jitters there by about
+1 mm), or at --tf.
 """
 import os
 
@@ -42,7 +52,7 @@ from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_runout
 from isph_bingham.geometry import l_box
-from isph_bingham.observables import STOP_SPEED, front_speed, stop_time
+from isph_bingham.observables import front_speed, stop_time
 
 LAYERS = ('lower', 'middle', 'upper')
 
@@ -55,8 +65,14 @@ class LFlow(ISPHApp):
     # (8.8 m/s at t = 0.09 s). 0.015 keeps the tank's correction time
     # dt / gamma = 6.7 ms (max speed 1.1 m/s over the first 0.25 s).
     scheme_defaults = dict(dx=0.00625, rho0=2300.0, tau_y=150.0, eta_p=50.0,
-                           beta=0.5, ppe_relax=0.015)
-    solver_defaults = dict(dt=1e-4, tf=10.0, pfreq=2000)
+                           ppe_relax=0.015, viscous_step='implicit')
+    #: the converged settings: an implicit viscous step whose dt follows
+    #: the CFL and body-force limits up to this ceiling (docs/validation.md,
+    #: the dt chart), the regularisation from the scene's depth
+    solver_defaults = dict(dt=0.01, tf=60.0, pfreq=200)
+    #: --paper: the paper's explicit step, beta = 0.5 and dt = 1e-4 s
+    PAPER = dict(viscous_step='explicit', beta=0.5)
+    PAPER_SOLVER = dict(dt=1e-4, tf=10.0, pfreq=2000)
     tracks_front = True
     front_end_wall = True
 
@@ -68,13 +84,23 @@ class LFlow(ISPHApp):
         add('--channel-height', type=float, default=0.15, help='channel height [m]')
         add('--channel-length', type=float, default=0.7, help='channel length from the gate [m]')
         add('--tracers', type=int, default=4, help='tracer columns per layer')
-        add('--tracer-every', type=int, default=100, help='record tracers every N steps')
+        add('--tracer-every', type=int, default=None, help='record tracers '
+            'every N steps (default: 100 at the paper\'s dt, else 1)')
+        add('--paper', action='store_true', default=False,
+            help='the paper\'s settings: explicit viscous step, beta = 0.5, '
+            'dt = 1e-4 s, --tf 10 (its plug is a fluid of viscosity 2 eta_p '
+            'that does not stop); each can still be given')
 
     def consume_scene_options(self):
         o = self.options
         self.wh, self.hf, self.hh = o.hopper_width, o.fill_height, o.hopper_height
         self.hc, self.lc = o.channel_height, o.channel_length
-        self.ntr, self.tr_every = o.tracers, o.tracer_every
+        self.paper = o.paper
+        if self.paper:
+            self.solver_defaults = dict(self.PAPER_SOLVER)
+        self.ntr = o.tracers
+        self.tr_every = o.tracer_every if o.tracer_every is not None else (
+            100 if self.paper else 1)
         if self.hf > self.hh:
             raise InputError('--fill-height %g m is above the hopper wall '
                              '(--hopper-height %g m)' % (self.hf, self.hh))
@@ -86,6 +112,17 @@ class LFlow(ISPHApp):
         # blocked at the end wall: the front particle's centre is there
         self.front.end = self.wh + self.lc - 0.5 * self.dx
         self.tracers = []         # (t, pid..., x..., y...) rows
+
+    def scheme_overrides(self):
+        if not self.paper:
+            return {}
+        return {k: v for k, v in self.PAPER.items()
+                if getattr(self.options, k, None) is None}
+
+    def height_scale(self):
+        """The fill height: the deepest the material is at rest (None
+        with --paper, which keeps beta = 0.5)."""
+        return None if self.paper else self.hf
 
     def keep_histories(self, record):
         record.keep_history('tracers', self.tracers)
@@ -146,11 +183,22 @@ class LFlow(ISPHApp):
         last = data[-1]
         v_end = front_speed(t, lf, window)
         ts = stop_time(t, lf, window)
+        fs = self.front.summary()
+        arrest = fs['arrest'] or {}
+        # the answer: where the front comes to rest (from the late
+        # history), the end wall, or, with no estimate, the last value
+        if arrest.get('final') is not None:
+            final = arrest['final'] - self.wh
+            band = [b - self.wh for b in arrest['band']]
+        else:
+            final, band = float(lf[-1]), None
         at_end = lf >= self.lc - 0.5 * self.dx
         t_end_wall = float(t[np.argmax(at_end)]) if at_end.any() else None
         # the test's second observable: when the front passes 500 mm
-        past500 = lf >= 0.5
-        t500 = float(t[np.argmax(past500)]) if past500.any() else None
+        t500 = self.passage_time(t, lf, 0.5)
+        # L-flow speed: the mean front speed from 100 to 300 mm
+        t100, t300 = (self.passage_time(t, lf, d) for d in (0.1, 0.3))
+        speed = 0.2 / (t300 - t100) if t300 is not None else None
         # Layer arrival order: the layers of the front particle, in the
         # order in which each first leads the front after the gate.
         order, first_lead = [], {}
@@ -181,8 +229,12 @@ class LFlow(ISPHApp):
         trt, trx, try_, trid = self._tracer_arrays()
         res = dict(scene='l_flow', n_fluid=len(last.x),
                    t_final=float(t[-1]), steps=len(t),
-                   l_flow_final=float(lf[-1]), front_speed_final=v_end,
-                   stopped=bool(abs(v_end) < STOP_SPEED), stop_time=ts,
+                   l_flow_final=float(final), l_flow_final_band=band,
+                   l_flow_last=float(lf[-1]), l_flow_speed=speed,
+                   arrest_law=arrest.get('law'),
+                   front_speed_final=v_end, stopped=fs['stopped'],
+                   stop_rule=fs['stop_rule'], stop_time=ts,
+                   regularisation=s.regularisation(),
                    end_wall_reached_time=t_end_wall, time_to_500=t500,
                    arrival_order=order, first_lead_time=first_lead,
                    front_lead_fraction=lead_fraction, escaped=escaped,
@@ -203,6 +255,18 @@ class LFlow(ISPHApp):
                                          'tracer_pathlines.vtp'),
                             trx, try_, trid, layer=tr_layer)
         self._plots(data, times, t, lf, trx, try_, trid, last, res)
+
+    @staticmethod
+    def passage_time(t, lf, value):
+        """First time [s] the L-flow value reaches ``value`` [m], linear
+        between steps (None if it never does)."""
+        past = np.where(lf >= value)[0]
+        if not len(past):
+            return None
+        k = int(past[0])
+        if k == 0:
+            return float(t[0])
+        return float(np.interp(value, lf[k - 1:k + 1], t[k - 1:k + 1]))
 
     def _initial_positions(self, arr):
         """Initial positions of the particles of ``arr``, matched by pid."""
@@ -272,10 +336,14 @@ class LFlow(ISPHApp):
                    label='2D arrested estimate (lubrication)')
         ax.set_xlabel('t [s]')
         ax.set_ylabel('L-flow value [mm]')
-        ax.set_title('final %.0f mm, stop %s' % (
+        band = res['l_flow_final_band']
+        if band:
+            ax.axhspan(band[0] * 1000, band[1] * 1000, color='tab:blue',
+                       alpha=0.2, label='arrested estimate, band')
+        ax.set_title('final %.0f mm%s, %s' % (
             res['l_flow_final'] * 1000,
-            'at %.2f s' % res['stop_time'] if res['stop_time'] else 'not reached'),
-            fontsize=9)
+            ' [%.0f, %.0f]' % (band[0] * 1000, band[1] * 1000) if band else '',
+            'stopped' if res['stopped'] else 'not stopped'), fontsize=9)
         ax.legend(fontsize=8)
         fig.tight_layout()
         fig.savefig(os.path.join(self.output_dir, 'l_flow_value.png'), dpi=100)

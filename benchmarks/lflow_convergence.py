@@ -1,0 +1,139 @@
+"""The L-flow at the paper's material with the converged settings: the
+answer against dx, the regularisation and the dt ceiling, and its cost
+against the paper's settings, in one run of the cases.
+
+    python benchmarks/lflow_convergence.py [--tf 60] [--no-paper] [--jobs 2]
+
+Cases (each `isph-bingham run l_flow ... --no-vtk`, to arrest or to the end
+wall, at most --tf s):
+- dx = 12.5, 8.33 and 6.25 mm with the defaults (implicit viscous step,
+  regularisation from the fill height, adaptive dt up to the ceiling);
+- at dx = 12.5 mm: the critical strain rate ten times smaller (stiffer)
+  and ten times larger (softer) than the default, and the dt ceiling
+  lowered from the default 0.01 s to 2e-3 s;
+- --paper (explicit step, beta = 0.5, dt = 1e-4 s), at dx = 6.25 mm.
+For each: the L-flow value at 2, 5, 10 and 20 s, the time to 500 mm, the
+L-flow speed (100 to 300 mm), the end-wall time, the arrested estimate,
+steps and the time loop. Writes benchmarks/results/lflow_convergence.json
+and docs/figures/lflow_convergence.png.
+"""
+import argparse
+import os
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from common import FIGURES, run_scene, write_result
+
+DX = (0.0125, 0.008333, 0.00625)
+TIMES = (2.0, 5.0, 10.0, 20.0)
+#: the default critical strain rate at the fill height (rheology.scale_rate)
+BETA_DEFAULT = 0.1 * 1e-3 / 0.5 * 50.0 / (2 * 150.0)
+
+
+def cases(tf, paper):
+    base = ['--tf', str(tf), '--no-vtk', '--pfreq', '100000']
+    out = [('dx %g mm' % (1000 * dx), dict(dx=dx, kind='dx'),
+            base + ['--dx', str(dx)]) for dx in DX]
+    for label, factor in (('stiffer x10', 0.1), ('softer x10', 10.0)):
+        out.append(('dx 12.5 mm, gamma_c %s' % label,
+                    dict(dx=DX[0], kind='regularisation', factor=factor),
+                    base + ['--dx', str(DX[0]), '--beta',
+                            repr(BETA_DEFAULT * factor)]))
+    out.append(('dx 12.5 mm, dt ceiling 2e-3 s',
+                dict(dx=DX[0], kind='dt', ceiling=2e-3),
+                base + ['--dx', str(DX[0]), '--timestep', '0.002']))
+    if paper:
+        out.append(('paper settings, dx 6.25 mm', dict(dx=0.00625,
+                                                       kind='paper'),
+                    ['--paper', '--no-vtk', '--pfreq', '100000']))
+    return out
+
+
+def summarise(label, meta, args, r):
+    t, lf = np.array(r['time']), np.array(r['l_flow'])
+    at = {str(T): (float(np.interp(T, t, lf)) if T <= t[-1] else None)
+          for T in TIMES}
+    m = r['monitor']
+    return dict(label=label, command='isph-bingham run l_flow ' +
+                ' '.join(args), **meta, steps=m['steps'],
+                run_time=m['run_time'], t_final=r['t_final'],
+                l_flow_at=at, time_to_500=r['time_to_500'],
+                l_flow_speed=r['l_flow_speed'],
+                end_wall_reached_time=r['end_wall_reached_time'],
+                l_flow_final=r['l_flow_final'],
+                l_flow_final_band=r['l_flow_final_band'],
+                arrest=r['front_tracker']['arrest'], stopped=r['stopped'],
+                escaped=r['escaped'], beta=r['parameters']['beta'],
+                regularisation=r['parameters']['regularisation'],
+                dt_max=r['ppe']['dt_max'], dt_min=r['ppe']['dt_min'])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--tf', type=float, default=60.0)
+    ap.add_argument('--no-paper', action='store_false', dest='paper')
+    ap.add_argument('--jobs', type=int, default=2)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix='isph_lflow_conv_')
+    todo = cases(a.tf, a.paper)
+
+    def one(k):
+        label, meta, args = todo[k]
+        r = run_scene('l_flow', args, os.path.join(tmp, 'c%d' % k))[0]
+        return summarise(label, meta, args, r)
+    # the longest (the paper's) first, so the others share the other core
+    order = sorted(range(len(todo)), key=lambda k: todo[k][1]['kind'] !=
+                   'paper')
+    with ThreadPoolExecutor(a.jobs) as pool:
+        rows = dict(zip(order, pool.map(one, order)))
+    rows = [rows[k] for k in range(len(todo))]
+    res = dict(rows=rows, cases={r['label']: r for r in rows},
+               times=list(TIMES), beta_default_at_paper=BETA_DEFAULT)
+    dxr = [r for r in rows if r['kind'] == 'dx']
+    ref = dxr[-1]
+    for r in rows:
+        r['diff_vs_finest'] = {
+            T: (r['l_flow_at'][T] / ref['l_flow_at'][T] - 1
+                if r['l_flow_at'][T] and ref['l_flow_at'][T] else None)
+            for T in r['l_flow_at']}
+    paper = [r for r in rows if r['kind'] == 'paper']
+    if paper:
+        p, d = paper[0], ref
+        res['steps_per_second_ratio'] = (p['steps'] / p['t_final']) / (
+            d['steps'] / d['t_final'])
+    command = ' '.join(['python benchmarks/lflow_convergence.py'] +
+                       sys.argv[1:])
+    write_result('lflow_convergence', res, command=command)
+    plot(rows)
+
+
+def plot(rows):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for r in rows:
+        ts = [float(T) for T in r['l_flow_at'] if r['l_flow_at'][T]]
+        vs = [1000 * r['l_flow_at'][T] for T in r['l_flow_at']
+              if r['l_flow_at'][T]]
+        ax[0].plot(ts, vs, 'o-', label=r['label'], ms=4)
+        ax[1].loglog(r['run_time'], r['steps'], 'o', label=r['label'])
+    ax[0].set_xlabel('t [s]')
+    ax[0].set_ylabel('L-flow value [mm]')
+    ax[0].set_title('L-flow, tau_y 150 Pa, eta_p 50 Pa s', fontsize=10)
+    ax[0].legend(fontsize=7)
+    ax[0].grid(alpha=0.3)
+    ax[1].set_xlabel('time loop [s]')
+    ax[1].set_ylabel('steps')
+    ax[1].set_title('cost of each case', fontsize=10)
+    ax[1].grid(alpha=0.3, which='both')
+    fig.tight_layout()
+    os.makedirs(FIGURES, exist_ok=True)
+    fig.savefig(os.path.join(FIGURES, 'lflow_convergence.png'), dpi=100)
+    plt.close(fig)
+
+
+if __name__ == '__main__':
+    main()
