@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One entry point that does its own set-up on a fresh machine.
-#   bash run.sh main   install, then run the paper's L-flow test with its pictures
+#   bash run.sh main   install, then run the L-flow test with its pictures
 #   bash run.sh test   install, then run the default test suite
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -14,8 +14,9 @@ setup() {
 case "${1:-}" in
     main)
         setup
-        # The paper's L-flow test until the front stops (about 9 minutes),
-        # then a PyVista picture
+        # The L-flow test at the paper's material, converged settings, until
+        # the front stops or reaches the end wall (README: steps and time
+        # loop; --paper for the paper's own settings), then a PyVista picture
         "$PY" -m isph_bingham.cli run l_flow -d l_flow_output "${@:2}"
         "$PY" -m isph_bingham.cli view l_flow_output --scalar layer
         echo "pictures, results.json and vtk/l_flow.pvd in l_flow_output/"

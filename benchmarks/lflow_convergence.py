@@ -2,20 +2,23 @@
 answer against dx, the regularisation and the dt ceiling, and its cost
 against the paper's settings, in one run of the cases.
 
-    python benchmarks/lflow_convergence.py [--tf 60] [--no-paper] [--jobs 2]
+    python benchmarks/lflow_convergence.py [--tf 10] [--no-paper] [--jobs 2]
 
-Cases (each `isph-bingham run l_flow ... --no-vtk`, to arrest or to the end
-wall, at most --tf s):
-- dx = 12.5, 8.33 and 6.25 mm with the defaults (implicit viscous step,
-  regularisation from the fill height, adaptive dt up to the ceiling);
-- at dx = 12.5 mm: the critical strain rate ten times smaller (stiffer)
-  and ten times larger (softer) than the default, and the dt ceiling
-  lowered from the default 0.01 s to 2e-3 s;
-- --paper (explicit step, beta = 0.5, dt = 1e-4 s), at dx = 6.25 mm.
-For each: the L-flow value at 2, 5, 10 and 20 s, the time to 500 mm, the
-L-flow speed (100 to 300 mm), the end-wall time, the arrested estimate,
-steps and the time loop. Writes benchmarks/results/lflow_convergence.json
-and docs/figures/lflow_convergence.png.
+Cases (each `isph-bingham run l_flow ... --no-vtk`, to --tf):
+- dx = 12.5, 8.33 (the default) and 6.25 mm with the defaults (implicit
+  viscous step, regularisation from the fill height, adaptive dt up to the
+  default ceiling);
+- at the default dx: the critical strain rate ten times smaller (stiffer)
+  and ten times larger (softer) than the default;
+- at the default dx: dt ceilings of 1e-3, 5e-3 and 1e-2 s (the body-force
+  limit binds above about 8 ms);
+- --paper (explicit step, beta = 0.5, dt = 1e-4 s, dx = 6.25 mm), to its
+  own end (the end wall).
+For each: the L-flow value at 2, 5 and 10 s, the time to 500 mm, the
+L-flow speed (100 to 300 mm), steps and the time loop, and its difference
+from its family's reference (the finest dx; the default regularisation;
+the smallest dt). Writes benchmarks/results/lflow_convergence.json and
+docs/figures/lflow_convergence.png.
 """
 import argparse
 import os
@@ -26,27 +29,28 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 from common import FIGURES, run_scene, write_result
 
-DX = (0.0125, 0.008333, 0.00625)
-TIMES = (2.0, 5.0, 10.0, 20.0)
-#: the default critical strain rate at the fill height (rheology.scale_rate)
+DX = (0.0125, 0.1 / 12, 0.00625)
+DX_DEFAULT = 0.1 / 12
+TIMES = (2.0, 5.0, 10.0)
+CEILINGS = (1e-3, 5e-3, 1e-2)
+#: the default beta at the paper's material (rheology.scale_rate, S10)
 BETA_DEFAULT = 0.1 * 1e-3 / 0.5 * 50.0 / (2 * 150.0)
 
 
 def cases(tf, paper):
     base = ['--tf', str(tf), '--no-vtk', '--pfreq', '100000']
-    out = [('dx %g mm' % (1000 * dx), dict(dx=dx, kind='dx'),
-            base + ['--dx', str(dx)]) for dx in DX]
+    out = [('dx %.3g mm' % (1000 * dx), dict(dx=dx, kind='dx'),
+            base + ['--dx', repr(dx)]) for dx in DX]
     for label, factor in (('stiffer x10', 0.1), ('softer x10', 10.0)):
-        out.append(('dx 12.5 mm, gamma_c %s' % label,
-                    dict(dx=DX[0], kind='regularisation', factor=factor),
-                    base + ['--dx', str(DX[0]), '--beta',
-                            repr(BETA_DEFAULT * factor)]))
-    out.append(('dx 12.5 mm, dt ceiling 2e-3 s',
-                dict(dx=DX[0], kind='dt', ceiling=2e-3),
-                base + ['--dx', str(DX[0]), '--timestep', '0.002']))
+        out.append(('gamma_c %s' % label,
+                    dict(dx=DX_DEFAULT, kind='regularisation', factor=factor),
+                    base + ['--beta', repr(BETA_DEFAULT * factor)]))
+    for c in CEILINGS:
+        out.append(('dt ceiling %g s' % c, dict(dx=DX_DEFAULT, kind='dt',
+                                                ceiling=c),
+                    base + ['--timestep', repr(c)]))
     if paper:
-        out.append(('paper settings, dx 6.25 mm', dict(dx=0.00625,
-                                                       kind='paper'),
+        out.append(('paper settings', dict(dx=0.00625, kind='paper'),
                     ['--paper', '--no-vtk', '--pfreq', '100000']))
     return out
 
@@ -62,7 +66,7 @@ def summarise(label, meta, args, r):
                 l_flow_at=at, time_to_500=r['time_to_500'],
                 l_flow_speed=r['l_flow_speed'],
                 end_wall_reached_time=r['end_wall_reached_time'],
-                l_flow_final=r['l_flow_final'],
+                l_flow_final=r['l_flow_final'], l_flow_last=r['l_flow_last'],
                 l_flow_final_band=r['l_flow_final_band'],
                 arrest=r['front_tracker']['arrest'], stopped=r['stopped'],
                 escaped=r['escaped'], beta=r['parameters']['beta'],
@@ -72,7 +76,7 @@ def summarise(label, meta, args, r):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--tf', type=float, default=60.0)
+    ap.add_argument('--tf', type=float, default=10.0)
     ap.add_argument('--no-paper', action='store_false', dest='paper')
     ap.add_argument('--jobs', type=int, default=2)
     a = ap.parse_args()
@@ -91,16 +95,22 @@ def main():
     rows = [rows[k] for k in range(len(todo))]
     res = dict(rows=rows, cases={r['label']: r for r in rows},
                times=list(TIMES), beta_default_at_paper=BETA_DEFAULT)
-    dxr = [r for r in rows if r['kind'] == 'dx']
-    ref = dxr[-1]
+    default = [r for r in rows if r['kind'] == 'dx' and
+               r['dx'] == DX_DEFAULT][0]
+    finest = [r for r in rows if r['kind'] == 'dx'][-1]
+    dts = [r for r in rows if r['kind'] == 'dt'] + [default]
+    smallest = min(dts, key=lambda r: r['dt_max'])
+    refs = dict(dx=finest, regularisation=default, dt=smallest)
     for r in rows:
-        r['diff_vs_finest'] = {
-            T: (r['l_flow_at'][T] / ref['l_flow_at'][T] - 1
-                if r['l_flow_at'][T] and ref['l_flow_at'][T] else None)
-            for T in r['l_flow_at']}
+        ref = refs.get(r['kind'], finest)
+        r['reference'] = ref['label']
+        r['diff'] = {T: (r['l_flow_at'][T] / ref['l_flow_at'][T] - 1
+                         if r['l_flow_at'][T] and ref['l_flow_at'][T]
+                         else None) for T in r['l_flow_at']}
+    res['default'] = default['label']
     paper = [r for r in rows if r['kind'] == 'paper']
     if paper:
-        p, d = paper[0], ref
+        p, d = paper[0], default
         res['steps_per_second_ratio'] = (p['steps'] / p['t_final']) / (
             d['steps'] / d['t_final'])
     command = ' '.join(['python benchmarks/lflow_convergence.py'] +

@@ -235,12 +235,11 @@ def lflow(out):
     d = load('lflow_timing')
     if not d:
         return
-    out.append('## The L-flow paper case: wall time\n')
+    out.append('## The L-flow with the paper\'s settings: wall time\n')
     out.append('`%s`%s:\n' % (
         d.get('command', 'python benchmarks/lflow_timing.py'),
-        ' (the serial run to the stop is the main job, `bash run.sh main`, '
-        'read from its directory)' if '--serial-run' in d.get('command', '')
-        else ''))
+        ' (the serial run to the stop read from its directory)'
+        if '--serial-run' in d.get('command', '') else ''))
     out.append('| run | steps | simulated [s] | wall time of the time loop [s] | ms / step |')
     out.append('|---|---|---|---|---|')
     for r in d['rows']:
@@ -405,7 +404,7 @@ README = os.path.join(ROOT, 'README.md')
 EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('l_flow', 'the paper\'s L-box, a concrete column released into a '
      'channel, until the front stops', 'the paper\'s findings; 2D arrested '
-     'runout', ('lflow_convergence', 'dx 6.25 mm')),
+     'runout', ('lflow_convergence', 'dx 8.33 mm')),
     ('bingham_poiseuille', 'periodic channel, body force', 'exact ideal-'
      'Bingham and bi-viscosity profiles', ('validation_bingham',
                                           'poiseuille_beta0.5')),
@@ -438,15 +437,18 @@ def readme_blocks():
                 'docs/validation.md names for each run; the first run of a '
                 'new equation set also compiles it.)')
     cases = (read_result('lflow_convergence') or {}).get('cases') or {}
-    lf, pp = cases.get('dx 6.25 mm'), cases.get('paper settings, dx 6.25 mm')
+    default = (read_result('lflow_convergence') or {}).get('default')
+    lf, pp = cases.get(default), cases.get('paper settings')
     text = []
     if lf:
         end = lf.get('end_wall_reached_time')
-        text.append('At tau_y = 150 Pa, eta_p = 50 Pa s and 1280 particles it '
+        text.append('At tau_y = 150 Pa, eta_p = 50 Pa s and dx = %.3g mm it '
                     '%s, %d steps in a %s time loop%s (docs/validation.md).'
-                    % ('reaches the end of the channel at t = %.1f s' % end
-                       if end is not None else 'stops at %.0f mm'
-                       % (1000 * lf['l_flow_final']), lf['steps'],
+                    % (1000 * lf['dx'],
+                       'reaches the end of the channel at t = %.1f s' % end
+                       if end is not None else 'runs to %.0f mm at t = %.3g s'
+                       % (1000 * lf['l_flow_last'], lf['t_final']),
+                       lf['steps'],
                        duration(lf.get('run_time')),
                        '; the paper\'s settings (`--paper`) take %d steps '
                        'and %s to the end wall at t = %.2f s' % (

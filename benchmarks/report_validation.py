@@ -277,102 +277,118 @@ def collapse(out):
 
 def l_flow(out):
     vb = read_result('validation_bingham') or {}
-    r = vb.get('l_flow')
-    out.append('## L-flow test (the paper\'s settings)\n')
-    if not r or 'parameters' not in r:
-        out.append(STALE % 'python benchmarks/validation_bingham.py l_flow')
+    runs = [(k, vb.get(k)) for k in ('l_flow', 'l_flow_paper')]
+    runs = [(k, r) for k, r in runs if r and 'parameters' in r]
+    out.append('## L-flow test: the default run and the paper\'s settings\n')
+    if not runs:
+        out.append(STALE % 'python benchmarks/validation_bingham.py l_flow '
+                   'l_flow_paper')
         return
-    p = r['parameters']
-    out.append('`%s` — the paper\'s L-box: a hopper 100 mm wide filled to '
-               '500 mm (%d particles at dx = %g mm), the gate at its foot '
-               'removed at t = 0, a channel 150 mm high and 700 mm long, '
-               'no-slip walls, rho0 = %g, tau_y = %g Pa, eta_p = %g Pa s, '
-               'beta = %g, %s viscous step (the paper\'s), dt from %s to %s '
-               's, run until the front stops or has stayed at the end wall '
-               'for 0.2 s.\n' % (r['command'], r['n_fluid'],
-                                 1000 * p['dx'], p['rho0'], p['tau_y'],
-                                 p['eta_p'], p['beta'], p['viscous_step'],
-                                 g3(r['dt_min']), g3(r['dt_max'])))
-    out.append('| quantity | measured |')
-    out.append('|---|---|')
-    out.append('| steps, time loop | %d, %.0f s |' % (r['steps'],
-                                                     r['run_time'] or 0))
-    out.append('| front reaches the end of the channel | %s |' % (
+    out.append('The paper\'s L-box: a hopper 100 mm wide filled to 500 mm, '
+               'the gate at its foot removed at t = 0, a channel 150 mm high '
+               'and 700 mm long, no-slip walls, the paper\'s material. Each '
+               'column is one run; the default ends at its --tf, the paper\'s '
+               'settings run until the front has stayed at the end wall for '
+               '0.2 s.\n')
+    out.append('| quantity | %s |' % ' | '.join('`%s`' % r['command']
+                                                 for _, r in runs))
+    out.append('|---|%s' % ('---|' * len(runs)))
+
+    def line(name, f):
+        out.append('| %s | %s |' % (name, ' | '.join(f(r) for _, r in runs)))
+    line('particles, dx', lambda r: '%d, %.3g mm' % (
+        r['n_fluid'], 1000 * r['parameters']['dx']))
+    line('viscous step, beta', lambda r: '%s, %.3g' % (
+        r['parameters']['viscous_step'], r['parameters']['beta']))
+    line('dt [s]', lambda r: '%s to %s' % (g3(r['dt_min']), g3(r['dt_max'])))
+    line('steps, time loop', lambda r: '%d, %.0f s' % (r['steps'],
+                                                       r['run_time'] or 0))
+    line('simulated time [s]', lambda r: '%.3g' % r['t_final'])
+    line('front reaches the end of the channel', lambda r: (
         't = %.2f s' % r['end_wall_reached_time']
         if r['end_wall_reached_time'] is not None else 'no'))
-    out.append('| final L-flow value | %.1f mm (%s) |' % (
-        1000 * r['l_flow_final'], 'stopped at %.2f s' % r['stop_time']
-        if r['stopped'] and r['stop_time'] else 'run ended at %.2f s'
-        % r['t_final']))
-    out.append('| 2D arrested estimate (lubrication, same tau_y and area) | '
-               '%.0f mm |' % (1000 * r['lubrication_l_flow']))
-    order = ', then '.join(r['arrival_order'])
-    out.append('| layers leading the front, in order of arrival | %s |'
-               % order)
-    out.append('| share of the run each layer leads | %s |' % ', '.join(
+    line('last L-flow value [mm]', lambda r: '%.0f' % (
+        1000 * r.get('l_flow_last', r['l_flow_final'])))
+    line('time to 500 mm [s]', lambda r: g3(r.get('time_to_500')))
+    line('L-flow speed, 100 to 300 mm [m/s]', lambda r: g3(
+        r.get('l_flow_speed')))
+    line('2D arrested estimate (lubrication, same tau_y and area) [mm]',
+         lambda r: '%.0f' % (1000 * r['lubrication_l_flow']))
+    line('layers leading the front, in order of arrival',
+         lambda r: ', then '.join(r['arrival_order']))
+    line('share of the run each layer leads', lambda r: ', '.join(
         '%s %.0f %%' % (k, 100 * v)
         for k, v in r['front_lead_fraction'].items()))
-    out.append('| stagnation zone: particles of the hopper\'s lower corner '
-               'that moved less than dx | %.2g m^2, %.1f %% of that region |'
-               % (r['stagnation_area'],
-                  100 * r['stagnation_fraction_of_corner']))
-    out.append('| mean downward displacement, within 2 dx of the back wall '
-               '/ all | %.0f mm / %.0f mm |' % (1000 * r['back_wall_mean_drop'],
-                                                1000 * r['mean_drop']))
-    out.append('| particles outside the box | %d |\n' % r['escaped'])
+    line('stagnation zone: particles of the hopper\'s lower corner that '
+         'moved less than dx', lambda r: '%.2g m^2, %.1f %% of that region'
+         % (r['stagnation_area'], 100 * r['stagnation_fraction_of_corner']))
+    line('mean downward displacement, within 2 dx of the back wall / all',
+         lambda r: '%.0f mm / %.0f mm' % (1000 * r['back_wall_mean_drop'],
+                                          1000 * r['mean_drop']))
+    line('particles outside the box', lambda r: '%d' % r['escaped'])
+    out.append('')
     out.append('![L-flow snapshots](figures/l_flow_snapshots.png)')
     out.append('![L-flow pathlines](figures/l_flow_pathlines.png)')
     out.append('![L-flow value](figures/l_flow_value.png)\n')
-    out.append('The arrested estimate assumes a rigid plug; with beta = 0.5 '
-               'the bi-viscosity plug is a fluid of twice the plastic '
-               'viscosity and keeps creeping, and the estimate ignores the '
-               'channel roof, the material left on the hopper walls and '
-               'inertia. The front position of a single run early on is '
-               'chaotic (a change of p within the solver tolerance moves '
-               'it), so early values are no robust observable.\n')
-    out.append(prov(r, 'python benchmarks/validation_bingham.py l_flow') +
-               '\n')
+    out.append('The pictures are of the default run. The arrested estimate '
+               'assumes a rigid plug; with beta = 0.5 the bi-viscosity plug '
+               'is a fluid of twice the plastic viscosity and keeps flowing. '
+               'The estimate ignores the channel roof, the material left on '
+               'the hopper walls and inertia. The front position of a single '
+               'run early on is chaotic (a change of p within the solver '
+               'tolerance moves it), so early values are no robust '
+               'observable.\n')
+    for k, r in runs:
+        out.append(prov(r, 'python benchmarks/validation_bingham.py %s' % k)
+                   + '\n')
 
 
 def l_flow_converged(out):
     d = read_result('lflow_convergence')
     out.append('## L-flow test with the converged settings\n')
-    if not d:
+    if not d or 'default' not in d:
         out.append(STALE % 'python benchmarks/lflow_convergence.py')
         return
-    out.append('The default run (implicit viscous step, the regularisation '
-               'from the fill height (docs/theory.md, S10), dt adaptive up '
-               'to a 0.01 s ceiling) at the paper\'s material, against dx, '
-               'the critical strain rate gamma_c and the dt ceiling, and the '
-               'paper\'s settings (`--paper`). L-flow values in mm; the last '
-               'columns are relative to the finest dx at the same time.\n')
+    out.append('The default run (`isph-bingham run l_flow`: implicit viscous '
+               'step, the regularisation from the fill height (docs/'
+               'theory.md, S10), dt adaptive up to a ceiling) at the paper\'s '
+               'material, against dx, the critical strain rate gamma_c and '
+               'the dt ceiling, and the paper\'s settings (`--paper`). '
+               'L-flow values in mm; "diff" is relative to the reference '
+               'named (the finest dx, the default regularisation, the '
+               'smallest dt) at the same time. The default is `%s`.\n'
+               % d['default'])
     times = [str(t) for t in d['times']]
-    out.append('| case | beta | %s | to 500 mm [s] | L-flow speed [m/s] | '
-               'end wall [s] | steps | time loop [s] | %s |' % (
-                   ' | '.join('t = %s s' % t for t in times),
-                   ' | '.join('vs finest, %s s' % t for t in times)))
-    out.append('|---|---|%s---|---|---|---|---|%s' % (
+    out.append('| case | beta | dt ceiling [s] | %s | to 500 mm [s] | '
+               'L-flow speed [m/s] | steps | time loop [s] | reference | %s |'
+               % (' | '.join('t = %s s' % t for t in times),
+                  ' | '.join('diff, %s s' % t for t in times)))
+    out.append('|---|---|---|%s---|---|---|---|---|%s' % (
         '---|' * len(times), '---|' * len(times)))
     for r in d['rows']:
         at = r['l_flow_at']
-        out.append('| %s | %.3g | %s | %s | %s | %s | %d | %.0f | %s |' % (
-            r['label'], r['beta'], ' | '.join(
-                '%.0f' % (1000 * at[t]) if at[t] is not None else '-'
-                for t in times), g3(r['time_to_500']), g3(r['l_flow_speed']),
-            g3(r['end_wall_reached_time']), r['steps'], r['run_time'],
-            ' | '.join(pct(r['diff_vs_finest'][t])
-                       if r['diff_vs_finest'][t] is not None else '-'
-                       for t in times)))
+        out.append('| %s | %.3g | %s | %s | %s | %s | %d | %.0f | %s | %s |'
+                   % (r['label'], r['beta'], g3(r['dt_max']), ' | '.join(
+                       '%.0f' % (1000 * at[t]) if at[t] is not None else '-'
+                       for t in times), g3(r['time_to_500']),
+                      g3(r['l_flow_speed']), r['steps'], r['run_time'],
+                      r['reference'] if r['reference'] != r['label'] else
+                      '-', ' | '.join(pct(r['diff'][t])
+                                      if r['diff'][t] is not None and
+                                      r['reference'] != r['label'] else '-'
+                                      for t in times)))
     if 'steps_per_second_ratio' in d:
-        out.append('\nThe paper\'s settings take %.0fx more steps per '
-                   'simulated second than the default at the same dx.'
+        out.append('\nThe paper\'s settings take %.1fx more steps per '
+                   'simulated second than the default.'
                    % d['steps_per_second_ratio'])
-    out.append('\nNo case arrests before the end wall: after the first '
-               'seconds the front moves on at a few mm/s for tens of '
-               'seconds, far above the creep that the regularisation allows '
-               '(gamma_c H = 0.1 mm/s; the case ten times stiffer moves the '
-               'same way), so its origin is numerical and not yet found; the '
-               'end-wall time is therefore no converged answer.\n')
+    out.append('\nThe time to 500 mm converges worst: the front passes 500 '
+               'mm slowly, so a small change of its position is a large '
+               'change of that time. Beyond about 10 s none of these runs '
+               'comes to rest: the whole body stays yielded, with a '
+               'particle-scale velocity noise of a few mm/s whose strain '
+               'rate is far above gamma_c, so the front creeps on whatever '
+               'the regularisation (see the closing note of issue 15 for the '
+               'measurement); the default run therefore ends at 10 s.\n')
     out.append('![L-flow convergence](figures/lflow_convergence.png)\n')
     out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
 

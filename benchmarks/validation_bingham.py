@@ -35,7 +35,8 @@ KEYS = {
                'arrival_order', 'first_lead_time', 'front_lead_fraction',
                'stagnation_area', 'stagnation_fraction_of_corner',
                'back_wall_mean_drop', 'mean_drop', 'escaped',
-               'lubrication_l_flow'),
+               'lubrication_l_flow', 'l_flow_last', 'l_flow_final_band',
+               'time_to_500', 'l_flow_speed', 'arrest_law'),
 }
 
 CASES = [
@@ -50,6 +51,7 @@ CASES = [
      ['bingham_collapse.png']),
     ('l_flow', 'l_flow', [], ['l_flow_snapshots.png', 'l_flow_pathlines.png',
                               'l_flow_value.png']),
+    ('l_flow_paper', 'l_flow', ['--paper'], []),
 ]
 
 

@@ -127,3 +127,9 @@ def test_old_names_run_the_renamed_scene_with_a_warning(tmp_path):
     p = run_example('hydrostatic_tank', tmp_path, '--tf', 0.004, '--no-vtk')
     assert "the example 'hydrostatic_tank' is now 'water_at_rest'" in p.stderr
     assert (tmp_path / 'water_at_rest.info').exists()
+
+
+def test_a_given_beta_wins_over_the_scene_regularisation(tmp_path):
+    run_example('l_flow', tmp_path, '--tf', 0.03, '--beta', 0.01, '--no-vtk')
+    reg = results(tmp_path)['parameters']['regularisation']
+    assert reg['beta'] == 0.01 and reg['rule'] == 'given'

@@ -5,15 +5,17 @@ What:      a 2D L-box: a hopper (inner width --hopper-width, 100 mm) filled
            instantly at t = 0, and a horizontal channel (--channel-height
            150 mm, --channel-length 700 mm from the gate) with no-slip walls.
            Concrete: bi-viscosity Bingham, tau_y 150 Pa, eta_p 50 Pa s,
-           rho0 2300 kg/m^3; dx = 6.25 mm gives the paper's 1280 particles
-           (16 x 80).
-Settings:  by default the semi-implicit viscous step, the critical strain
-           rate from the fill height (a plug that deep creeps at most at a
-           tenth of the 1 mm/s stop speed: beta = 3.3e-5 at this material;
-           docs/theory.md) and an adaptive dt that follows the CFL and
-           body-force limits up to a 0.01 s ceiling. --paper gives the
-           paper's own settings: explicit step, beta = 0.5 (a "plug" of
-           viscosity 2 eta_p that never stops), dt = 1e-4 s.
+           rho0 2300 kg/m^3.
+Settings:  by default dx = 8.33 mm (720 particles), the semi-implicit
+           viscous step, the critical strain rate from the fill height (a
+           plug that deep creeps at most at a tenth of the 1 mm/s stop
+           speed: beta = 3.3e-5 at this material; docs/theory.md) and an
+           adaptive dt that follows the CFL and body-force limits up to a
+           2 ms ceiling, for 10 s (beyond, the front moves on by a
+           numerical creep; docs/validation.md). --paper gives the paper's
+           own settings: dx = 6.25 mm (its 1280 particles, 16 x 80),
+           explicit step, beta = 0.5 (a "plug" of viscosity 2 eta_p that
+           never stops), dt = 1e-4 s.
 Reference: the paper's qualitative findings (little vertical motion near the
            back wall, a stagnation zone at the lower corner of the hopper,
            the front fed by the lower, then middle, then upper layer), and
@@ -64,14 +66,19 @@ class LFlow(ISPHApp):
     # 0.2-0.6 MPa near the hopper walls that threw particles out of the box
     # (8.8 m/s at t = 0.09 s). 0.015 keeps the tank's correction time
     # dt / gamma = 6.7 ms (max speed 1.1 m/s over the first 0.25 s).
-    scheme_defaults = dict(dx=0.00625, rho0=2300.0, tau_y=150.0, eta_p=50.0,
-                           ppe_relax=0.015, viscous_step='implicit')
-    #: the converged settings: an implicit viscous step whose dt follows
-    #: the CFL and body-force limits up to this ceiling (docs/validation.md,
-    #: the dt chart), the regularisation from the scene's depth
-    solver_defaults = dict(dt=0.01, tf=60.0, pfreq=200)
-    #: --paper: the paper's explicit step, beta = 0.5 and dt = 1e-4 s
-    PAPER = dict(viscous_step='explicit', beta=0.5)
+    # the converged settings (docs/validation.md, "L-flow test with the
+    # converged settings"): dx = 100/12 mm is the coarsest whose L-flow
+    # values are within 2 % of the finer dx = 6.25 mm; an implicit viscous
+    # step whose dt follows the CFL and body-force limits up to a 2 ms
+    # ceiling, the largest within 1 % of the smallest dt charted; the
+    # regularisation from the scene's depth (height_scale)
+    scheme_defaults = dict(dx=0.1 / 12, rho0=2300.0, tau_y=150.0,
+                           eta_p=50.0, ppe_relax=0.015,
+                           viscous_step='implicit')
+    solver_defaults = dict(dt=2e-3, tf=10.0, pfreq=250)
+    #: --paper: the paper's explicit step, beta = 0.5, dt = 1e-4 s and its
+    #: 1280 particles
+    PAPER = dict(viscous_step='explicit', beta=0.5, dx=0.00625)
     PAPER_SOLVER = dict(dt=1e-4, tf=10.0, pfreq=2000)
     tracks_front = True
     front_end_wall = True
@@ -109,13 +116,12 @@ class LFlow(ISPHApp):
                              'height %g m' % (self.hc, self.hh))
         require_min('--tracer-every', self.tr_every, 1, strict=False)
         require_min('--tracers', self.ntr, 0, strict=False)
-        # blocked at the end wall: the front particle's centre is there
-        self.front.end = self.wh + self.lc - 0.5 * self.dx
         self.tracers = []         # (t, pid..., x..., y...) rows
 
     def scheme_overrides(self):
         if not self.paper:
             return {}
+        self.scheme.regularisation_rule = "--paper: the paper's beta = 0.5"
         return {k: v for k, v in self.PAPER.items()
                 if getattr(self.options, k, None) is None}
 
@@ -132,6 +138,9 @@ class LFlow(ISPHApp):
         return float(np.sqrt(2 * self.g * self.hf))
 
     def create_particles(self):
+        # blocked at the end wall: the front particle's centre is there
+        # (here: dx is final once the scheme is configured, --paper's too)
+        self.front.end = self.wh + self.lc - 0.5 * self.dx
         fluid, boundary, wall = l_box(self.wh, self.hh, self.hf, self.hc,
                                       self.lc, self.dx, self.rho0, self.hdx,
                                       self.dim)
