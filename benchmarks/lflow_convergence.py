@@ -56,8 +56,10 @@ def cases(tf, paper):
 
 
 def summarise(label, meta, args, r):
-    t, lf = np.array(r['time']), np.array(r['l_flow'])
-    at = {str(T): (float(np.interp(T, t, lf)) if T <= t[-1] else None)
+    # the series is every 50th step: end it with the last value
+    t = np.append(r['time'], r['t_final'])
+    lf = np.append(r['l_flow'], r['l_flow_last'])
+    at = {str(T): (float(np.interp(T, t, lf)) if T <= t[-1] + 1e-6 else None)
           for T in TIMES}
     m = r['monitor']
     return dict(label=label, command='isph-bingham run l_flow ' +
