@@ -403,7 +403,7 @@ def vtk(out):
 README = os.path.join(ROOT, 'README.md')
 EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('l_flow', 'the paper\'s L-box, a concrete column released into a '
-     'channel, until the front stops', 'the paper\'s findings; 2D arrested '
+     'channel, 10 s', 'the paper\'s findings; 2D arrested '
      'runout', ('lflow_convergence', 'dx 8.33 mm')),
     ('bingham_poiseuille', 'periodic channel, body force', 'exact ideal-'
      'Bingham and bi-viscosity profiles', ('validation_bingham',

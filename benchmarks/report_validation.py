@@ -359,7 +359,7 @@ def l_flow_converged(out):
                'smallest dt) at the same time. The default is `%s`.\n'
                % d['default'])
     times = [str(t) for t in d['times']]
-    out.append('| case | beta | dt ceiling [s] | %s | to 500 mm [s] | '
+    out.append('| case | beta | largest dt [s] | %s | to 500 mm [s] | '
                'L-flow speed [m/s] | steps | time loop [s] | reference | %s |'
                % (' | '.join('t = %s s' % t for t in times),
                   ' | '.join('diff, %s s' % t for t in times)))
@@ -383,14 +383,44 @@ def l_flow_converged(out):
                    % d['steps_per_second_ratio'])
     out.append('\nThe time to 500 mm converges worst: the front passes 500 '
                'mm slowly, so a small change of its position is a large '
-               'change of that time. Beyond about 10 s none of these runs '
-               'comes to rest: the whole body stays yielded, with a '
-               'particle-scale velocity noise of a few mm/s whose strain '
-               'rate is far above gamma_c, so the front creeps on whatever '
-               'the regularisation (see the closing note of issue 15 for the '
-               'measurement); the default run therefore ends at 10 s.\n')
+               'change of that time. Early front positions of single runs '
+               'scatter by about a percent (a change of p within the solver '
+               'tolerance moves them), so differences of that size at 2 s '
+               'are not a trend.\n')
+    creep(out)
     out.append('![L-flow convergence](figures/lflow_convergence.png)\n')
     out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
+
+
+def creep(out):
+    d = read_result('lflow_creep')
+    if not d:
+        out.append(STALE % 'python benchmarks/lflow_creep.py')
+        return
+    out.append('Beyond about 10 s none of these runs comes to rest. '
+               '`python benchmarks/lflow_creep.py` runs the L-flow at dx = '
+               '%.3g mm to %g s and looks at the material in its second '
+               'half:\n' % (1000 * d['dx'], d['tf']))
+    out.append('| case | gamma_c [1/s] | yielded fraction | median sqrt(Pi) '
+               '[1/s] | median speed [mm/s] | front speed, last quarter '
+               '[mm/s] |')
+    out.append('|---|---|---|---|---|---|')
+    for c in d['cases']:
+        late = c['late']
+        rng = (lambda k, f=1.0: '%.3g to %.3g' % (
+            f * min(r[k] for r in late), f * max(r[k] for r in late)))
+        out.append('| %s | %.3g | %s | %s | %s | %.2g |' % (
+            c['label'], c['gamma_c'], rng('yielded_fraction'),
+            rng('median_strain_rate'), rng('median_speed', 1e3),
+            1e3 * c['front_speed_last_quarter']))
+    out.append('\nA material at rest would be unyielded nearly everywhere. '
+               'Here nearly every particle is yielded, at strain rates far '
+               'above gamma_c and whatever gamma_c is: the particles carry '
+               'a velocity noise whose strain rate keeps the material '
+               'yielded, so the front creeps on. The regularisation is not '
+               'what stops the arrest; the noise floor of the scheme '
+               'is.\n')
+    out.append(prov(d, 'python benchmarks/lflow_creep.py') + '\n')
 
 
 def long_runs(out):
