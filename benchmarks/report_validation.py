@@ -392,6 +392,42 @@ def l_flow_converged(out):
     out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
 
 
+def materials(out):
+    d = read_result('lflow_materials')
+    out.append('## L-flow over a grid of concretes, with the defaults\n')
+    if not d:
+        out.append(STALE % 'python benchmarks/lflow_materials.py')
+        return
+    out.append('`python benchmarks/lflow_materials.py`: every cell is '
+               '`isph-bingham run l_flow --tau-y T --eta-p E --rho0 R` with '
+               'all else at its default. "ended": at the end wall, '
+               'arrested (the stop rule), or at --tf (still moving).\n')
+    out.append('| tau_y [Pa] | eta_p [Pa s] | rho0 [kg/m^3] | ended | t [s] '
+               '| last L-flow value [mm] | 2D arrested estimate [mm] | '
+               'particles outside | steps | time loop [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        if r['returncode'] != 0:
+            out.append('| %g | %g | %g | failed: %s | | | | | | |' % (
+                r['tau_y'], r['eta_p'], r['rho0'], ' '.join(r['error'])))
+            continue
+        out.append('| %g | %g | %g | %s | %.3g | %.0f | %.0f | %d | %d | '
+                   '%.0f |' % (r['tau_y'], r['eta_p'], r['rho0'], r['ended'],
+                               r['t_final'], 1000 * r['l_flow_last'],
+                               1000 * r['lubrication_l_flow'], r['escaped'],
+                               r['steps'], r['run_time']))
+    n = len(d['rows'])
+    ok = sum(r['returncode'] == 0 and r['escaped'] == 0 for r in d['rows'])
+    wall = sum(r.get('ended') == 'end wall' for r in d['rows'])
+    rest = sum(r.get('ended') == 'arrested' for r in d['rows'])
+    out.append('\n%d of %d cells run to their end without losing a '
+               'particle; %d reach the end wall, %d arrest, and the others '
+               'are still moving at --tf (the creep of the section '
+               'above).\n'
+               % (ok, n, wall, rest))
+    out.append(prov(d, 'python benchmarks/lflow_materials.py') + '\n')
+
+
 def creep(out):
     d = read_result('lflow_creep')
     if not d:
@@ -510,6 +546,6 @@ def build():
            'benchmarks/; each section names the command and the commit '
            'that made it. All runs are serial.', '']
     for part in (tank, dam_break, operators, poiseuille, collapse, l_flow,
-                 l_flow_converged, long_runs, stability, faults):
+                 l_flow_converged, materials, long_runs, stability, faults):
         part(out)
     return out
