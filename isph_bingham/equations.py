@@ -14,7 +14,7 @@ volume is ``V_j = m_j / rho_j``. Solid (``boundary`` and ``wall``) arrays hold
 their no-slip *ghost* velocity in ``u, v, w``; the walls themselves are at
 rest.
 """
-from math import fabs  # noqa: F401 (compiled code uses libc's fabs)
+from math import fabs, sqrt  # noqa: F401 (compiled code uses libc's)
 
 from compyle.api import declare
 from pysph.sph.equation import Equation
@@ -30,34 +30,70 @@ from .rheology import (biviscosity_viscosity, biviscosity_yielded,
 class GhostVelocity(Equation):
     r"""**No-slip ghost velocity of a solid particle**
 
-    The velocity of the fluid, Shepard-interpolated to the solid particle, is
-    mirrored so that the interpolated velocity vanishes on the wall surface
-    (Eq. (22) in [Adami2012], wall at rest):
+    The velocity of the fluid, Shepard-interpolated to the solid particle,
+    :math:`\tilde{\mathbf{u}}_w = \sum_f \mathbf{u}_f W_{wf} / \sum_f
+    W_{wf}`, is mirrored so that the velocity vanishes on the wall surface
+    (Eq. (22) in [Adami2012], wall at rest): :math:`\mathbf{u}_w =
+    -\tilde{\mathbf{u}}_w`.
+
+    That mirror assumes the interpolated fluid velocity sits as far inside
+    the fluid as the solid particle sits inside the wall; it sits deeper
+    (the Shepard-weighted fluid position :math:`\tilde{\mathbf{x}}_w` is at
+    least dx/2 from the surface), so the mirror overstates the wall shear
+    by a first-order error. With ``extrapolate = 1`` the velocity is
+    extrapolated linearly through the surface instead (Morris et al. 1997,
+    with the solid particle's own distance to the surface ``wdist`` from
+    the geometry):
 
     .. math::
-        \mathbf{u}_w = -\frac{\sum_f \mathbf{u}_f W_{wf}}{\sum_f W_{wf}}
+        \mathbf{u}_w = -\frac{d_w}{\tilde{d}_f}\tilde{\mathbf{u}}_w,
+        \qquad \tilde{d}_f = \max(|\tilde{\mathbf{x}}_w - \mathbf{x}_w|
+        - d_w,\ d_w / \mathrm{cap})
 
-    Solid particles with no fluid neighbour get zero velocity.
-    Requires ``wsum`` on the destination.
+    (``cap`` bounds the factor where fluid touches the wall). Solid
+    particles with no fluid neighbour get zero velocity. Requires
+    ``wsum``, ``xf`` (stride 3) and ``wdist`` on the destination.
     """
 
-    def initialize(self, d_idx, d_u, d_v, d_w, d_wsum):
+    def __init__(self, dest, sources, extrapolate=0, cap=4.0):
+        self.extrapolate = extrapolate
+        self.cap = cap
+        super().__init__(dest, sources)
+
+    def initialize(self, d_idx, d_u, d_v, d_w, d_wsum, d_xf):
         d_u[d_idx] = 0.0
         d_v[d_idx] = 0.0
         d_w[d_idx] = 0.0
         d_wsum[d_idx] = 0.0
+        d_xf[3 * d_idx] = 0.0
+        d_xf[3 * d_idx + 1] = 0.0
+        d_xf[3 * d_idx + 2] = 0.0
 
-    def loop(self, d_idx, s_idx, d_u, d_v, d_w, d_wsum, s_u, s_v, s_w, WIJ):
+    def loop(self, d_idx, s_idx, d_u, d_v, d_w, d_wsum, d_xf, s_u, s_v, s_w,
+             XIJ, WIJ):
         d_u[d_idx] += s_u[s_idx] * WIJ
         d_v[d_idx] += s_v[s_idx] * WIJ
         d_w[d_idx] += s_w[s_idx] * WIJ
         d_wsum[d_idx] += WIJ
+        # x_f - x_w = -XIJ
+        d_xf[3 * d_idx] -= XIJ[0] * WIJ
+        d_xf[3 * d_idx + 1] -= XIJ[1] * WIJ
+        d_xf[3 * d_idx + 2] -= XIJ[2] * WIJ
 
-    def post_loop(self, d_idx, d_u, d_v, d_w, d_wsum):
+    def post_loop(self, d_idx, d_u, d_v, d_w, d_wsum, d_xf, d_wdist):
+        fac = 1.0
         if d_wsum[d_idx] > 1e-12:
-            d_u[d_idx] = -d_u[d_idx] / d_wsum[d_idx]
-            d_v[d_idx] = -d_v[d_idx] / d_wsum[d_idx]
-            d_w[d_idx] = -d_w[d_idx] / d_wsum[d_idx]
+            if self.extrapolate == 1 and d_wdist[d_idx] > 0.0:
+                dx = d_xf[3 * d_idx] / d_wsum[d_idx]
+                dy = d_xf[3 * d_idx + 1] / d_wsum[d_idx]
+                dz = d_xf[3 * d_idx + 2] / d_wsum[d_idx]
+                dfl = sqrt(dx * dx + dy * dy + dz * dz) - d_wdist[d_idx]
+                if dfl < d_wdist[d_idx] / self.cap:
+                    dfl = d_wdist[d_idx] / self.cap
+                fac = d_wdist[d_idx] / dfl
+            d_u[d_idx] = -fac * d_u[d_idx] / d_wsum[d_idx]
+            d_v[d_idx] = -fac * d_v[d_idx] / d_wsum[d_idx]
+            d_w[d_idx] = -fac * d_w[d_idx] / d_wsum[d_idx]
 
 
 # ---------------------------------------------------------------------------

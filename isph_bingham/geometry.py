@@ -38,7 +38,10 @@ def box_distance(points, box):
 
 
 def solid_layers(interior, dx, nlayers, clip):
-    """(boundary_xy, wall_xy) around the union of boxes ``interior``.
+    """(boundary_xy, wall_xy, boundary_d, wall_d) around the union of boxes
+    ``interior``: coordinates, and each point's distance to the interior
+    (the wall surface; Chebyshev, so a corner point counts its larger
+    offset).
 
     ``clip`` = (lo, hi) bounds the solid lattice (an open top is made by an
     interior box reaching above ``clip``'s top).
@@ -49,7 +52,7 @@ def solid_layers(interior, dx, nlayers, clip):
     d = np.min([box_distance(pts, b) for b in interior], axis=0)
     bnd = (d > 0) & (d < dx)
     wall = (d >= dx) & (d < nlayers * dx)
-    return [c[bnd] for c in pts], [c[wall] for c in pts]
+    return [c[bnd] for c in pts], [c[wall] for c in pts], d[bnd], d[wall]
 
 
 def make_array(name, coords, dx, rho0, hdx, dim, **extra):
@@ -90,15 +93,17 @@ def container(interior, clip, dx, hdx, dim=2, depth=None, top=None):
     union of the 2D section boxes ``interior`` [(lo, hi), ...], clipped to
     the section box ``clip`` and, in 3D, extruded to [0, depth] along z
     (side walls included). Solid points above ``top`` (an open top whose
-    walls end there) are dropped. Returns (boundary coords, wall coords)."""
+    walls end there) are dropped. Returns (boundary coords, wall coords,
+    boundary distances, wall distances to the wall surface)."""
     nl = wall_layers(hdx)
     boxes = [_extrude(lo, hi, dim, depth) for lo, hi in interior]
     clip = _extrude(clip[0], clip[1], dim, depth)
-    bnd, wall = solid_layers(boxes, dx, nl, clip)
+    bnd, wall, db, dw = solid_layers(boxes, dx, nl, clip)
     if top is not None:
-        bnd = [c[bnd[1] <= top] for c in bnd]
-        wall = [c[wall[1] <= top] for c in wall]
-    return bnd, wall
+        kb, kw = bnd[1] <= top, wall[1] <= top
+        bnd, db = [c[kb] for c in bnd], db[kb]
+        wall, dw = [c[kw] for c in wall], dw[kw]
+    return bnd, wall, db, dw
 
 
 def tank(fluid_width, fluid_height, tank_width, tank_height, dx, rho0, hdx,
@@ -118,12 +123,12 @@ def tank(fluid_width, fluid_height, tank_width, tank_height, dx, rho0, hdx,
     nl = wall_layers(hdx)
     lo, hi = _extrude([0.0, 0.0], [fluid_width, fluid_height], dim, depth)
     fcoords = lattice(lo, hi, dx)
-    bc, wc = container([([0.0, 0.0], [tank_width, tank_height + 10 * nl * dx])],
-                       ([0.0, 0.0], [tank_width, tank_height]), dx, hdx, dim,
-                       depth)
+    bc, wc, db, dw = container(
+        [([0.0, 0.0], [tank_width, tank_height + 10 * nl * dx])],
+        ([0.0, 0.0], [tank_width, tank_height]), dx, hdx, dim, depth)
     fluid = make_array('fluid', fcoords, dx, rho0, hdx, dim)
-    boundary = make_array('boundary', bc, dx, rho0, hdx, dim)
-    wall = make_array('wall', wc, dx, rho0, hdx, dim)
+    boundary = make_array('boundary', bc, dx, rho0, hdx, dim, wdist=db)
+    wall = make_array('wall', wc, dx, rho0, hdx, dim, wdist=dw)
     return fluid, boundary, wall
 
 
@@ -147,14 +152,15 @@ def l_box(hopper_width, hopper_height, fill_height, channel_height,
     L = hopper_width + channel_length
     interior = [([0.0, 0.0], [hopper_width, hopper_height + 10 * nl * dx]),
                 ([0.0, 0.0], [L, channel_height])]
-    bc, wc = container(interior, ([0.0, 0.0], [L, hopper_height]), dx, hdx,
-                       dim, depth, top=hopper_height + nl * dx)
+    bc, wc, db, dw = container(interior, ([0.0, 0.0], [L, hopper_height]),
+                               dx, hdx, dim, depth,
+                               top=hopper_height + nl * dx)
     lo, hi = _extrude([0.0, 0.0], [hopper_width, fill_height], dim, depth)
     fc = lattice(lo, hi, dx)
     layer = np.minimum((3 * fc[1] / fill_height).astype(int), 2).astype(float)
     fluid = make_array('fluid', fc, dx, rho0, hdx, dim, layer=layer)
-    return (fluid, make_array('boundary', bc, dx, rho0, hdx, dim),
-            make_array('wall', wc, dx, rho0, hdx, dim))
+    return (fluid, make_array('boundary', bc, dx, rho0, hdx, dim, wdist=db),
+            make_array('wall', wc, dx, rho0, hdx, dim, wdist=dw))
 
 
 def channel(half_width, length, dx, rho0, hdx, dim=2, depth=None):
@@ -175,10 +181,13 @@ def channel(half_width, length, dx, rho0, hdx, dim=2, depth=None):
     top = lattice([0.0, H] + ext, [length, H + nl * dx] + top_ext, dx)
     sc = [np.concatenate([b, t]) for b, t in zip(bot, top)]
     first = np.abs(np.abs(sc[1]) - (H + 0.5 * dx)) < 1e-9 * dx + 1e-12
+    # distance of each solid particle to the wall surface |y| = H
+    wd = np.abs(sc[1]) - H
     return (make_array('fluid', fc, dx, rho0, hdx, dim),
             make_array('boundary', [c[first] for c in sc], dx, rho0, hdx,
-                       dim),
-            make_array('wall', [c[~first] for c in sc], dx, rho0, hdx, dim))
+                       dim, wdist=wd[first]),
+            make_array('wall', [c[~first] for c in sc], dx, rho0, hdx, dim,
+                       wdist=wd[~first]))
 
 
 def cone(bottom_radius, top_radius, height, plate_radius, dx, rho0, hdx,
@@ -214,7 +223,9 @@ def cone(bottom_radius, top_radius, height, plate_radius, dx, rho0, hdx,
     hi = [P + nl * dx, 0.0] + ([] if dim == 2 else [P + nl * dx])
     sc = lattice(lo, hi, dx)
     first = sc[1] > -dx
+    wd = -sc[1]                      # below the plate's surface y = 0
     return (make_array('fluid', fc, dx, rho0, hdx, dim),
             make_array('boundary', [c[first] for c in sc], dx, rho0, hdx,
-                       dim),
-            make_array('wall', [c[~first] for c in sc], dx, rho0, hdx, dim))
+                       dim, wdist=wd[first]),
+            make_array('wall', [c[~first] for c in sc], dx, rho0, hdx, dim,
+                       wdist=wd[~first]))

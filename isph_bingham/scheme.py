@@ -50,6 +50,12 @@ PARAMETERS = {
                           'part of div(2 eta D), (grad u)^T grad eta, from '
                           'the current velocities (without it the step is '
                           'div(eta grad u) only)', None),
+    'wall_velocity': (str, 'mirror', '-',
+                      'no-slip ghost velocity of the solid particles: mirror '
+                      '(Adami et al. 2012, the Shepard-averaged fluid '
+                      'velocity, negated) or extrapolate (linear through the '
+                      'wall surface, Morris et al. 1997)',
+                      ('mirror', 'extrapolate')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
     'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: mdiccg below 5e4 '
@@ -312,8 +318,10 @@ class ISPHBinghamScheme(Scheme):
         if self.viscous_step != 'none' and self.solids:
             viscous.append(Group(
                 name='ghost_velocity', real=not self.periodic,
-                equations=[eq.GhostVelocity(dest=s, sources=self.fluids)
-                           for s in self.solids]))
+                equations=[eq.GhostVelocity(
+                    dest=s, sources=self.fluids,
+                    extrapolate=int(self.wall_velocity == 'extrapolate'))
+                    for s in self.solids]))
         if self.laplacian:
             # constant viscosity: one pass gives viscous term + gravity
             viscous.append(Group(name='viscous_laplacian', equations=[
@@ -427,6 +435,8 @@ class ISPHBinghamScheme(Scheme):
                 props += ppe_props
             elif pa.name in self.boundaries:
                 props += ppe_props
+            if pa.name in self.solids:
+                props += [{'name': 'xf', 'stride': 3}, 'wdist']
             self._ensure_properties(pa, props, clean)
             if 'n_ref' in pa.properties:
                 # fluid: n0; solids: recorded at the first evaluation

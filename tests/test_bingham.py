@@ -1,7 +1,7 @@
 """Verification of the Bingham scenes against exact solutions.
 
 Poiseuille: exact bi-viscosity profile, >= 20 particles across H, steady
-state; limits from the issue (2 % L2 relative to the centre-line speed,
+state; limits from the issues (1 % L2 relative to the centre-line speed,
 yield surface within one dx). Collapse: lubrication-theory runout within
 10 %, front speed below 1 mm/s. The implicit viscous step runs a stiff plug
 (beta = 0.01, eta_0 = 51 eta_p) at the paper's dt = 1e-4 s, which the
@@ -17,7 +17,10 @@ def test_poiseuille_matches_the_exact_biviscosity_profile(tmp_path):
     run_example('bingham_poiseuille', tmp_path)
     r = results(tmp_path)
     assert r['H_over_dx'] >= 20 and r['parameters']['beta'] == 0.5
-    assert r['profile_error_biviscosity'] < 0.02, r['profile_error_biviscosity']
+    # 0.57 % with the extrapolated wall velocity, 1.04 % with the mirror
+    # (--wall-velocity mirror), whose Shepard average lies too deep
+    assert r['parameters']['wall_velocity'] == 'extrapolate'
+    assert r['profile_error_biviscosity'] < 0.01, r['profile_error_biviscosity']
     assert r['yield_surface_error_over_dx'] < 1.0, r
     # the pseudo-plug is not the ideal plug: the error against ideal
     # Bingham must be large at beta = 0.5 (tau_c = 2 tau_y)

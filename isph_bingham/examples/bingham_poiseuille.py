@@ -16,6 +16,9 @@ Cost:      defaults: 20 particles across H, semi-implicit viscous step,
            past each other, and a stronger density correction turns that
            into velocity noise; Fickian particle shifting (--shift 2) keeps
            the lattice regular (without it the velocity noise grows).
+           The wall velocity is extrapolated through the wall surface
+           (--wall-velocity extrapolate): the mirror that the other scenes
+           use overstates the wall shear by a first-order error.
            Measured in docs/validation.md.
 Run:       isph-bingham run bingham_poiseuille [--beta 0.01] [--viscous-step explicit]
 Results:   results.json (profile_error_biviscosity, profile_error_bingham,
@@ -60,7 +63,7 @@ class BinghamPoiseuille(ISPHApp):
     gravity = None
     scheme_defaults = dict(dx=0.0025, rho0=2300.0, tau_y=20.0, eta_p=5.0,
                            beta=0.5, viscous_step='implicit', ppe_relax=0.01,
-                           shift=2.0)
+                           shift=2.0, wall_velocity='extrapolate')
     solver_defaults = dict(dt=0.01, tf=5.0, pfreq=100)
 
     def add_scene_options(self, group):
