@@ -7,6 +7,8 @@ Called by ``python benchmarks/report.py``.
 """
 from common import read_result
 
+from isph_bingham.verify import fitted_order
+
 STALE = ('**Stale:** this JSON records no commit (it was made before '
          'the benchmarks recorded their provenance); rerun `%s`.')
 
@@ -194,8 +196,11 @@ def poiseuille(out):
     out.append('\nThe bi-viscosity law switches at tau = tau_y (1 + 2 beta): '
                'at beta = 0.5 the pseudo-plug is wide and the profile far '
                'from the ideal Bingham one; as beta falls the two exact '
-               'profiles approach each other. The tests assert the limits of '
-               'the default run (2 % L2, yield surface within one dx).\n')
+               'profiles approach each other. The scene extrapolates the '
+               'wall velocity through the wall surface (`--wall-velocity '
+               'extrapolate`, docs/theory.md S11). The tests assert the '
+               'limits of the default run (1 % L2, yield surface within one '
+               'dx).\n')
     for k in ('poiseuille_beta0.5', 'poiseuille_beta0.01'):
         if k in vb:
             out.append('![%s](figures/bingham_poiseuille_%s.png)' % (k, k))
@@ -213,11 +218,18 @@ def poiseuille(out):
         res = sorted({r['H_over_dx'] for r in rows})
         out.append('| beta | %s |' % ' | '.join('H/dx = %g' % h for h in res))
         out.append('|---|%s' % ('---|' * len(res)))
+        out[-2] = out[-2] + ' fitted order |'
+        out[-1] = out[-1] + '---|'
         for beta in sorted({r['beta'] for r in rows}, reverse=True):
             cell = {r['H_over_dx']: r['error'] for r in rows
                     if r['beta'] == beta}
-            out.append('| %g | %s |' % (beta, ' | '.join(
-                pct(cell.get(h)) for h in res)))
+            hs = [h for h in res if cell.get(h)]
+            order = (fitted_order([1.0 / h for h in hs],
+                                  [cell[h] for h in hs])
+                     if len(hs) >= 3 else None)
+            out.append('| %g | %s | %s |' % (beta, ' | '.join(
+                pct(cell.get(h)) for h in res),
+                '%.2f' % order if order is not None else '-'))
         out.append('\n' + prov(bc, 'python benchmarks/bingham_cost.py') +
                    '\n')
 
