@@ -404,6 +404,37 @@ def l_flow_converged(out):
     out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
 
 
+def tau_sweep(out):
+    d = read_result('lflow_tau_sweep')
+    out.append('## L-flow: a sweep of the yield stress\n')
+    if not d:
+        out.append(STALE % 'python benchmarks/lflow_tau_sweep.py')
+        return
+    out.append('`python benchmarks/lflow_tau_sweep.py`: the default L-flow '
+               '(eta_p = 50 Pa s, rho0 = 2300) at each tau_y, against the 2D '
+               'arrested estimate for the same area (lubrication; the '
+               'channel ends at %.0f mm).\n' % (1000 * d['channel_length']))
+    out.append('| tau_y [Pa] | t [s] | L-flow value [mm] | arrested estimate '
+               '[mm] | value / estimate | front speed at the end [mm/s] | '
+               'end wall reached | particles outside |')
+    out.append('|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %g | %.3g | %.0f | %.0f | %.2f | %.2g | %s | %d |' % (
+            r['tau_y'], r['t_final'], 1000 * r['l_flow_last'],
+            1000 * r['lubrication_l_flow'],
+            r['l_flow_last'] / r['lubrication_l_flow'],
+            1000 * r['front_speed_final'],
+            'at %.2f s' % r['end_wall_reached_time']
+            if r['end_wall_reached_time'] is not None else 'no',
+            r['escaped']))
+    out.append('\nEvery front is still moving at the end of the run and '
+               'short of its estimate; where each would stop is not '
+               'answered while the creep measured under "L-flow test with '
+               'the converged settings" lasts.\n')
+    out.append('![tau_y sweep](figures/lflow_tau_sweep.png)\n')
+    out.append(prov(d, 'python benchmarks/lflow_tau_sweep.py') + '\n')
+
+
 def materials(out):
     d = read_result('lflow_materials')
     out.append('## L-flow over a grid of concretes, with the defaults\n')
@@ -434,8 +465,8 @@ def materials(out):
     rest = sum(r.get('ended') == 'arrested' for r in d['rows'])
     out.append('\n%d of %d cells run to their end without losing a '
                'particle; %d reach the end wall, %d arrest, and the others '
-               'are still moving at --tf (the creep of the section '
-               'above).\n'
+               'are still moving at --tf (the creep measured under "L-flow '
+               'test with the converged settings").\n'
                % (ok, n, wall, rest))
     out.append(prov(d, 'python benchmarks/lflow_materials.py') + '\n')
 
@@ -558,6 +589,7 @@ def build():
            'benchmarks/; each section names the command and the commit '
            'that made it. All runs are serial.', '']
     for part in (tank, dam_break, operators, poiseuille, collapse, l_flow,
-                 l_flow_converged, materials, long_runs, stability, faults):
+                 l_flow_converged, tau_sweep, materials, long_runs, stability,
+                 faults):
         part(out)
     return out
