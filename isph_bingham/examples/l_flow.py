@@ -197,8 +197,10 @@ class LFlow(ISPHApp):
         # the answer: where the front comes to rest (from the late
         # history), the end wall, or, with no estimate, the last value
         if arrest.get('final') is not None:
-            final = arrest['final'] - self.wh
-            band = [b - self.wh for b in arrest['band']]
+            # the front cannot pass the end wall: a fit that would is
+            # bounded there
+            final = min(arrest['final'] - self.wh, self.lc)
+            band = [min(b - self.wh, self.lc) for b in arrest['band']]
         else:
             final, band = float(lf[-1]), None
         at_end = lf >= self.lc - 0.5 * self.dx
