@@ -7,8 +7,11 @@
   configured (nothing compiled), so benchmarks read a scene's defaults,
   h, time-step limits and velocity scale from the scene and the scheme
   instead of typing them again;
+- :func:`run_many` runs one scene over several argument lists, a few at
+  a time;
 - :func:`write_result` writes a benchmark's JSON with the commit, the
-  command and the machine that made it (:func:`provenance`).
+  command and the machine that made it (:func:`provenance`);
+  :func:`save_figure` writes its chart into docs/figures.
 """
 import json
 import os
@@ -45,6 +48,27 @@ def run_scene(name, args, out, env=None, check=True):
         raise RuntimeError('%s failed (%d): %s' % (
             scene_command(name, args), p.returncode, p.stderr.strip()))
     return read_results(out), p
+
+
+def run_many(name, arg_lists, tmp, jobs=2, check=True):
+    """Run scene ``name`` once per argument list in ``arg_lists``,
+    ``jobs`` at a time, each into its own directory under ``tmp``;
+    [(results or None, CompletedProcess)] in the order given."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one(k):
+        return run_scene(name, arg_lists[k], os.path.join(tmp, 'c%d' % k),
+                         check=check)
+    with ThreadPoolExecutor(jobs) as pool:
+        return list(pool.map(one, range(len(arg_lists))))
+
+
+def save_figure(fig, name, dpi=100):
+    """docs/figures/NAME of the matplotlib figure ``fig``, then close it."""
+    import matplotlib.pyplot as plt
+    os.makedirs(FIGURES, exist_ok=True)
+    fig.savefig(os.path.join(FIGURES, name), dpi=dpi)
+    plt.close(fig)
 
 
 def git(*args):

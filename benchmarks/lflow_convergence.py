@@ -21,30 +21,26 @@ the smallest dt). Writes benchmarks/results/lflow_convergence.json and
 docs/figures/lflow_convergence.png.
 """
 import argparse
-import os
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-from common import FIGURES, run_scene, write_result
+from common import run_many, save_figure, scene, write_result
 
 DX = (0.0125, 0.1 / 12, 0.00625)
 DX_DEFAULT = 0.1 / 12
 TIMES = (2.0, 5.0, 10.0)
 CEILINGS = (1e-3, 5e-3, 1e-2)
-#: the default beta at the paper's material (rheology.scale_rate, S10)
-BETA_DEFAULT = 0.1 * 1e-3 / 0.5 * 50.0 / (2 * 150.0)
-
-
 def cases(tf, paper):
+    # the default beta at the paper's material (rheology.scale_rate, S10)
+    beta = scene('l_flow').scheme.beta
     base = ['--tf', str(tf), '--no-vtk', '--pfreq', '100000']
     out = [('dx %.3g mm' % (1000 * dx), dict(dx=dx, kind='dx'),
             base + ['--dx', repr(dx)]) for dx in DX]
     for label, factor in (('stiffer x10', 0.1), ('softer x10', 10.0)):
         out.append(('gamma_c %s' % label,
                     dict(dx=DX_DEFAULT, kind='regularisation', factor=factor),
-                    base + ['--beta', repr(BETA_DEFAULT * factor)]))
+                    base + ['--beta', repr(beta * factor)]))
     for c in CEILINGS:
         out.append(('dt ceiling %g s' % c, dict(dx=DX_DEFAULT, kind='dt',
                                                 ceiling=c),
@@ -84,21 +80,16 @@ def main():
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_lflow_conv_')
     todo = cases(a.tf, a.paper)
-
-    def one(k):
-        label, meta, args = todo[k]
-        r = run_scene('l_flow', args, os.path.join(tmp, 'c%d' % k))[0]
-        return summarise(label, meta, args, r)
     # the longest (the paper's) first, so the others share the other core
     order = sorted(range(len(todo)), key=lambda k: todo[k][1]['kind'] !=
                    'paper')
-    with ThreadPoolExecutor(a.jobs) as pool:
-        rows = dict(zip(order, pool.map(one, order)))
-    rows = [rows[k] for k in range(len(todo))]
-    res = dict(rows=rows, cases={r['label']: r for r in rows},
-               times=list(TIMES), beta_default_at_paper=BETA_DEFAULT)
+    runs = run_many('l_flow', [todo[k][2] for k in order], tmp, a.jobs)
+    done = {k: summarise(*todo[k], r) for k, (r, _) in zip(order, runs)}
+    rows = [done[k] for k in range(len(todo))]
     default = [r for r in rows if r['kind'] == 'dx' and
                r['dx'] == DX_DEFAULT][0]
+    res = dict(rows=rows, cases={r['label']: r for r in rows},
+               times=list(TIMES), beta_default_at_paper=default['beta'])
     finest = [r for r in rows if r['kind'] == 'dx'][-1]
     dts = [r for r in rows if r['kind'] == 'dt'] + [default]
     smallest = min(dts, key=lambda r: r['dt_max'])
@@ -142,9 +133,7 @@ def plot(rows):
     ax[1].set_title('cost of each case', fontsize=10)
     ax[1].grid(alpha=0.3, which='both')
     fig.tight_layout()
-    os.makedirs(FIGURES, exist_ok=True)
-    fig.savefig(os.path.join(FIGURES, 'lflow_convergence.png'), dpi=100)
-    plt.close(fig)
+    save_figure(fig, 'lflow_convergence.png')
 
 
 if __name__ == '__main__':

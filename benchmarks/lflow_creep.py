@@ -18,9 +18,7 @@ import sys
 import tempfile
 
 import numpy as np
-from common import run_scene, write_result
-
-BETA_DEFAULT = 0.1 * 1e-3 / 0.5 * 50.0 / (2 * 150.0)
+from common import run_scene, scene, write_result
 
 
 def late_state(out, t_from):
@@ -46,10 +44,12 @@ def main():
     ap.add_argument('--dx', type=float, default=0.0125)
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_lflow_creep_')
+    # the default beta (rheology.scale_rate, S10), ten times smaller
+    beta = scene('l_flow').scheme.beta
     cases = []
     for label, extra in (('default regularisation', []),
                          ('gamma_c ten times smaller',
-                          ['--beta', repr(BETA_DEFAULT / 10)])):
+                          ['--beta', repr(beta / 10)])):
         args = ['--dx', repr(a.dx), '--tf', repr(a.tf), '--no-vtk',
                 '--pfreq', '500'] + extra
         out = os.path.join(tmp, 'c%d' % len(cases))

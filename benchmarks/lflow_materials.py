@@ -12,16 +12,34 @@ steps and the time loop. Writes benchmarks/results/lflow_materials.json.
 """
 import argparse
 import itertools
-import os
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor
 
-from common import run_scene, write_result
+from common import run_many, write_result
 
 TAU_Y = (10.0, 100.0, 500.0)
 ETA_P = (5.0, 50.0, 200.0)
 RHO = (2000.0, 2500.0)
+
+
+def summarise(cell, args, r, p):
+    """The row of one cell: how its run ended, or its error."""
+    tau, eta, rho = cell
+    row = dict(tau_y=tau, eta_p=eta, rho0=rho, returncode=p.returncode,
+               command='isph-bingham run l_flow ' + ' '.join(args))
+    if p.returncode != 0 or r is None:
+        row.update(error=p.stderr.strip().splitlines()[-1:])
+        return row
+    end = ('end wall' if r['end_wall_reached_time'] is not None else
+           'arrested' if r['stopped'] else 'at --tf')
+    row.update(ended=end, t_final=r['t_final'],
+               l_flow_last=r['l_flow_last'], l_flow_final=r['l_flow_final'],
+               l_flow_final_band=r['l_flow_final_band'],
+               lubrication_l_flow=r['lubrication_l_flow'],
+               escaped=r['escaped'], steps=r['monitor']['steps'],
+               run_time=r['monitor']['run_time'],
+               beta=r['parameters']['beta'])
+    return row
 
 
 def main():
@@ -30,31 +48,12 @@ def main():
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_lflow_mat_')
     cells = list(itertools.product(TAU_Y, ETA_P, RHO))
-
-    def one(k):
-        tau, eta, rho = cells[k]
-        args = ['--tau-y', repr(tau), '--eta-p', repr(eta), '--rho0',
-                repr(rho), '--no-vtk', '--pfreq', '100000']
-        r, p = run_scene('l_flow', args, os.path.join(tmp, 'c%d' % k),
-                         check=False)
-        row = dict(tau_y=tau, eta_p=eta, rho0=rho, returncode=p.returncode,
-                   command='isph-bingham run l_flow ' + ' '.join(args))
-        if p.returncode != 0 or r is None:
-            row.update(error=p.stderr.strip().splitlines()[-1:])
-            return row
-        end = ('end wall' if r['end_wall_reached_time'] is not None else
-               'arrested' if r['stopped'] else 'at --tf')
-        row.update(ended=end, t_final=r['t_final'],
-                   l_flow_last=r['l_flow_last'],
-                   l_flow_final=r['l_flow_final'],
-                   l_flow_final_band=r['l_flow_final_band'],
-                   lubrication_l_flow=r['lubrication_l_flow'],
-                   escaped=r['escaped'], steps=r['monitor']['steps'],
-                   run_time=r['monitor']['run_time'],
-                   beta=r['parameters']['beta'])
-        return row
-    with ThreadPoolExecutor(a.jobs) as pool:
-        rows = list(pool.map(one, range(len(cells))))
+    argv = [['--tau-y', repr(tau), '--eta-p', repr(eta), '--rho0',
+             repr(rho), '--no-vtk', '--pfreq', '100000']
+            for tau, eta, rho in cells]
+    runs = run_many('l_flow', argv, tmp, a.jobs, check=False)
+    rows = [summarise(cell, args, r, p)
+            for cell, args, (r, p) in zip(cells, argv, runs)]
     command = ' '.join(['python benchmarks/lflow_materials.py'] + sys.argv[1:])
     write_result('lflow_materials', dict(rows=rows), command=command)
 

@@ -9,13 +9,28 @@ benchmarks/results/lflow_tau_sweep.json and docs/figures/lflow_tau_sweep.png
 (the L-flow value in time for each tau_y, with its arrested estimate).
 """
 import argparse
-import os
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-from common import FIGURES, run_scene, write_result
+from common import run_many, save_figure, write_result
+
+
+def summarise(tau, args, r):
+    """The row of one tau_y, with its L-flow series."""
+    return dict(tau_y=tau, command='isph-bingham run l_flow ' +
+                ' '.join(args), t_final=r['t_final'],
+                l_flow_last=r['l_flow_last'], l_flow_final=r['l_flow_final'],
+                l_flow_final_band=r['l_flow_final_band'],
+                arrest_law=r['arrest_law'], stopped=r['stopped'],
+                end_wall_reached_time=r['end_wall_reached_time'],
+                lubrication_l_flow=r['lubrication_l_flow'],
+                front_speed_final=r['front_speed_final'],
+                escaped=r['escaped'],
+                time=list(r['time']) + [r['t_final']],
+                l_flow=list(r['l_flow']) + [r['l_flow_last']],
+                steps=r['monitor']['steps'],
+                run_time=r['monitor']['run_time'])
 
 
 def main():
@@ -26,25 +41,10 @@ def main():
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_lflow_tau_')
 
-    def one(k):
-        tau = a.tau_y[k]
-        args = ['--tau-y', repr(tau), '--no-vtk', '--pfreq', '100000']
-        r = run_scene('l_flow', args, os.path.join(tmp, 'c%d' % k))[0]
-        return dict(tau_y=tau, command='isph-bingham run l_flow ' +
-                    ' '.join(args), t_final=r['t_final'],
-                    l_flow_last=r['l_flow_last'],
-                    l_flow_final=r['l_flow_final'],
-                    l_flow_final_band=r['l_flow_final_band'],
-                    arrest_law=r['arrest_law'], stopped=r['stopped'],
-                    end_wall_reached_time=r['end_wall_reached_time'],
-                    lubrication_l_flow=r['lubrication_l_flow'],
-                    front_speed_final=r['front_speed_final'],
-                    escaped=r['escaped'], time=list(r['time']) +
-                    [r['t_final']], l_flow=list(r['l_flow']) +
-                    [r['l_flow_last']], steps=r['monitor']['steps'],
-                    run_time=r['monitor']['run_time'])
-    with ThreadPoolExecutor(a.jobs) as pool:
-        rows = list(pool.map(one, range(len(a.tau_y))))
+    argv = [['--tau-y', repr(tau), '--no-vtk', '--pfreq', '100000']
+            for tau in a.tau_y]
+    rows = [summarise(tau, args, r) for tau, args, (r, _) in zip(
+        a.tau_y, argv, run_many('l_flow', argv, tmp, a.jobs))]
     command = ' '.join(['python benchmarks/lflow_tau_sweep.py'] + sys.argv[1:])
     write_result('lflow_tau_sweep', dict(rows=rows, channel_length=0.7),
                  command=command)
@@ -66,9 +66,7 @@ def main():
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    os.makedirs(FIGURES, exist_ok=True)
-    fig.savefig(os.path.join(FIGURES, 'lflow_tau_sweep.png'), dpi=100)
-    plt.close(fig)
+    save_figure(fig, 'lflow_tau_sweep.png')
 
 
 if __name__ == '__main__':

@@ -7,9 +7,8 @@ docs/figures/operator_convergence.png.
     python benchmarks/operator_convergence.py [--n 16 32 64 128]
 """
 import argparse
-import os
 
-from common import FIGURES, write_result
+from common import save_figure, write_result
 
 from isph_bingham.verify import convergence
 
@@ -35,9 +34,7 @@ def main():
     ax.grid(alpha=0.3, which='both')
     ax.legend(fontsize=7)
     fig.tight_layout()
-    os.makedirs(FIGURES, exist_ok=True)
-    fig.savefig(os.path.join(FIGURES, 'operator_convergence.png'), dpi=110)
-    plt.close(fig)
+    save_figure(fig, 'operator_convergence.png', dpi=110)
 
 
 if __name__ == '__main__':

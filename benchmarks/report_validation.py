@@ -355,11 +355,56 @@ def l_flow(out):
                    + '\n')
 
 
+def three_point_order(h, v):
+    """The order p of v(h) = v_0 + C h^p through three values at h[0] >
+    h[1] > h[2] (bisection on p in [0.1, 8]; None if none fits)."""
+    target = (v[0] - v[1]) / (v[1] - v[2])
+
+    def f(p):
+        return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p) - target
+    lo, hi = 0.1, 8.0
+    if f(lo) * f(hi) > 0:
+        return None
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(lo) * f(mid) > 0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def l_flow_orders(d):
+    """Sentences giving the order of the L-flow value at the last time
+    in dx (three resolutions) and in the dt ceiling (differences from the
+    smallest)."""
+    T = str(d['times'][-1])
+    dxr = sorted((r for r in d['rows'] if r['kind'] == 'dx'),
+                 key=lambda r: -r['dx'])
+    text = []
+    if len(dxr) == 3 and all(r['l_flow_at'][T] for r in dxr):
+        p = three_point_order([r['dx'] for r in dxr],
+                              [r['l_flow_at'][T] for r in dxr])
+        if p is not None:
+            text.append('In dx the value at %s s converges at order %.2f '
+                        '(fitted through the three resolutions).' % (T, p))
+    dtr = [r for r in d['rows'] if r['kind'] == 'dt' and r['diff'][T]]
+    dtr += [d['cases'][d['default']]]
+    ref = [r for r in d['rows'] if r['kind'] == 'dt' and
+           r['label'] == dtr[0]['reference']]
+    if ref:
+        pts = [(r['dt_max'], abs(r['l_flow_at'][T] /
+                                 ref[0]['l_flow_at'][T] - 1))
+               for r in dtr if r['dt_max'] > ref[0]['dt_max']]
+        if len(pts) >= 2:
+            text.append('In the dt ceiling its difference from the smallest '
+                        'dt grows at order %.2f.' % fitted_order(
+                            [q[0] for q in pts], [q[1] for q in pts]))
+    return ' '.join(text)
+
+
 def l_flow_converged(out):
-    d = read_result('lflow_convergence')
-    out.append('## L-flow test with the converged settings\n')
-    if not d or 'default' not in d:
-        out.append(STALE % 'python benchmarks/lflow_convergence.py')
+    d = section(out, 'lflow_convergence',
+                'L-flow test with the converged settings',
+                'lflow_convergence.py')
+    if not d:
         return
     out.append('The default run (`isph-bingham run l_flow`: implicit viscous '
                'step, the regularisation from the fill height (docs/'
@@ -393,6 +438,9 @@ def l_flow_converged(out):
         out.append('\nThe paper\'s settings take %.1fx more steps per '
                    'simulated second than the default.'
                    % d['steps_per_second_ratio'])
+    orders = l_flow_orders(d)
+    if orders:
+        out.append('\n' + orders)
     out.append('\nThe time to 500 mm converges worst: the front passes 500 '
                'mm slowly, so a small change of its position is a large '
                'change of that time. Early front positions of single runs '
@@ -404,11 +452,20 @@ def l_flow_converged(out):
     out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
 
 
-def tau_sweep(out):
-    d = read_result('lflow_tau_sweep')
-    out.append('## L-flow: a sweep of the yield stress\n')
+def section(out, result, title, script):
+    """Append the title of a section made from one JSON; that JSON, or
+    None after a note to run ``script``."""
+    d = read_result(result)
+    out.append('## %s\n' % title)
     if not d:
-        out.append(STALE % 'python benchmarks/lflow_tau_sweep.py')
+        out.append(STALE % ('python benchmarks/' + script))
+    return d
+
+
+def tau_sweep(out):
+    d = section(out, 'lflow_tau_sweep', 'L-flow: a sweep of the yield stress',
+                'lflow_tau_sweep.py')
+    if not d:
         return
     out.append('`python benchmarks/lflow_tau_sweep.py`: the default L-flow '
                '(eta_p = 50 Pa s, rho0 = 2300) at each tau_y, against the 2D '
@@ -436,10 +493,10 @@ def tau_sweep(out):
 
 
 def materials(out):
-    d = read_result('lflow_materials')
-    out.append('## L-flow over a grid of concretes, with the defaults\n')
+    d = section(out, 'lflow_materials',
+                'L-flow over a grid of concretes, with the defaults',
+                'lflow_materials.py')
     if not d:
-        out.append(STALE % 'python benchmarks/lflow_materials.py')
         return
     out.append('`python benchmarks/lflow_materials.py`: every cell is '
                '`isph-bingham run l_flow --tau-y T --eta-p E --rho0 R` with '

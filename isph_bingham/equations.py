@@ -75,10 +75,11 @@ class GhostVelocity(Equation):
         d_v[d_idx] += s_v[s_idx] * WIJ
         d_w[d_idx] += s_w[s_idx] * WIJ
         d_wsum[d_idx] += WIJ
-        # x_f - x_w = -XIJ
-        d_xf[3 * d_idx] -= XIJ[0] * WIJ
-        d_xf[3 * d_idx + 1] -= XIJ[1] * WIJ
-        d_xf[3 * d_idx + 2] -= XIJ[2] * WIJ
+        if self.extrapolate == 1:
+            # x_f - x_w = -XIJ
+            d_xf[3 * d_idx] -= XIJ[0] * WIJ
+            d_xf[3 * d_idx + 1] -= XIJ[1] * WIJ
+            d_xf[3 * d_idx + 2] -= XIJ[2] * WIJ
 
     def post_loop(self, d_idx, d_u, d_v, d_w, d_wsum, d_xf, d_wdist):
         fac = 1.0
@@ -284,12 +285,10 @@ class ViscousTranspose(Equation):
         \cdot\nabla_i W_{ij},\qquad S_i = \eta_i L_i^T
 
     with ``gradv`` (L) and ``eta_eff`` of :class:`StrainRateStress`. Adds
-    to ``au, av, aw`` (after the body force). Each particle's S is bounded
-    by its stress, not by the regularisation: where eta is large (a plug)
-    |L| is below the critical rate, so eta |L| stays of order tau_y +
-    eta_p |L|. (The form grad(eta) . L^T, with the viscosity difference of a
-    plug neighbour times the strain rate of a yielded particle, is not, and
-    throws particles out at a stiff regularisation.)
+    to ``au, av, aw`` (after the body force). Explicit, it is not stable
+    at a stiff regularisation (a velocity perturbation in a plug changes
+    S by eta_0 |grad du|), so the scheme leaves it off unless asked
+    (``--viscous-transpose``, docs/theory.md S8b).
     """
 
     def __init__(self, dest, sources, dim=3):

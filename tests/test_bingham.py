@@ -17,7 +17,7 @@ def test_poiseuille_matches_the_exact_biviscosity_profile(tmp_path):
     run_example('bingham_poiseuille', tmp_path)
     r = results(tmp_path)
     assert r['H_over_dx'] >= 20 and r['parameters']['beta'] == 0.5
-    # 0.57 % with the extrapolated wall velocity, 1.04 % with the mirror
+    # 0.54 % with the extrapolated wall velocity, 1.04 % with the mirror
     # (--wall-velocity mirror), whose Shepard average lies too deep
     assert r['parameters']['wall_velocity'] == 'extrapolate'
     assert r['profile_error_biviscosity'] < 0.01, r['profile_error_biviscosity']

@@ -39,7 +39,6 @@ from isph_bingham.app import ISPHApp, main
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_profile, lubrication_runout
 from isph_bingham.geometry import tank
-from isph_bingham.observables import front_speed, stop_time
 
 
 class BinghamCollapse(ISPHApp):
@@ -108,13 +107,11 @@ class BinghamCollapse(ISPHApp):
             f.x[:] = np.abs(f.x)
         s = self.scheme
         t, z = self.front.series()
-        window = self.front.window
         A = self.a * self.b
         xN = lubrication_runout(A, s.tau_y, s.rho0, self.g)
         xf = z[-1]
-        v_end = front_speed(t, z, window)
-        ts = stop_time(t, z, window)
         fs = self.front.summary()
+        v_end, ts = fs['front_speed_final'], fs['stop_time']
         arrest = fs['arrest'] or {}
         # Final free surface: highest particle of each dx-wide column.
         edges = np.arange(0.0, xf + self.dx, self.dx)

@@ -54,7 +54,6 @@ from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_runout
 from isph_bingham.geometry import l_box
-from isph_bingham.observables import front_speed, stop_time
 
 LAYERS = ('lower', 'middle', 'upper')
 
@@ -185,14 +184,12 @@ class LFlow(ISPHApp):
             return
         s = self.scheme
         t, z, flayer = self.front.series()
-        window = self.front.window
         lf = z - self.wh
         data = [load(f)['arrays']['fluid'] for f in self.output_files]
         times = [load(f)['solver_data']['t'] for f in self.output_files]
         last = data[-1]
-        v_end = front_speed(t, lf, window)
-        ts = stop_time(t, lf, window)
         fs = self.front.summary()
+        v_end, ts = fs['front_speed_final'], fs['stop_time']
         arrest = fs['arrest'] or {}
         # the answer: where the front comes to rest (from the late
         # history), the end wall, or, with no estimate, the last value
