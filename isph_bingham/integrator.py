@@ -63,7 +63,8 @@ class ProjectionStep(IntegratorStep):
     stage1 (predict, eq. (11)): ``u* = u + dt a_visc``, ``x* = x + dt u*``.
     stage2 (correct): ``u' = dt a_p``; ``u = u* + u'``, ``x = x* + dt u'``,
     then, with ``shift = A > 0``, the particle shift ``-A h |u| dt grad C``
-    (off by default).
+    (off by default). The pressure acceleration ``a_p`` is kept in ``ap``
+    (stride 3) for the next step's implicit viscous solve.
     """
 
     def stage1(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_au, d_av, d_aw,
@@ -80,7 +81,10 @@ class ProjectionStep(IntegratorStep):
         self.h = h
 
     def stage2(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_au, d_av, d_aw,
-               d_gc, d_surf, dt):
+               d_gc, d_surf, d_ap, dt):
+        d_ap[3 * d_idx] = d_au[d_idx]
+        d_ap[3 * d_idx + 1] = d_av[d_idx]
+        d_ap[3 * d_idx + 2] = d_aw[d_idx]
         d_u[d_idx] += dt * d_au[d_idx]
         d_v[d_idx] += dt * d_av[d_idx]
         d_w[d_idx] += dt * d_aw[d_idx]

@@ -50,6 +50,13 @@ PARAMETERS = {
                           'part of div(2 eta D), (grad u)^T grad eta, from '
                           'the current velocities (without it the step is '
                           'div(eta grad u) only)', None),
+    'viscous_pressure': (bool, True, '-',
+                         'with --viscous-step implicit, load the viscous '
+                         'solve with the last step\'s pressure acceleration '
+                         'as well as the body force (incremental projection: '
+                         'at rest under gravity the load is zero; without it '
+                         'the no-slip walls hold back the weight near them '
+                         'and the projection leaves a circulation)', None),
     'wall_velocity': (str, 'mirror', '-',
                       'no-slip ghost velocity of the solid particles: mirror '
                       '(Adami et al. 2012, the Shepard-averaged fluid '
@@ -261,7 +268,8 @@ class ISPHBinghamScheme(Scheme):
         viscous = None
         if self.viscous_step == 'implicit':
             viscous = ViscousSystem(solver=self.ppe_solver,
-                                    stride=self.stride())
+                                    stride=self.stride(),
+                                    pressure_load=self.viscous_pressure)
         return StepSettings(
             ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,
                           maxiter=self.ppe_maxiter, stride=self.stride(),
@@ -431,7 +439,8 @@ class ISPHBinghamScheme(Scheme):
             props = list(common)
             if pa.name in self.fluids:
                 props += ['au', 'av', 'aw', {'name': 'gcm', 'stride': 9},
-                          {'name': 'gc', 'stride': 3}]
+                          {'name': 'gc', 'stride': 3},
+                          {'name': 'ap', 'stride': 3}]
                 props += ppe_props
             elif pa.name in self.boundaries:
                 props += ppe_props
@@ -454,6 +463,8 @@ class ISPHBinghamScheme(Scheme):
             if pa.name in self.fluids:
                 out += (['Pi', 'eta_eff', 'yielded', 'surf'] if strain else
                         ['eta_eff', 'surf'])
+                if self.viscous_step == 'implicit':
+                    out.append('ap')    # the next step's viscous load
                 for extra in ('layer', 'tracer'):
                     if extra in pa.properties:
                         out.append(extra)

@@ -24,7 +24,9 @@ def velocities(pa):
 class ViscousSystem:
     """Assemble and solve the implicit viscous update of the fluids."""
 
-    def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64):
+    def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64,
+                 pressure_load=True):
+        self.pressure_load = bool(pressure_load)
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
         self.stride = int(stride)
         self.history = []
@@ -41,6 +43,12 @@ class ViscousSystem:
         un = np.concatenate([velocities(f) for f in fluids])
         acc = np.concatenate([np.column_stack([f.au[:n], f.av[:n], f.aw[:n]])
                               for f, n in zip(fluids, counts)])
+        if self.pressure_load:
+            # the last step's pressure acceleration joins the load and is
+            # taken off again after the solve (incremental projection)
+            ap = np.concatenate([f.ap.reshape(-1, 3)[:n]
+                                 for f, n in zip(fluids, counts)])
+            acc = acc + ap
         rhs = un + dt * acc
         outer = ~inner
         if outer.any():
@@ -52,6 +60,8 @@ class ViscousSystem:
             new[:, c], info = self.solver.solve(A, rhs[:, c], un[:, c])
             its += info.iterations
         new[:, dim:] = rhs[:, dim:]
+        if self.pressure_load:
+            new -= dt * ap
         self.history.append(its)
         start = 0
         for f, n in zip(fluids, counts):

@@ -11,8 +11,11 @@ from isph_bingham.output import read_pvd
 @pytest.mark.parametrize('name, args, at', [
     # water (explicit Newtonian viscosity), fixed dt
     ('water_at_rest', ['--tf', 0.2, '--pfreq', 50], 50),
-    # Bingham, implicit viscous step, adaptive dt
-    ('bingham_collapse', ['--tf', 0.06, '--pfreq', 20], 20),
+    # Bingham, implicit viscous step, adaptive dt; neighbour lists searched
+    # at every set of positions, so that both runs sum in the same order
+    # (user guide, Restarting)
+    ('bingham_collapse', ['--tf', 0.06, '--pfreq', 20, '--nnps-skin', 0],
+     20),
 ])
 def test_restart_gives_the_uninterrupted_result(name, args, at, tmp_path):
     a, b = tmp_path / 'a', tmp_path / 'b'

@@ -1,6 +1,8 @@
 """Verification of the Newtonian scenes against their references.
 
-Hydrostatic tank (exact): H/dx = 40, 2 s of physical time.
+Hydrostatic tank (exact): H/dx = 40, 2 s of physical time; the L-flow's
+concrete at rest in a tank under the semi-implicit viscous step stays at
+rest.
 Dam break (regression on reduced observables): the front Z/L(T), T <= 2.8,
 against the converged EDAC front shipped in isph_bingham/data.
 Tolerances are those of the issue; the measured values are in
@@ -17,6 +19,22 @@ def test_hydrostatic_tank_matches_rho_g_depth_for_two_seconds(tmp_path):
     assert r['u_max_over_sqrt_gH'] < 0.01, r['u_max_over_sqrt_gH']
     assert r['escaped'] == 0
     assert r['ppe']['residual_max'] <= 1e-6
+
+
+def test_bingham_material_at_rest_stays_at_rest(tmp_path):
+    # the L-flow's concrete (tau_y 150 Pa, eta_p 50 Pa s, its beta and PPE
+    # weight) in a 0.1 x 0.2 m tank, 2 s at dt = 2 ms. Measured u_max at
+    # 2 s: 6.9e-6 m/s; with --no-viscous-pressure (the viscous solve loaded
+    # by gravity alone) 7.8e-3 m/s, a circulation up the walls
+    run_example('water_at_rest', tmp_path, '--height', 0.2, '--width', 0.1,
+                '--dx', 0.1 / 12, '--rho0', 2300, '--tau-y', 150, '--eta-p',
+                50, '--beta', 1 / 30000, '--ppe-relax', 0.015,
+                '--viscous-step', 'implicit', '--timestep', 2e-3, '--tf', 2,
+                '--no-vtk')
+    r = results(tmp_path)
+    assert r['parameters']['viscous_pressure']
+    assert r['escaped'] == 0 and r['t_final'] >= 2.0 - 1e-9
+    assert r['u_max_final'] < 1e-4, r['u_max_final']
 
 
 def test_dam_break_front_follows_the_converged_reference(tmp_path):
