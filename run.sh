@@ -14,8 +14,8 @@ setup() {
 case "${1:-}" in
     main)
         setup
-        # The L-flow test at the paper's material, converged settings, for
-        # 10 s (README: steps and time loop; --paper for the paper's own
+        # The L-flow test at the paper's material, converged settings, to
+        # rest (README: steps and time loop; --paper for the paper's own
         # settings), then a PyVista picture
         "$PY" -m isph_bingham.cli run l_flow -d l_flow_output "${@:2}"
         "$PY" -m isph_bingham.cli view l_flow_output --scalar layer

@@ -2,22 +2,25 @@
 answer against dx, the regularisation and the dt ceiling, and its cost
 against the paper's settings, in one run of the cases.
 
-    python benchmarks/lflow_convergence.py [--tf 10] [--no-paper] [--jobs 2]
+    python benchmarks/lflow_convergence.py [--tf TF] [--no-paper] [--jobs 2]
 
-Cases (each `isph-bingham run l_flow ... --no-vtk`, to --tf):
+Cases (each `isph-bingham run l_flow ... --no-vtk`, to rest or to --tf,
+by default the scene's):
 - dx = 12.5, 8.33 (the default) and 6.25 mm with the defaults (implicit
   viscous step, regularisation from the fill height, adaptive dt up to the
   default ceiling);
 - at the default dx: the critical strain rate ten times smaller (stiffer)
   and ten times larger (softer) than the default;
-- at the default dx: dt ceilings of 1e-3, 5e-3 and 1e-2 s (the body-force
+- at the default dx: dt ceilings of 0.25, 0.5 and 1 ms (for 10 s only: to
+  rest they would cost 40 000-120 000 steps), 5 and 10 ms (the body-force
   limit binds above about 8 ms);
 - --paper (explicit step, beta = 0.5, dt = 1e-4 s, dx = 6.25 mm), to its
   own end (the end wall).
 For each: the L-flow value at 2, 5 and 10 s, the time to 500 mm, the
-L-flow speed (100 to 300 mm), steps and the time loop, and its difference
-from its family's reference (the finest dx; the default regularisation;
-the smallest dt). Writes benchmarks/results/lflow_convergence.json and
+L-flow speed (100 to 300 mm), where and when it comes to rest, steps and
+the time loop, and its difference from its family's reference (the finest
+dx; the default regularisation; the smallest dt). Writes
+benchmarks/results/lflow_convergence.json and
 docs/figures/lflow_convergence.png.
 """
 import argparse
@@ -30,10 +33,17 @@ from common import run_many, save_figure, scene, write_result
 DX = (0.0125, 0.1 / 12, 0.00625)
 DX_DEFAULT = 0.1 / 12
 TIMES = (2.0, 5.0, 10.0)
-CEILINGS = (1e-3, 5e-3, 1e-2)
+CEILINGS = (2.5e-4, 5e-4, 1e-3, 5e-3, 1e-2)
+#: the dt ceilings below the default run this long only
+SHORT_TF = 10.05
+
+
 def cases(tf, paper):
+    app = scene('l_flow')
     # the default beta at the paper's material (rheology.scale_rate, S10)
-    beta = scene('l_flow').scheme.beta
+    beta = app.scheme.beta
+    tf = app.solver_defaults['tf'] if tf is None else tf
+    ceiling = app.solver_defaults['dt']
     base = ['--tf', str(tf), '--no-vtk', '--pfreq', '100000']
     out = [('dx %.3g mm' % (1000 * dx), dict(dx=dx, kind='dx'),
             base + ['--dx', repr(dx)]) for dx in DX]
@@ -42,9 +52,11 @@ def cases(tf, paper):
                     dict(dx=DX_DEFAULT, kind='regularisation', factor=factor),
                     base + ['--beta', repr(beta * factor)]))
     for c in CEILINGS:
+        args = base + ['--timestep', repr(c)]
+        if c < ceiling:
+            args[1] = str(min(tf, SHORT_TF))
         out.append(('dt ceiling %g s' % c, dict(dx=DX_DEFAULT, kind='dt',
-                                                ceiling=c),
-                    base + ['--timestep', repr(c)]))
+                                                ceiling=c), args))
     if paper:
         out.append(('paper settings', dict(dx=0.00625, kind='paper'),
                     ['--paper', '--no-vtk', '--pfreq', '100000']))
@@ -66,6 +78,7 @@ def summarise(label, meta, args, r):
                 end_wall_reached_time=r['end_wall_reached_time'],
                 l_flow_final=r['l_flow_final'], l_flow_last=r['l_flow_last'],
                 l_flow_final_band=r['l_flow_final_band'],
+                stop_time=r['stop_time'],
                 arrest=r['front_tracker']['arrest'], stopped=r['stopped'],
                 escaped=r['escaped'], beta=r['parameters']['beta'],
                 regularisation=r['parameters']['regularisation'],
@@ -74,7 +87,7 @@ def summarise(label, meta, args, r):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--tf', type=float, default=10.0)
+    ap.add_argument('--tf', type=float, default=None)
     ap.add_argument('--no-paper', action='store_false', dest='paper')
     ap.add_argument('--jobs', type=int, default=2)
     a = ap.parse_args()
@@ -100,6 +113,9 @@ def main():
         r['diff'] = {T: (r['l_flow_at'][T] / ref['l_flow_at'][T] - 1
                          if r['l_flow_at'][T] and ref['l_flow_at'][T]
                          else None) for T in r['l_flow_at']}
+        both = r['stopped'] and ref['stopped']
+        r['diff_final'] = (r['l_flow_final'] / ref['l_flow_final'] - 1
+                           if both else None)
     res['default'] = default['label']
     paper = [r for r in rows if r['kind'] == 'paper']
     if paper:

@@ -403,7 +403,7 @@ def vtk(out):
 README = os.path.join(ROOT, 'README.md')
 EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('l_flow', 'the paper\'s L-box, a concrete column released into a '
-     'channel, 10 s', 'the paper\'s findings; 2D arrested '
+     'channel, to rest', 'the paper\'s findings; 2D arrested '
      'runout', ('lflow_convergence', 'dx 8.33 mm')),
     ('bingham_poiseuille', 'periodic channel, body force', 'exact ideal-'
      'Bingham and bi-viscosity profiles', ('validation_bingham',
@@ -442,12 +442,20 @@ def readme_blocks():
     text = []
     if lf:
         end = lf.get('end_wall_reached_time')
+        if end is not None:
+            where = 'reaches the end of the channel at t = %.1f s' % end
+        elif lf.get('stopped'):
+            lo, hi = lf['l_flow_final_band']
+            where = ('comes to rest at %.0f mm (band %.0f-%.0f mm; the run '
+                     'ends at t = %.1f s)' % (1000 * lf['l_flow_final'],
+                                               1000 * lo, 1000 * hi,
+                                               lf['t_final']))
+        else:
+            where = 'runs to %.0f mm at t = %.3g s, still moving' % (
+                1000 * lf['l_flow_last'], lf['t_final'])
         text.append('At tau_y = 150 Pa, eta_p = 50 Pa s and dx = %.3g mm it '
                     '%s, %d steps in a %s time loop%s (docs/validation.md).'
-                    % (1000 * lf['dx'],
-                       'reaches the end of the channel at t = %.1f s' % end
-                       if end is not None else 'runs to %.0f mm at t = %.3g s'
-                       % (1000 * lf['l_flow_last'], lf['t_final']),
+                    % (1000 * lf['dx'], where,
                        lf['steps'],
                        duration(lf.get('run_time')),
                        '; the paper\'s settings (`--paper`) take %d steps '

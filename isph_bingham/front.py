@@ -34,6 +34,11 @@ CREEP_RATIO = 0.8
 ARREST_TOL = 0.01
 #: the fits use at most this many points of the history, evenly in time
 FIT_POINTS = 400
+#: the smallest exponent n of the algebraic approach z_inf - c t^-n
+N_MIN = 0.2
+#: the present speed of a front is its mean over this last fraction of
+#: the history
+RECENT = 0.1
 
 
 def arrest_estimate(t, z, window, late_fraction=LATE_FRACTION):
@@ -107,7 +112,7 @@ def arrest_estimate(t, z, window, late_fraction=LATE_FRACTION):
                                        tt[-1] - tt[0]), np.inf)):
             try:
                 par, cov = curve_fit(f, tt, zz, p0=p0, bounds=(
-                    (zz[-1], 0.0, 0.2 if law == 'power' else 1e-6),
+                    (zz[-1], 0.0, N_MIN if law == 'power' else 1e-6),
                     (np.inf, np.inf, hi3)), maxfev=5000)
             except (RuntimeError, ValueError):
                 continue
@@ -122,7 +127,15 @@ def arrest_estimate(t, z, window, late_fraction=LATE_FRACTION):
         return None
     law, par, err, rms, t_a = fits[0]
     high = max(f[1][0] + 2 * f[2] for f in fits)
-    return dict(final=float(par[0]), band=[float(z[-1]), float(high)],
+    # what an algebraic approach (n >= N_MIN) can still travel at its
+    # present speed: z_inf - z = c t^-n = v t / n, with v the mean speed
+    # over the last tenth of the history (more than the present speed of a
+    # decelerating front). It bounds a front that stopped after a long slow
+    # phase, which neither fit window follows (both start inside it)
+    v_now = abs(front_speed(t, z, max(window, RECENT * t[-1])))
+    high = min(high, z[-1] + v_now * t[-1] / N_MIN)
+    final = min(float(par[0]), high)
+    return dict(final=final, band=[float(z[-1]), float(high)],
                 law=law, exponent=float(par[2]) if law == 'power' else None,
                 fit_from=t_a, residual=rms, creep_speed=None)
 

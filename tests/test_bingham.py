@@ -61,11 +61,14 @@ def test_l_flow_start_is_clean_and_led_by_the_lower_layer(tmp_path):
     assert 0.05 < r['l_flow_final'] < r['lubrication_l_flow']
 
 
-def test_l_flow_beyond_its_start_at_a_coarse_resolution(tmp_path):
-    # the converged settings (implicit step, regularisation from the
-    # scene's depth, adaptive dt) for 6 s at dx = 12.5 mm: 3000 steps
-    run_example('l_flow', tmp_path, '--dx', 0.0125, '--tf', 6, '--no-vtk',
-                '--pfreq', 100000)
+def test_l_flow_comes_to_rest_short_of_the_end_wall(tmp_path):
+    # the defaults (implicit step, regularisation from the scene's depth,
+    # adaptive dt, until the front rests) at dx = 12.5 mm and tau_y = 300
+    # Pa, a concrete that stops in the channel. Measured: at rest at 440
+    # mm (band 439.6-443.7 mm) at t = 14.6 s, 7301 steps; the 2D arrested
+    # estimate is 496 mm. With --no-viscous-pressure it creeps on to 30 s
+    run_example('l_flow', tmp_path, '--dx', 0.0125, '--tau-y', 300,
+                '--no-vtk', '--pfreq', 100000)
     r = results(tmp_path)
     assert r['escaped'] == 0 and r['guard']['steps_checked'] == r['steps']
     assert r['arrival_order'][0] == 'lower'
@@ -73,12 +76,13 @@ def test_l_flow_beyond_its_start_at_a_coarse_resolution(tmp_path):
     assert reg['rule'].startswith('scene scales')
     # a plug of the fill's depth creeps at most at 1/10 of the stop speed
     assert reg['critical_shear_rate'] * 0.5 == pytest.approx(1e-4)
-    # short of the arrested estimate and still moving towards it (with
-    # the paper's beta = 0.5, a plug of viscosity 2 eta_p, the front is at
-    # past 600 mm at 5 s); measured 470 mm
-    assert 0.42 < r['l_flow_last'] < r['lubrication_l_flow']
-    assert r['time_to_500'] is None and not r['stopped']
-    assert r['steps'] <= 3100
+    assert r['stopped'] and r['end_wall_reached_time'] is None
+    assert r['t_final'] < 29.0 and r['arrest_law'] != 'creeping'
+    lo, hi = r['l_flow_final_band']
+    assert lo == r['l_flow_last'] and lo <= r['l_flow_final'] <= hi
+    assert hi - lo <= 0.01 * r['l_flow_final']
+    assert 0.8 * r['lubrication_l_flow'] < r['l_flow_final'] < \
+        r['lubrication_l_flow']
 
 
 @pytest.mark.slow

@@ -183,3 +183,19 @@ def test_a_slow_algebraic_approach_is_not_taken_for_creep():
     assert a['law'] != 'creeping', a
     lo, hi = a['band']
     assert lo <= 0.65 <= hi + 1e-6, a
+
+
+def test_a_front_that_stops_after_a_slow_phase_gets_a_closed_band():
+    # a slow algebraic approach cut short at 18 s (the material arrests),
+    # then a settling of 0.2 mm: both fit windows start in the slow phase,
+    # and the fits alone leave a band of 0.2 % (measured with the
+    # kinematic bound v t / N_MIN switched off); the bound closes it
+    from isph_bingham.front import arrest_estimate
+    t = np.arange(1, 26001) * 1e-3
+    z18 = 0.7 - 0.12 * 18 ** -0.5
+    z = np.where(t < 18, 0.7 - 0.12 * np.maximum(t, 1.0) ** -0.5,
+                 z18 + 2e-4 * (1 - np.exp(-(t - 18) / 0.5)))
+    a = arrest_estimate(t, z, window=0.2)
+    lo, hi = a['band']
+    assert lo == z[-1] and lo <= a['final'] <= hi
+    assert hi - lo < 1e-4 * z[-1], a
