@@ -1,0 +1,199 @@
+"""The Bingham collapse against references it was not tuned to: the arrested
+state of lubrication theory for shallow viscous collapses, and OpenFOAM's
+interFoam where inertia matters.
+
+    python benchmarks/collapse_references.py [--jobs 2] [--only lubrication|openfoam]
+
+Lubrication (`isph-bingham run bingham_collapse`, symmetric back wall, as
+the theory has it): three materials and columns picked by the theory's
+own conditions alone -- a viscous slump (Re = rho U H / eta_p < 1 with the
+gravity-current speed U = rho g H^2 / (3 eta_p)) that ends shallow
+(h_N(0) / x_N < 0.1) -- with concrete-like rho (2000-2500 kg/m^3), each at
+about dx = h_N(0) / 4, / 6 and / 9 (h_N(0) = sqrt(2 B x_N), the arrested
+height at the wall; rounded so that the particles fill the column
+exactly), run to rest. Compared: the rest position (runout_final)
+with x_N, and the RMS of the final surface against the arrested profile
+for the computed front, over h_N(0).
+
+OpenFOAM (benchmarks/reference/openfoam_collapse: interFoam,
+Herschel-Bulkley n = 1, no-slip back wall): its case A (tau_y 100 Pa,
+eta_p 2 Pa s, rho 2000, column 0.1 x 0.2 m, front stops at 0.570 +/-
+0.005 m) to 4 s and case B (eta_p 40 Pa s, column 0.1 x 0.1 m, not
+mesh-converged there) to 15 s, each at dx = 10, 5 and 2.5 mm with the
+scene's defaults and `--back-wall no-slip --tank-width 0.8`.
+
+Writes benchmarks/results/collapse_references.json and
+docs/figures/collapse_references.png.
+"""
+import argparse
+import csv
+import os
+import sys
+import tempfile
+
+import numpy as np
+from common import HERE, run_many, save_figure, write_result
+
+G = 9.81
+# name: tau_y [Pa], eta_p [Pa s], rho0 [kg/m^3], half-width a, height b [m]
+LUBRICATION = {
+    'L1': (20.0, 200.0, 2000.0, 0.05, 0.08),
+    'L2': (10.0, 150.0, 2300.0, 0.04, 0.06),
+    'L3': (30.0, 200.0, 2500.0, 0.06, 0.09),
+}
+#: a length that divides both a and b of each set: dx is a whole fraction
+#: of it, so that the particles fill the column's area exactly
+UNIT = {'L1': 0.01, 'L2': 0.02, 'L3': 0.03}
+DIVISIONS = (4, 6, 9)
+OPENFOAM = {
+    'A': dict(tau_y=100.0, eta_p=2.0, rho0=2000.0, a=0.1, b=0.2, tf=4.0),
+    'B': dict(tau_y=100.0, eta_p=40.0, rho0=2000.0, a=0.1, b=0.1, tf=15.0),
+}
+DX_OPENFOAM = (0.01, 0.005, 0.0025)
+REFERENCE = os.path.join(HERE, 'reference', 'openfoam_collapse',
+                         'front_xt.csv')
+
+
+def lubrication_scales(tau_y, eta_p, rho, a, b):
+    """x_N, h_N(0), Re and h_N(0)/x_N of a column of half-width a."""
+    B = tau_y / (rho * G)
+    xN = (3 * a * b / (2 * np.sqrt(2 * B))) ** (2.0 / 3.0)
+    h0 = np.sqrt(2 * B * xN)
+    U = rho * G * b ** 2 / (3 * eta_p)
+    return dict(x_N=xN, h_N0=h0, Re=rho * U * b / eta_p, aspect=h0 / xN)
+
+
+def base(tau_y, eta_p, rho, a, b):
+    return ['--tau-y', repr(tau_y), '--eta-p', repr(eta_p), '--rho0',
+            repr(rho), '--column-width', repr(a), '--column-height',
+            repr(b), '--no-vtk', '--pfreq', '100000000']
+
+
+def cases(only):
+    out = []
+    if only in (None, 'lubrication'):
+        for name, p in LUBRICATION.items():
+            sc = lubrication_scales(*p)
+            for k in DIVISIONS:
+                dx = UNIT[name] / round(UNIT[name] * k / sc['h_N0'])
+                out.append((dict(family='lubrication', set=name, dx=dx,
+                                 divisions=k, **sc),
+                            base(*p) + ['--dx', repr(dx), '--tf', '60']))
+    if only in (None, 'openfoam'):
+        for name, p in OPENFOAM.items():
+            for dx in DX_OPENFOAM:
+                out.append((dict(family='openfoam', set=name, dx=dx),
+                            base(p['tau_y'], p['eta_p'], p['rho0'], p['a'],
+                                 p['b']) +
+                            ['--dx', repr(dx), '--tf', repr(p['tf']),
+                             '--back-wall', 'no-slip', '--tank-width',
+                             '0.8']))
+    return out
+
+
+def reference_fronts():
+    """{run name: (t, x_front)} of the OpenFOAM runs."""
+    runs = {}
+    with open(REFERENCE) as f:
+        for row in csv.DictReader(f):
+            runs.setdefault(row['case'], []).append(
+                (float(row['t']), float(row['x_front'])))
+    return {k: tuple(np.array(c) for c in zip(*v)) for k, v in runs.items()}
+
+
+def at(t, z, T):
+    t, z = np.asarray(t), np.asarray(z)
+    return float(np.interp(T, t, z)) if t[0] <= T <= t[-1] + 1e-9 else None
+
+
+def summarise(meta, args, r, p):
+    row = dict(meta, command='isph-bingham run bingham_collapse ' +
+               ' '.join(args), returncode=p.returncode)
+    if p.returncode != 0 or not r:
+        row['error'] = (p.stderr.strip().splitlines() or [''])[-1]
+        return row
+    t = np.append(r['time'], r['t_final'])
+    z = np.append(r['front'], r['runout'])
+    row.update(steps=r['monitor']['steps'], run_time=r['monitor']['run_time'],
+               t_final=r['t_final'], stopped=r['stopped'],
+               stop_time=r['stop_time'], runout_last=r['runout'],
+               runout_final=r['runout_final'], runout_band=r['runout_band'],
+               x_N=r['runout_exact'], shape_rms=r['shape_rms'],
+               height_at_wall=r['height_at_wall'],
+               height_at_wall_exact=r['height_at_wall_exact'],
+               n_fluid=r.get('n_fluid'), time=list(t), front=list(z))
+    rest = r['runout_final'] if r['stopped'] and r['runout_final'] else None
+    row['runout_rest'] = rest
+    row['rest_error'] = rest / r['runout_exact'] - 1 if rest else None
+    row['shape_error'] = r['shape_rms'] / r['height_at_wall_exact']
+    if meta['family'] == 'openfoam':
+        row['front_at'] = {str(T): at(t, z, T) for T in (0.5, 1.0, 2.0, 4.0,
+                                                         15.0)}
+    return row
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--only', choices=('lubrication', 'openfoam'))
+    a = ap.parse_args()
+    todo = cases(a.only)
+    tmp = tempfile.mkdtemp(prefix='isph_collapse_ref_')
+    # the largest runs first, so that the small ones fill the other core
+    order = sorted(range(len(todo)), key=lambda k: todo[k][0]['dx'])
+    runs = run_many('bingham_collapse', [todo[k][1] for k in order], tmp,
+                    a.jobs, check=False)
+    done = {k: summarise(*todo[k], *rp) for k, rp in zip(order, runs)}
+    rows = [done[k] for k in range(len(todo))]
+    ref = reference_fronts()
+    openfoam = {name: dict(t=list(v[0]), x_front=list(v[1]),
+                           front_at={str(T): at(*v, T) for T in
+                                     (0.5, 1.0, 2.0, 4.0, 15.0)})
+                for name, v in ref.items()}
+    command = ' '.join(['python benchmarks/collapse_references.py'] +
+                       sys.argv[1:])
+    write_result('collapse_references', dict(
+        rows=rows, openfoam=openfoam, openfoam_stop_A=[0.565, 0.575],
+        lubrication_sets={k: dict(zip(('tau_y', 'eta_p', 'rho0', 'a', 'b'),
+                                      v)) for k, v in LUBRICATION.items()},
+        openfoam_sets=OPENFOAM), command=command)
+    plot(rows, openfoam)
+
+
+def plot(rows, openfoam):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4))
+    for r in rows:
+        if r.get('returncode') or 'time' not in r:
+            continue
+        if r['family'] == 'lubrication':
+            ax[0].plot(np.array(r['time']), np.array(r['front']) / r['x_N'],
+                       label='%s dx = h/%d' % (r['set'], r['divisions']))
+        else:
+            k = 1 if r['set'] == 'A' else 2
+            ax[k].plot(r['time'], r['front'], label='ours dx %g mm' %
+                       (1000 * r['dx']))
+    for name, v in openfoam.items():
+        if name.endswith('1e3k'):
+            k = 1 if name.startswith('A') else 2
+            ax[k].plot(v['t'], v['x_front'], 'k--' if 'dx5' in name
+                       else 'k-', lw=1, label='OpenFOAM ' + name)
+    ax[0].axhline(1.0, color='k', lw=0.8)
+    ax[0].set_ylabel('front / x_N')
+    ax[0].set_title('shallow viscous collapses vs lubrication', fontsize=10)
+    ax[1].axhspan(0.565, 0.575, color='0.85')
+    for k, title in ((1, 'case A (inertial)'), (2, 'case B (viscous)')):
+        ax[k].set_title('OpenFOAM %s' % title, fontsize=10)
+        ax[k].set_ylabel('front [m]')
+    for x in ax:
+        x.set_xlabel('t [s]')
+        x.grid(alpha=0.3)
+        x.legend(fontsize=6)
+    fig.tight_layout()
+    save_figure(fig, 'collapse_references.png')
+
+
+if __name__ == '__main__':
+    main()
