@@ -1,9 +1,10 @@
-"""Why the L-flow does not come to rest: the state of the material late in
-the run, at the default regularisation and ten times stiffer.
+"""The state of the material late in the L-flow, at the default
+regularisation and ten times stiffer.
 
     python benchmarks/lflow_creep.py [--tf 30] [--dx 0.0125]
 
-Runs `isph-bingham run l_flow --dx DX --tf TF --no-vtk --pfreq 500` (and
+Runs `isph-bingham run l_flow --dx DX --tf TF --no-until-stop --no-vtk
+--pfreq 500` (and
 the same with beta ten times smaller) and, on every dump after TF/2,
 measures the fraction of yielded particles, the median equivalent strain
 rate sqrt(Pi) against the critical rate gamma_c, and the median particle
@@ -50,8 +51,8 @@ def main():
     for label, extra in (('default regularisation', []),
                          ('gamma_c ten times smaller',
                           ['--beta', repr(beta / 10)])):
-        args = ['--dx', repr(a.dx), '--tf', repr(a.tf), '--no-vtk',
-                '--pfreq', '500'] + extra
+        args = ['--dx', repr(a.dx), '--tf', repr(a.tf), '--no-until-stop',
+                '--no-vtk', '--pfreq', '500'] + extra
         out = os.path.join(tmp, 'c%d' % len(cases))
         r = run_scene('l_flow', args, out)[0]
         t, lf = np.array(r['time']), np.array(r['l_flow'])

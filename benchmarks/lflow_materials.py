@@ -36,7 +36,7 @@ def summarise(cell, args, r, p):
                l_flow_last=r['l_flow_last'], l_flow_final=r['l_flow_final'],
                l_flow_final_band=r['l_flow_final_band'],
                lubrication_l_flow=r['lubrication_l_flow'],
-               escaped=r['escaped'], steps=r['monitor']['steps'],
+               escaped=r['escaped'], arrival_order=r['arrival_order'], steps=r['monitor']['steps'],
                run_time=r['monitor']['run_time'],
                beta=r['parameters']['beta'])
     return row

@@ -26,7 +26,7 @@ def summarise(tau, args, r):
                 end_wall_reached_time=r['end_wall_reached_time'],
                 lubrication_l_flow=r['lubrication_l_flow'],
                 front_speed_final=r['front_speed_final'],
-                escaped=r['escaped'],
+                escaped=r['escaped'], arrival_order=r['arrival_order'],
                 time=list(r['time']) + [r['t_final']],
                 l_flow=list(r['l_flow']) + [r['l_flow_last']],
                 steps=r['monitor']['steps'],

@@ -287,21 +287,117 @@ def collapse(out):
                     'validation_bingham.py') + '\n')
 
 
+def collapse_references(out):
+    d = section(out, 'collapse_references',
+                'Collapse against references it was not tuned to',
+                'collapse_references.py')
+    if not d:
+        return
+    out.append('`python benchmarks/collapse_references.py`. **Shallow '
+               'viscous collapses against lubrication theory**: three '
+               'materials and columns picked by the theory\'s conditions '
+               'alone (Re = rho U H / eta_p < 1 with U = rho g H^2 / (3 '
+               'eta_p); arrested height over runout h_N(0) / x_N < 0.1), the '
+               'scene\'s defaults (symmetric back wall), each run to rest at '
+               'three dx. "rest" is the rest position of the stop rule; '
+               '"shape" the RMS of the final surface against sqrt(2 B (x_f '
+               '- x)) over h_N(0).\n')
+    out.append('| set | tau_y, eta_p, rho0 | column a x b [m] | Re | h_N(0)/'
+               'x_N | dx [mm] | h_N(0)/dx | particles | rest / x_N - 1 | '
+               'band [mm] | shape | at rest at [s] | steps | time loop [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+    lub = [r for r in d['rows'] if r['family'] == 'lubrication']
+    for r in lub:
+        p = d['lubrication_sets'][r['set']]
+        if r['returncode'] != 0:
+            out.append('| %s | | | | | %.3g | | | failed: %s | | | | | |'
+                       % (r['set'], 1000 * r['dx'], r['error']))
+            continue
+        band = r['runout_band']
+        out.append('| %s | %g Pa, %g Pa s, %g | %g x %g | %.2f | %.3f | '
+                   '%.3g | %.1f | %s | %s | %s | %s | %s | %d | %.0f |' % (
+                       r['set'], p['tau_y'], p['eta_p'], p['rho0'], p['a'],
+                       p['b'], r['Re'], r['aspect'], 1000 * r['dx'],
+                       r['h_N0'] / r['dx'], r.get('n_fluid') or '-',
+                       pct(r['rest_error']) if r['rest_error'] is not None
+                       else 'moving at %.3g s' % r['t_final'],
+                       '%.1f-%.1f' % (1000 * band[0], 1000 * band[1])
+                       if band and r['stopped'] else '-',
+                       pct(r['shape_error'], 1), g3(r['t_final']
+                                                    if r['stopped'] else None),
+                       r['steps'], r['run_time']))
+    text = []
+    for name in d['lubrication_sets']:
+        rs = sorted((r for r in lub if r['set'] == name and
+                     r.get('rest_error') is not None), key=lambda r: -r['dx'])
+        if len(rs) == 3:
+            p = three_point_order([r['dx'] for r in rs],
+                                  [r['runout_rest'] for r in rs])
+            text.append('%s: %s at the finest dx%s' % (
+                name, pct(rs[-1]['rest_error']),
+                ', the rest position converging at order %.2f' % p
+                if p is not None else ' (the three rest positions are not '
+                'monotone in dx: no order)'))
+    if text:
+        out.append('\n' + '; '.join(text) + '.\n')
+    out.append('**Where inertia matters: OpenFOAM interFoam** '
+               '(benchmarks/reference/openfoam_collapse: Herschel-Bulkley n '
+               '= 1, no-slip back wall, rho 2000, tau_y 100 Pa; case A eta_p '
+               '2 Pa s, column 0.1 x 0.2 m, whose front stops at %.3f-%.3f m; '
+               'case B eta_p 40 Pa s, column 0.1 x 0.1 m, not mesh-converged '
+               'there). Ours with `--back-wall no-slip --tank-width 0.8`, '
+               'front positions in m:\n' % tuple(d['openfoam_stop_A']))
+    times = ('0.5', '1.0', '2.0', '4.0', '15.0')
+    out.append('| case | run | %s | at rest (band) |'
+               % ' | '.join('t = %s s' % T for T in times))
+    out.append('|---|---|%s---|' % ('---|' * len(times)))
+    for name in d['openfoam_sets']:
+        for k, v in sorted(d['openfoam'].items()):
+            if k.startswith(name + '_') and k.endswith('1e3k'):
+                out.append('| %s | OpenFOAM %s | %s | - |' % (
+                    name, k, ' | '.join(
+                        '%.3f' % v['front_at'][T] if v['front_at'][T]
+                        is not None else '-' for T in times)))
+        for r in d['rows']:
+            if r['family'] != 'openfoam' or r['set'] != name:
+                continue
+            if r['returncode'] != 0:
+                out.append('| %s | ours dx %g mm | failed: %s |%s' % (
+                    name, 1000 * r['dx'], r['error'], ' |' * len(times)))
+                continue
+            band = r['runout_band']
+            out.append('| %s | ours dx %g mm | %s | %s |' % (
+                name, 1000 * r['dx'], ' | '.join(
+                    '%.3f' % r['front_at'][T] if r['front_at'][T]
+                    is not None else '-' for T in times),
+                '%.3f (%.3f-%.3f)' % (r['runout_final'], band[0], band[1])
+                if r['stopped'] and band else 'moving at %.3g s'
+                % r['t_final']))
+    out.append('')
+    out.append('![collapse references](figures/collapse_references.png)\n')
+    out.append(prov(d, 'python benchmarks/collapse_references.py') + '\n')
+
+
 def l_flow(out):
     vb = read_result('validation_bingham') or {}
-    runs = [(k, vb.get(k)) for k in ('l_flow', 'l_flow_paper')]
+    runs = [(k, vb.get(k)) for k in ('l_flow', 'l_flow_paper',
+                                     'l_flow_newtonian')]
     runs = [(k, r) for k, r in runs if r and 'parameters' in r]
     out.append('## L-flow test: the default run and the paper\'s settings\n')
     if not runs:
         out.append(STALE % 'python benchmarks/validation_bingham.py l_flow '
-                   'l_flow_paper')
+                   'l_flow_paper l_flow_newtonian')
         return
     out.append('The paper\'s L-box: a hopper 100 mm wide filled to 500 mm, '
                'the gate at its foot removed at t = 0, a channel 150 mm high '
                'and 700 mm long, no-slip walls, the paper\'s material. Each '
-               'column is one run; the default ends at its --tf, the paper\'s '
-               'settings run until the front has stayed at the end wall for '
-               '0.2 s.\n')
+               'column is one run; each runs until its front comes to rest or '
+               'has stayed at the end wall for 0.2 s (docs/theory.md, '
+               '"Arrest"), at the latest to its --tf. The third is the '
+               'control: the default with no yield stress (`--tau-y 0`, a '
+               'Newtonian fluid of viscosity eta_p), so that what the no-'
+               'slip walls hold back alone is seen apart from what the yield '
+               'stress holds.\n')
     out.append('| quantity | %s |' % ' | '.join('`%s`' % r['command']
                                                  for _, r in runs))
     out.append('|---|%s' % ('---|' * len(runs)))
@@ -321,11 +417,16 @@ def l_flow(out):
         if r['end_wall_reached_time'] is not None else 'no'))
     line('last L-flow value [mm]', lambda r: '%.0f' % (
         1000 * r.get('l_flow_last', r['l_flow_final'])))
+    line('comes to rest at [mm] (band)', lambda r: '%.0f (%.0f-%.0f)' % (
+        1000 * r['l_flow_final'], 1000 * r['l_flow_final_band'][0],
+        1000 * r['l_flow_final_band'][1]) if r.get('stopped') and
+        r['end_wall_reached_time'] is None else 'no')
     line('time to 500 mm [s]', lambda r: g3(r.get('time_to_500')))
     line('L-flow speed, 100 to 300 mm [m/s]', lambda r: g3(
         r.get('l_flow_speed')))
     line('2D arrested estimate (lubrication, same tau_y and area) [mm]',
-         lambda r: '%.0f' % (1000 * r['lubrication_l_flow']))
+         lambda r: '%.0f' % (1000 * r['lubrication_l_flow'])
+         if r['lubrication_l_flow'] is not None else '- (no yield stress)')
     line('layers leading the front, in order of arrival',
          lambda r: ', then '.join(r['arrival_order']))
     line('share of the run each layer leads', lambda r: ', '.join(
@@ -334,17 +435,28 @@ def l_flow(out):
     line('stagnation zone: particles of the hopper\'s lower corner that '
          'moved less than dx', lambda r: '%.2g m^2, %.1f %% of that region'
          % (r['stagnation_area'], 100 * r['stagnation_fraction_of_corner']))
-    line('mean downward displacement, within 2 dx of the back wall / all',
-         lambda r: '%.0f mm / %.0f mm' % (1000 * r['back_wall_mean_drop'],
-                                          1000 * r['mean_drop']))
+    line('mean downward displacement, within 2 dx of the back wall / within '
+         'dx of the hopper\'s centre line / all', lambda r: '%s / %s / %.0f '
+         'mm' % ('%.0f mm' % (1000 * r['back_wall_mean_drop']),
+                 '%.0f mm' % (1000 * r['centre_line_mean_drop'])
+                 if r.get('centre_line_mean_drop') is not None else '-',
+                 1000 * r['mean_drop']))
     line('particles outside the box', lambda r: '%d' % r['escaped'])
     out.append('')
     out.append('![L-flow snapshots](figures/l_flow_snapshots.png)')
     out.append('![L-flow pathlines](figures/l_flow_pathlines.png)')
     out.append('![L-flow value](figures/l_flow_value.png)\n')
+    out.append('Displacement map (start positions by how far each particle '
+               'moved; ringed: the stagnation zone) and end positions by '
+               'starting layer, of the default run and of the Newtonian '
+               'control:\n')
+    out.append('![L-flow displacement](figures/l_flow_displacement.png)')
+    out.append('![L-flow displacement, Newtonian control]'
+               '(figures/l_flow_displacement_l_flow_newtonian.png)\n')
     out.append('The pictures are of the default run. The arrested estimate '
-               'assumes a rigid plug; with beta = 0.5 the bi-viscosity plug '
-               'is a fluid of twice the plastic viscosity and keeps flowing. '
+               'assumes a rigid plug; with the paper\'s beta = 0.5 the bi-'
+               'viscosity plug is a fluid of twice the plastic viscosity and '
+               'keeps flowing. '
                'The estimate ignores the channel roof, the material left on '
                'the hopper walls and inertia. The front position of a single '
                'run early on is chaotic (a change of p within the solver '
@@ -417,23 +529,27 @@ def l_flow_converged(out):
                % d['default'])
     times = [str(t) for t in d['times']]
     out.append('| case | beta | largest dt [s] | %s | to 500 mm [s] | '
-               'L-flow speed [m/s] | steps | time loop [s] | reference | %s |'
+               'L-flow speed [m/s] | at rest [mm] (band) | run ends [s] | '
+               'steps | time loop [s] | reference | %s | diff, at rest |'
                % (' | '.join('t = %s s' % t for t in times),
                   ' | '.join('diff, %s s' % t for t in times)))
-    out.append('|---|---|---|%s---|---|---|---|---|%s' % (
+    out.append('|---|---|---|%s---|---|---|---|---|---|---|%s---|' % (
         '---|' * len(times), '---|' * len(times)))
     for r in d['rows']:
         at = r['l_flow_at']
-        out.append('| %s | %.3g | %s | %s | %s | %s | %d | %.0f | %s | %s |'
+        own = r['reference'] == r['label']
+        out.append('| %s | %.3g | %s | %s | %s | %s | %s | %.3g | %d | %.0f '
+                   '| %s | %s | %s |'
                    % (r['label'], r['beta'], g3(r['dt_max']), ' | '.join(
                        '%.0f' % (1000 * at[t]) if at[t] is not None else '-'
                        for t in times), g3(r['time_to_500']),
-                      g3(r['l_flow_speed']), r['steps'], r['run_time'],
-                      r['reference'] if r['reference'] != r['label'] else
-                      '-', ' | '.join(pct(r['diff'][t])
-                                      if r['diff'][t] is not None and
-                                      r['reference'] != r['label'] else '-'
-                                      for t in times)))
+                      g3(r['l_flow_speed']), rest(r), r['t_final'],
+                      r['steps'], r['run_time'], '-' if own else
+                      r['reference'], ' | '.join(
+                          pct(r['diff'][t]) if r['diff'][t] is not None and
+                          not own else '-' for t in times),
+                      pct(r['diff_final']) if r.get('diff_final') is not None
+                      and not own else '-'))
     if 'steps_per_second_ratio' in d:
         out.append('\nThe paper\'s settings take %.1fx more steps per '
                    'simulated second than the default.'
@@ -446,10 +562,25 @@ def l_flow_converged(out):
                'change of that time. Early front positions of single runs '
                'scatter by about a percent (a change of p within the solver '
                'tolerance moves them), so differences of that size at 2 s '
-               'are not a trend.\n')
+               'are not a trend. The dt ceilings below the default run for '
+               '%s s only, for their cost.\n'
+               % g3(min(r['t_final'] for r in d['rows']
+                        if r['kind'] == 'dt')))
     creep(out)
     out.append('![L-flow convergence](figures/lflow_convergence.png)\n')
     out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
+
+
+def rest(r):
+    """'final (low-high)' in mm for a run that came to rest, 'end wall'
+    or '-' (still moving at its --tf)."""
+    if r.get('end_wall_reached_time') is not None:
+        return 'end wall at %.2f s' % r['end_wall_reached_time']
+    if not r.get('stopped') or not r.get('l_flow_final_band'):
+        return '-'
+    lo, hi = r['l_flow_final_band']
+    return '%.0f (%.0f-%.0f)' % (1000 * r['l_flow_final'], 1000 * lo,
+                                 1000 * hi)
 
 
 def section(out, result, title, script):
@@ -471,23 +602,27 @@ def tau_sweep(out):
                '(eta_p = 50 Pa s, rho0 = 2300) at each tau_y, against the 2D '
                'arrested estimate for the same area (lubrication; the '
                'channel ends at %.0f mm).\n' % (1000 * d['channel_length']))
-    out.append('| tau_y [Pa] | t [s] | L-flow value [mm] | arrested estimate '
-               '[mm] | value / estimate | front speed at the end [mm/s] | '
-               'end wall reached | particles outside |')
+    out.append('| tau_y [Pa] | run ends [s] | last L-flow value [mm] | at '
+               'rest [mm] (band) | arrested estimate [mm] | last / estimate '
+               '| front speed at the end [mm/s] | particles outside |')
     out.append('|---|---|---|---|---|---|---|---|')
     for r in d['rows']:
-        out.append('| %g | %.3g | %.0f | %.0f | %.2f | %.2g | %s | %d |' % (
-            r['tau_y'], r['t_final'], 1000 * r['l_flow_last'],
+        out.append('| %g | %.3g | %.0f | %s | %.0f | %.2f | %.2g | %d |' % (
+            r['tau_y'], r['t_final'], 1000 * r['l_flow_last'], rest(r),
             1000 * r['lubrication_l_flow'],
             r['l_flow_last'] / r['lubrication_l_flow'],
-            1000 * r['front_speed_final'],
-            'at %.2f s' % r['end_wall_reached_time']
-            if r['end_wall_reached_time'] is not None else 'no',
-            r['escaped']))
-    out.append('\nEvery front is still moving at the end of the run and '
-               'short of its estimate; where each would stop is not '
-               'answered while the creep measured under "L-flow test with '
-               'the converged settings" lasts.\n')
+            1000 * r['front_speed_final'], r['escaped']))
+    stopped = [r for r in d['rows'] if r['stopped'] and
+               r['end_wall_reached_time'] is None]
+    wall = [r for r in d['rows'] if r['end_wall_reached_time'] is not None]
+    text = '\n%d of %d fronts come to rest in the channel' % (
+        len(stopped), len(d['rows']))
+    if stopped:
+        q = [r['l_flow_final'] / r['lubrication_l_flow'] for r in stopped]
+        text += (', at %.2f to %.2f of the arrested estimate'
+                 % (min(q), max(q)))
+    text += '; %d reach the end wall.\n' % len(wall)
+    out.append(text)
     out.append('![tau_y sweep](figures/lflow_tau_sweep.png)\n')
     out.append(prov(d, 'python benchmarks/lflow_tau_sweep.py') + '\n')
 
@@ -521,10 +656,8 @@ def materials(out):
     wall = sum(r.get('ended') == 'end wall' for r in d['rows'])
     rest = sum(r.get('ended') == 'arrested' for r in d['rows'])
     out.append('\n%d of %d cells run to their end without losing a '
-               'particle; %d reach the end wall, %d arrest, and the others '
-               'are still moving at --tf (the creep measured under "L-flow '
-               'test with the converged settings").\n'
-               % (ok, n, wall, rest))
+               'particle; %d reach the end wall, %d arrest, and %d are still '
+               'moving at --tf.\n' % (ok, n, wall, rest, n - wall - rest))
     out.append(prov(d, 'python benchmarks/lflow_materials.py') + '\n')
 
 
@@ -533,10 +666,9 @@ def creep(out):
     if not d:
         out.append(STALE % 'python benchmarks/lflow_creep.py')
         return
-    out.append('Beyond about 10 s none of these runs comes to rest. '
-               '`python benchmarks/lflow_creep.py` runs the L-flow at dx = '
-               '%.3g mm to %g s and looks at the material in its second '
-               'half:\n' % (1000 * d['dx'], d['tf']))
+    out.append('`python benchmarks/lflow_creep.py` runs the L-flow at dx = '
+               '%.3g mm to %g s (without the stop rule) and looks at the '
+               'material in its second half:\n' % (1000 * d['dx'], d['tf']))
     out.append('| case | gamma_c [1/s] | yielded fraction | median sqrt(Pi) '
                '[1/s] | median speed [mm/s] | front speed, last quarter '
                '[mm/s] |')
@@ -549,14 +681,44 @@ def creep(out):
             c['label'], c['gamma_c'], rng('yielded_fraction'),
             rng('median_strain_rate'), rng('median_speed', 1e3),
             1e3 * c['front_speed_last_quarter']))
-    out.append('\nA material at rest would be unyielded nearly everywhere. '
-               'Here nearly every particle is yielded, at strain rates far '
-               'above gamma_c and whatever gamma_c is: the particles carry '
-               'a velocity noise whose strain rate keeps the material '
-               'yielded, so the front creeps on. The regularisation is not '
-               'what stops the arrest; the noise floor of the scheme '
-               'is.\n')
+    out.append('\nA material at rest would be unyielded nearly everywhere '
+               '(sqrt(Pi) < gamma_c). A yielded fraction near 1 with median '
+               'strain rates above gamma_c means that the particles\' '
+               'velocity noise, not the regularisation, sets how slowly the '
+               'arrested material still creeps.\n')
     out.append(prov(d, 'python benchmarks/lflow_creep.py') + '\n')
+
+
+def rest_state(out):
+    d = section(out, 'rest_state', 'Bingham material at rest',
+                'rest_state.py')
+    if not d:
+        return
+    out.append('`python benchmarks/rest_state.py`: the L-flow\'s concrete '
+               '(and the Newtonian fluid of its plastic viscosity) at rest in '
+               'a 0.1 m wide tank filled to 0.2 m, dx = 8.33 mm, the implicit '
+               'viscous step, 4 s at a fixed dt, with the viscous solve '
+               'loaded by gravity and the last step\'s pressure acceleration '
+               '(the default, docs/theory.md "Semi-implicit viscous step") '
+               'and by gravity alone (`--no-viscous-pressure`). The pressure '
+               'error is RMS(p - rho g (H - y)) / (rho g H) inside; a '
+               'yield-stress material at rest need not follow it (its stress '
+               'can carry part of the weight).\n')
+    out.append('| material | dt [s] | viscous load | largest speed at 4 s '
+               '[m/s] | largest speed in the run [m/s] | pressure error | '
+               'particles outside |')
+    out.append('|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        load = 'g + a_p' if r['pressure_load'] else 'g alone'
+        if r['returncode'] != 0:
+            out.append('| %s | %g | %s | failed: %s | | | |' % (
+                r['material'], r['dt'], load, r['error']))
+            continue
+        out.append('| %s | %g | %s | %.2g | %.2g | %s | %d |' % (
+            r['material'], r['dt'], load, r['u_max_final'], r['u_max'],
+            pct(r['p_rms_error'], 1), r['escaped']))
+    out.append('')
+    out.append(prov(d, 'python benchmarks/rest_state.py') + '\n')
 
 
 def long_runs(out):
@@ -645,8 +807,9 @@ def build():
            'Every number here comes from a JSON file written by a script in '
            'benchmarks/; each section names the command and the commit '
            'that made it. All runs are serial.', '']
-    for part in (tank, dam_break, operators, poiseuille, collapse, l_flow,
-                 l_flow_converged, tau_sweep, materials, long_runs, stability,
-                 faults):
+    for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
+                 collapse_references, l_flow,
+                 l_flow_converged, tau_sweep, materials, long_runs,
+                 stability, faults):
         part(out)
     return out

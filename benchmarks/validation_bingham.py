@@ -36,7 +36,8 @@ KEYS = {
                'stagnation_area', 'stagnation_fraction_of_corner',
                'back_wall_mean_drop', 'mean_drop', 'escaped',
                'lubrication_l_flow', 'l_flow_last', 'l_flow_final_band',
-               'time_to_500', 'l_flow_speed', 'arrest_law'),
+               'time_to_500', 'l_flow_speed', 'arrest_law',
+               'centre_line_mean_drop'),
 }
 
 CASES = [
@@ -50,8 +51,12 @@ CASES = [
     ('collapse_beta0.5', 'bingham_collapse', ['--beta', '0.5'],
      ['bingham_collapse.png']),
     ('l_flow', 'l_flow', [], ['l_flow_snapshots.png', 'l_flow_pathlines.png',
-                              'l_flow_value.png']),
+                              'l_flow_value.png', 'l_flow_displacement.png']),
     ('l_flow_paper', 'l_flow', ['--paper'], []),
+    # the control: the same viscosity without a yield stress, to tell the
+    # yield stress's stagnation from the no-slip walls' drag
+    ('l_flow_newtonian', 'l_flow', ['--tau-y', '0'],
+     ['l_flow_displacement.png']),
 ]
 
 

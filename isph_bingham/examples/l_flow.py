@@ -31,7 +31,9 @@ Results:   results.json (l_flow_final and l_flow_final_band [m]: where the
            regularisation, ...), l_flow_snapshots.png (coloured by layer,
            like the paper's Fig. 11), l_flow_pathlines.png (tracers of the
            upper, middle and lower layers, like Fig. 13), l_flow_value.png
-           (L-flow value in time), tracers.npz and tracer_pathlines.vtp
+           (L-flow value in time), l_flow_displacement.png (start positions
+           by displacement, the stagnation zone ringed; end positions by
+           starting layer), tracers.npz and tracer_pathlines.vtp
            (tracer positions, every --tracer-every steps; polylines for
            ParaView).
 
@@ -232,8 +234,11 @@ class LFlow(ISPHApp):
         area = float(still.sum() * self.dx ** 2)
         # Vertical motion near the back wall vs. the hopper's centre line.
         x_back = x0[:, 0] < 2 * self.dx
+        x_mid = np.abs(x0[:, 0] - 0.5 * self.wh) < self.dx
         A = self.wh * self.hf
-        xN = lubrication_runout(A, s.tau_y, s.rho0, self.g)
+        # without a yield stress nothing arrests: no estimate
+        xN = (lubrication_runout(A, s.tau_y, s.rho0, self.g)
+              if s.tau_y > 0 else None)
         trt, trx, try_, trid = self._tracer_arrays()
         res = dict(scene='l_flow', n_fluid=len(last.x),
                    t_final=float(t[-1]), steps=len(t),
@@ -249,9 +254,13 @@ class LFlow(ISPHApp):
                    stagnation_area=area,
                    stagnation_fraction_of_corner=float(still.sum() / max(corner.sum(), 1)),
                    back_wall_mean_drop=float(np.mean(x0[x_back, 1] - last.y[x_back])),
+                   centre_line_mean_drop=float(np.mean(x0[x_mid, 1] -
+                                                       last.y[x_mid])),
                    mean_drop=float(np.mean(x0[:, 1] - last.y)),
-                   lubrication_runout_from_back_wall=float(xN),
-                   lubrication_l_flow=float(xN - self.wh),
+                   lubrication_runout_from_back_wall=(
+                       None if xN is None else float(xN)),
+                   lubrication_l_flow=(None if xN is None else
+                                       float(xN - self.wh)),
                    time=t[::50], l_flow=lf[::50])
         self.write_results(res)
         tr_layer = last.layer[np.searchsorted(last.pid, trid)]
@@ -263,6 +272,7 @@ class LFlow(ISPHApp):
                                          'tracer_pathlines.vtp'),
                             trx, try_, trid, layer=tr_layer)
         self._plots(data, times, t, lf, trx, try_, trid, last, res)
+        self._displacement_plot(x0, disp, still, last)
 
     @staticmethod
     def passage_time(t, lf, value):
@@ -296,6 +306,36 @@ class LFlow(ISPHApp):
     def _outline(self, ax):
         wh, hh, hc, L = self.wh, self.hh, self.hc, self.wh + self.lc
         ax.plot([0, 0, L, L, wh, wh], [hh, 0, 0, hc, hc, hh], 'k-', lw=1.5)
+
+    def _displacement_plot(self, x0, disp, still, last):
+        """l_flow_displacement.png: each particle at its start, coloured by
+        how far it has moved, the stagnation zone (moved less than dx)
+        ringed; and where each starting layer ends up."""
+        import matplotlib
+        matplotlib.use('Agg')
+        import matplotlib.pyplot as plt
+        colors = np.array(['tab:red', 'tab:green', 'tab:blue'])
+        fig, ax = plt.subplots(1, 2, figsize=(13, 4.5))
+        sc = ax[0].scatter(x0[:, 0], x0[:, 1], s=6, cmap='viridis',
+                           c=np.log10(np.maximum(disp, 1e-4)), vmin=-3,
+                           vmax=0)
+        ax[0].scatter(x0[still, 0], x0[still, 1], s=14, facecolors='none',
+                      edgecolors='r', lw=0.7)
+        fig.colorbar(sc, ax=ax[0], label='log10 displacement [m]')
+        ax[0].set_title('start positions, by displacement (ringed: moved '
+                        'less than dx)', fontsize=9)
+        ax[1].scatter(last.x, last.y, s=4, c=colors[last.layer.astype(int)])
+        ax[1].set_title('end positions by starting layer: lower (red), '
+                        'middle (green), upper (blue)', fontsize=9)
+        for a in ax:
+            self._outline(a)
+            a.set_aspect('equal')
+            a.set_xlim(-0.02, self.wh + self.lc + 0.02)
+            a.set_ylim(-0.02, self.hh + 0.02)
+        fig.tight_layout()
+        fig.savefig(os.path.join(self.output_dir, 'l_flow_displacement.png'),
+                    dpi=90)
+        plt.close(fig)
 
     def _plots(self, data, times, t, lf, trx, try_, trid, last, res):
         import matplotlib
@@ -340,8 +380,9 @@ class LFlow(ISPHApp):
 
         fig, ax = plt.subplots(figsize=(6, 4))
         ax.plot(t, lf * 1000, 'k-')
-        ax.axhline(res['lubrication_l_flow'] * 1000, color='r', ls='--',
-                   label='2D arrested estimate (lubrication)')
+        if res['lubrication_l_flow'] is not None:
+            ax.axhline(res['lubrication_l_flow'] * 1000, color='r', ls='--',
+                       label='2D arrested estimate (lubrication)')
         ax.set_xlabel('t [s]')
         ax.set_ylabel('L-flow value [mm]')
         band = res['l_flow_final_band']
