@@ -302,11 +302,12 @@ def collapse_references(out):
                'three dx. "rest" is the rest position of the stop rule; '
                '"shape" the RMS of the final surface against sqrt(2 B (x_f '
                '- x)) over h_N(0).\n')
-    out.append('| set | tau_y, eta_p, rho0 | column a x b [m] | Re | h_N(0)/'
-               'x_N | dx [mm] | h_N(0)/dx | particles | rest / x_N - 1 | '
-               'band [mm] | shape | at rest at [s] | steps | time loop [s] |')
-    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
     lub = [r for r in d['rows'] if r['family'] == 'lubrication']
+    if lub:
+        out.append('| set | tau_y, eta_p, rho0 | column a x b [m] | Re | h_N(0)/'
+                   'x_N | dx [mm] | h_N(0)/dx | particles | rest / x_N - 1 | '
+                   'band [mm] | shape | at rest at [s] | steps | time loop [s] |')
+        out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
     for r in lub:
         p = d['lubrication_sets'][r['set']]
         if r['returncode'] != 0:
@@ -326,6 +327,9 @@ def collapse_references(out):
                        pct(r['shape_error'], 1), g3(r['t_final']
                                                     if r['stopped'] else None),
                        r['steps'], r['run_time']))
+    if not lub:
+        out.append('(Not in this JSON: it was made with `--only openfoam`.)'
+                   '\n')
     text = []
     for name in d['lubrication_sets']:
         rs = sorted((r for r in lub if r['set'] == name and
@@ -583,6 +587,33 @@ def rest(r):
                                  1000 * hi)
 
 
+def dt_relax(out):
+    d = section(out, 'lflow_dt_relax',
+                'L-flow against dt and the density relaxation',
+                'lflow_dt_relax.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_dt_relax.py`: the default L-flow for '
+               '10 s at each dt ceiling, with the density part of the PPE '
+               'source weighted per step (the L-flow\'s gamma = 0.015: a '
+               'correction time dt / gamma) or by a fixed relaxation time '
+               't_c (gamma_eff = dt / t_c; docs/theory.md, S7a). L-flow '
+               'values in mm.\n')
+    times = [str(t) for t in d['times']]
+    out.append('| density relaxation | largest dt [s] | %s | to 500 mm [s] | '
+               'steps | time loop [s] | particles outside |'
+               % ' | '.join('t = %s s' % t for t in times))
+    out.append('|---|---|%s---|---|---|---|' % ('---|' * len(times)))
+    for r in d['rows']:
+        out.append('| %s | %s | %s | %s | %d | %.0f | %d |' % (
+            r['relaxation'], g3(r['dt_max']), ' | '.join(
+                '%.0f' % (1000 * r['l_flow_at'][t]) for t in times),
+            g3(r['time_to_500']), r['steps'], r['run_time'], r['escaped']))
+    out.append('')
+    out.append('![L-flow against dt](figures/lflow_dt_relax.png)\n')
+    out.append(prov(d, 'python benchmarks/lflow_dt_relax.py') + '\n')
+
+
 def section(out, result, title, script):
     """Append the title of a section made from one JSON; that JSON, or
     None after a note to run ``script``."""
@@ -809,7 +840,7 @@ def build():
            'that made it. All runs are serial.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
                  collapse_references, l_flow,
-                 l_flow_converged, tau_sweep, materials, long_runs,
+                 l_flow_converged, dt_relax, tau_sweep, materials, long_runs,
                  stability, faults):
         part(out)
     return out
