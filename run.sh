@@ -14,7 +14,7 @@ setup() {
 case "${1:-}" in
     main)
         setup
-        # The L-flow test at the paper's material, converged settings, to
+        # The L-flow test at the paper's material, default settings, to
         # rest (README: steps and time loop; --paper for the paper's own
         # settings), then a PyVista picture
         "$PY" -m isph_bingham.cli run l_flow -d l_flow_output "${@:2}"

@@ -1,4 +1,4 @@
-"""The L-flow at the paper's material with the converged settings: the
+"""The L-flow at the paper's material with the default settings: the
 answer against dx, the regularisation and the dt ceiling, and its cost
 against the paper's settings, in one run of the cases.
 

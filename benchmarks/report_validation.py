@@ -518,7 +518,7 @@ def l_flow_orders(d):
 
 def l_flow_converged(out):
     d = section(out, 'lflow_convergence',
-                'L-flow test with the converged settings',
+                'L-flow test: convergence of the default settings',
                 'lflow_convergence.py')
     if not d:
         return

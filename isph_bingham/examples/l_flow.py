@@ -67,12 +67,13 @@ class LFlow(ISPHApp):
     # 0.2-0.6 MPa near the hopper walls that threw particles out of the box
     # (8.8 m/s at t = 0.09 s). 0.015 keeps the tank's correction time
     # dt / gamma = 6.7 ms (max speed 1.1 m/s over the first 0.25 s).
-    # the converged settings (docs/validation.md, "L-flow test with the
-    # converged settings"): dx = 100/12 mm is the coarsest whose L-flow
-    # values are within 2 % of the finer dx = 6.25 mm; an implicit viscous
-    # step whose dt follows the CFL and body-force limits up to a 2 ms
-    # ceiling, the largest within 1 % of the smallest dt charted; the
-    # regularisation from the scene's depth (height_scale)
+    # the default settings (docs/validation.md, "L-flow test: convergence
+    # of the default settings"): dx = 100/12 mm, an implicit viscous step
+    # whose dt follows the CFL and body-force limits up to a 2 ms ceiling,
+    # the regularisation from the scene's depth (height_scale). The chart
+    # there shows the answer converged in the regularisation but not in dx
+    # or dt: no ceiling that a run to rest can afford is within 1 % of the
+    # smallest dt (docs/theory.md, after S7a)
     scheme_defaults = dict(dx=0.1 / 12, rho0=2300.0, tau_y=150.0,
                            eta_p=50.0, ppe_relax=0.015,
                            viscous_step='implicit')
