@@ -26,7 +26,8 @@ class StepSettings:
     order; ``dim``; ``h``: smoothing length [m]; ``dt_force``: the body-
     force limit 0.25 sqrt(h / |g|) [s] (inf without one); ``dt_visc``: explicit
     viscous limit [s] (inf when implicit); ``dt_max``: the largest time
-    step [s]; ``skin``: keep the neighbour lists with this skin (0: no).
+    step [s]; ``skin``: keep the neighbour lists with this skin (0: no);
+    ``outer``: passes of the viscous solve and the projection per step.
     """
     ppe: object
     viscous: object
@@ -40,6 +41,7 @@ class StepSettings:
     dt_force: float
     dt_max: float
     skin: float
+    outer: int = 1
 
 
 class ProjectionSolver(Solver):
@@ -123,18 +125,23 @@ class ProjectionIntegrator(Integrator):
     def one_timestep(self, t, dt):
         # 1. viscous term + gravity from the current velocities
         self.integrator.number_arrays()
-        self.compute_accelerations(0)
-        self.integrator.implicit_viscous_step(dt)
-        # 2. predict u*, x*
-        self.stage1()
-        self.update_domain()
-        self.do_post_stage(dt, 1)
-        # 3. number density n* and PPE rows at x*
-        self.compute_accelerations(1)
-        # 4. solve the PPE (Python: CSR assembly and ICCG)
-        self.integrator.solve_pressure(t, dt)
-        # 5. pressure gradient at x*, then correct u and x
-        self.compute_accelerations(2, update_nnps=False)
+        self.integrator.save_state()
+        for k in range(self.integrator.outer_passes()):
+            if k > 0:
+                # again from x, u, loaded with the pressure just found
+                self.integrator.restore_state()
+            self.compute_accelerations(0)
+            self.integrator.implicit_viscous_step(dt)
+            # 2. predict u*, x*
+            self.stage1()
+            self.update_domain()
+            self.do_post_stage(dt, 1)
+            # 3. number density n* and PPE rows at x*
+            self.compute_accelerations(1)
+            # 4. solve the PPE (Python: CSR assembly and ICCG)
+            self.integrator.solve_pressure(t, dt)
+            # 5. pressure gradient at x*, then correct u and x
+            self.compute_accelerations(2, update_nnps=False)
         self.stage2()
         self.update_domain()
         self.do_post_stage(dt, 2)
@@ -179,6 +186,30 @@ class ProjectionIntegrator(Integrator):
         with profile_ctx('viscous_solve'):
             st.viscous.solve([arrays[n] for n in st.fluids],
                              [arrays[n] for n in st.solids], dt, st.dim)
+
+    def outer_passes(self):
+        return self.settings.outer
+
+    def save_state(self):
+        """Keep the fluids' positions and velocities at the start of the
+        step, for the outer passes after the first (none: nothing kept)."""
+        self._saved = None
+        if self.settings.outer > 1:
+            arrays = self._arrays()
+            self._saved = [(arrays[n], {k: arrays[n].get(k).copy() for k in
+                                        ('x', 'y', 'z', 'u', 'v', 'w')})
+                           for n in self.settings.fluids]
+
+    def restore_state(self):
+        """Back to the start of the step, with the pressure acceleration of
+        the pass just done as the viscous load's ``ap``."""
+        for pa, saved in self._saved:
+            n = pa.get_number_of_particles(real=True)
+            pa.ap[0:3 * n:3] = pa.au[:n]
+            pa.ap[1:3 * n:3] = pa.av[:n]
+            pa.ap[2:3 * n:3] = pa.aw[:n]
+            for k, v in saved.items():
+                pa.get(k)[:] = v
 
     def solve_pressure(self, t, dt):
         arrays = self._arrays()

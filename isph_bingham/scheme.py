@@ -57,6 +57,14 @@ PARAMETERS = {
                          'at rest under gravity the load is zero; without it '
                          'the no-slip walls hold back the weight near them '
                          'and the projection leaves a circulation)', None),
+    'outer_correctors': (int, 1, '-',
+                         'with --viscous-step implicit, repeat the viscous '
+                         'solve, the predictor, the PPE and the pressure '
+                         'gradient this many times per step from the same '
+                         'state, each viscous solve loaded with the latest '
+                         'pressure acceleration (a Picard iteration of the '
+                         'coupled step; experimental, its effect is in '
+                         'docs/validation.md)', (1, None, False)),
     'wall_velocity': (str, 'mirror', '-',
                       'no-slip ghost velocity of the solid particles: mirror '
                       '(Adami et al. 2012, the Shepard-averaged fluid '
@@ -281,7 +289,8 @@ class ISPHBinghamScheme(Scheme):
             solids=list(self.solids), dim=self.dim, h=self.h,
             dt_visc=self.viscous_dt_limit(), dt_max=float(dt_max),
             dt_force=self.body_force_dt_limit(),
-            skin=self.nnps_skin if keep_neighbours else 0.0)
+            skin=self.nnps_skin if keep_neighbours else 0.0,
+            outer=self.outer_correctors if viscous is not None else 1)
 
     def resolved_parameters(self):
         """Every scheme parameter as the run uses it, and the derived

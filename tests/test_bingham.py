@@ -99,6 +99,21 @@ def test_l_flow_paper_settings_run_to_the_stop(tmp_path):
     assert r['t_final'] < 9.0
 
 
+def test_outer_correctors_repeat_the_step_from_the_same_state(tmp_path):
+    # K = 2 passes: the second starts again from the step's x, u (a pass
+    # that did not would move the particles twice: the front would run
+    # ahead of K = 1 by about the distance covered, not by a few mm)
+    a, b = tmp_path / 'a', tmp_path / 'b'
+    for d, k in ((a, 1), (b, 2)):
+        run_example('l_flow', d, '--tf', 0.3, '--no-vtk', '--pfreq', 1000,
+                    '--outer-correctors', k)
+    ra, rb = results(a), results(b)
+    assert rb['parameters']['outer_correctors'] == 2
+    assert rb['escaped'] == 0 and rb['steps'] == ra['steps']
+    assert rb['l_flow_last'] != ra['l_flow_last']
+    assert abs(rb['l_flow_last'] - ra['l_flow_last']) < 0.1 * ra['l_flow_last']
+
+
 def test_adaptive_step_keeps_below_the_body_force_limit(tmp_path):
     # a ceiling far above every limit: at rest the CFL limit is infinite,
     # and the first steps are set by 0.25 sqrt(h / g) alone

@@ -71,6 +71,8 @@ def test_list_names_every_example():
      'exceeds the CFL limit h / U = 0.00958 s'),
     (['--timestep', '-1'], '--timestep = -1.0 s is outside the allowed range'),
     (['--cfl', '0'], '--cfl = 0.0 is outside the allowed range (0, 1]'),
+    (['--outer-correctors', '0'],
+     '--outer-correctors = 0 is outside the allowed range [1, inf)'),
     (['--viscous-operator', 'laplacian', '--tau-y', '10'],
      '--viscous-operator laplacian holds for a constant viscosity only'),
 ])
