@@ -614,6 +614,47 @@ def dt_relax(out):
     out.append(prov(d, 'python benchmarks/lflow_dt_relax.py') + '\n')
 
 
+def outer(out):
+    d = section(out, 'lflow_outer', 'L-flow with outer correctors',
+                'lflow_outer.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_outer.py`: the default L-flow for 5 '
+               's with the viscous solve and the projection repeated K times '
+               'per step from the same state (`--outer-correctors K`, '
+               'docs/theory.md, "Semi-implicit viscous step"), against '
+               'single passes at smaller dt. L-flow values in mm.\n')
+    times = [str(t) for t in d['times']]
+    out.append('| dt ceiling [s] | K | %s | steps | time loop [s] |'
+               % ' | '.join('t = %s s' % t for t in times))
+    out.append('|---|---|%s---|---|' % ('---|' * len(times)))
+    for r in d['rows']:
+        if r['returncode'] != 0:
+            out.append('| %g | %d | failed: %s |%s |' % (
+                r['ceiling'], r['outer'], r['error'],
+                ' |' * (len(times) - 1)))
+            continue
+        out.append('| %g | %d | %s | %d | %.0f |' % (
+            r['ceiling'], r['outer'], ' | '.join(
+                '%.0f' % (1000 * r['l_flow_at'][t]) for t in times),
+            r['steps'], r['run_time']))
+    one = {r['ceiling']: r for r in d['rows']
+           if r['outer'] == 1 and r['returncode'] == 0}
+    bad = [r for r in d['rows'] if r['outer'] > 1 and r['returncode'] == 0
+           and r['ceiling'] in one and abs(
+               r['l_flow_at'][times[0]] / one[r['ceiling']]['l_flow_at'][
+                   times[0]] - 1) > 0.2]
+    for r in bad:
+        out.append('\nAt K = %d (dt %g s) the plain repetition does not '
+                   'converge: by %s s the front has jumped to %.0f mm '
+                   'against %.0f mm with one pass.' % (
+                       r['outer'], r['ceiling'], times[0],
+                       1000 * r['l_flow_at'][times[0]],
+                       1000 * one[r['ceiling']]['l_flow_at'][times[0]]))
+    out.append('')
+    out.append(prov(d, 'python benchmarks/lflow_outer.py') + '\n')
+
+
 def section(out, result, title, script):
     """Append the title of a section made from one JSON; that JSON, or
     None after a note to run ``script``."""
@@ -840,7 +881,8 @@ def build():
            'that made it. All runs are serial.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
                  collapse_references, l_flow,
-                 l_flow_converged, dt_relax, tau_sweep, materials, long_runs,
+                 l_flow_converged, dt_relax, outer, tau_sweep, materials,
+                 long_runs,
                  stability, faults):
         part(out)
     return out
