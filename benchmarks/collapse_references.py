@@ -32,9 +32,12 @@ import sys
 import tempfile
 
 import numpy as np
-from common import HERE, run_many, save_figure, write_result
+from common import (HERE, failure, run_many, save_figure, scene, series_at,
+                    write_result)
 
-G = 9.81
+from isph_bingham.exact import lubrication_profile, lubrication_runout
+
+G = scene('bingham_collapse').g
 # name: tau_y [Pa], eta_p [Pa s], rho0 [kg/m^3], half-width a, height b [m]
 LUBRICATION = {
     'L1': (20.0, 200.0, 2000.0, 0.05, 0.08),
@@ -52,13 +55,14 @@ OPENFOAM = {
 DX_OPENFOAM = (0.01, 0.005, 0.0025)
 REFERENCE = os.path.join(HERE, 'reference', 'openfoam_collapse',
                          'front_xt.csv')
+#: the times [s] at which fronts are compared with OpenFOAM's
+FRONT_TIMES = (0.5, 1.0, 2.0, 4.0, 15.0)
 
 
 def lubrication_scales(tau_y, eta_p, rho, a, b):
     """x_N, h_N(0), Re and h_N(0)/x_N of a column of half-width a."""
-    B = tau_y / (rho * G)
-    xN = (3 * a * b / (2 * np.sqrt(2 * B))) ** (2.0 / 3.0)
-    h0 = np.sqrt(2 * B * xN)
+    xN = lubrication_runout(a * b, tau_y, rho, G)
+    h0 = float(lubrication_profile(0.0, xN, tau_y, rho, G))
     U = rho * G * b ** 2 / (3 * eta_p)
     return dict(x_N=xN, h_N0=h0, Re=rho * U * b / eta_p, aspect=h0 / xN)
 
@@ -101,16 +105,11 @@ def reference_fronts():
     return {k: tuple(np.array(c) for c in zip(*v)) for k, v in runs.items()}
 
 
-def at(t, z, T):
-    t, z = np.asarray(t), np.asarray(z)
-    return float(np.interp(T, t, z)) if t[0] <= T <= t[-1] + 1e-9 else None
-
-
 def summarise(meta, args, r, p):
     row = dict(meta, command='isph-bingham run bingham_collapse ' +
                ' '.join(args), returncode=p.returncode)
     if p.returncode != 0 or not r:
-        row['error'] = (p.stderr.strip().splitlines() or [''])[-1]
+        row['error'] = failure(p)
         return row
     t = np.append(r['time'], r['t_final'])
     z = np.append(r['front'], r['runout'])
@@ -127,8 +126,7 @@ def summarise(meta, args, r, p):
     row['rest_error'] = rest / r['runout_exact'] - 1 if rest else None
     row['shape_error'] = r['shape_rms'] / r['height_at_wall_exact']
     if meta['family'] == 'openfoam':
-        row['front_at'] = {str(T): at(t, z, T) for T in (0.5, 1.0, 2.0, 4.0,
-                                                         15.0)}
+        row['front_at'] = series_at(t, z, FRONT_TIMES)
     return row
 
 
@@ -147,8 +145,7 @@ def main():
     rows = [done[k] for k in range(len(todo))]
     ref = reference_fronts()
     openfoam = {name: dict(t=list(v[0]), x_front=list(v[1]),
-                           front_at={str(T): at(*v, T) for T in
-                                     (0.5, 1.0, 2.0, 4.0, 15.0)})
+                           front_at=series_at(*v, FRONT_TIMES))
                 for name, v in ref.items()}
     command = ' '.join(['python benchmarks/collapse_references.py'] +
                        sys.argv[1:])

@@ -120,6 +120,27 @@ def write_result(name, data, command=None):
     return path
 
 
+def series_at(t, z, times):
+    """{str(T): z(T)}, linear in t, for each T in ``times``; None for a T
+    outside the series."""
+    import numpy as np
+    t, z = np.asarray(t, float), np.asarray(z, float)
+    return {str(T): (float(np.interp(T, t, z))
+                     if t[0] <= T <= t[-1] + 1e-6 else None) for T in times}
+
+
+def l_flow_at(r, times):
+    """The L-flow value [m] at ``times`` of an L-flow results.json ``r``
+    (its series is every 50th step: it is ended with the last value)."""
+    return series_at(list(r['time']) + [r['t_final']],
+                     list(r['l_flow']) + [r['l_flow_last']], times)
+
+
+def failure(p):
+    """The last line a failed run wrote to stderr (its one-line error)."""
+    return (p.stderr.strip().splitlines() or [''])[-1]
+
+
 def read_result(name):
     """benchmarks/results/NAME.json, or None."""
     path = os.path.join(RESULTS, name + '.json')

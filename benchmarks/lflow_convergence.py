@@ -27,8 +27,7 @@ import argparse
 import sys
 import tempfile
 
-import numpy as np
-from common import run_many, save_figure, scene, write_result
+from common import l_flow_at, run_many, save_figure, scene, write_result
 
 DX = (0.0125, 0.1 / 12, 0.00625)
 DX_DEFAULT = 0.1 / 12
@@ -64,11 +63,7 @@ def cases(tf, paper):
 
 
 def summarise(label, meta, args, r):
-    # the series is every 50th step: end it with the last value
-    t = np.append(r['time'], r['t_final'])
-    lf = np.append(r['l_flow'], r['l_flow_last'])
-    at = {str(T): (float(np.interp(T, t, lf)) if T <= t[-1] + 1e-6 else None)
-          for T in TIMES}
+    at = l_flow_at(r, TIMES)
     m = r['monitor']
     return dict(label=label, command='isph-bingham run l_flow ' +
                 ' '.join(args), **meta, steps=m['steps'],

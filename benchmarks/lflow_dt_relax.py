@@ -18,8 +18,7 @@ import argparse
 import sys
 import tempfile
 
-import numpy as np
-from common import run_many, save_figure, write_result
+from common import l_flow_at, run_many, save_figure, write_result
 
 CEILINGS = (2.5e-4, 5e-4, 1e-3, 2e-3, 5e-3)
 RELAX = (('per step, gamma = 0.015', []),
@@ -43,12 +42,9 @@ def main():
     done = {}
     for k, (r, _) in zip(order, runs):
         label, c, args = todo[k]
-        t = np.append(r['time'], r['t_final'])
-        lf = np.append(r['l_flow'], r['l_flow_last'])
         done[k] = dict(relaxation=label, ceiling=c, dt_max=r['ppe']['dt_max'],
                        command='isph-bingham run l_flow ' + ' '.join(args),
-                       l_flow_at={str(T): float(np.interp(T, t, lf))
-                                  for T in TIMES},
+                       l_flow_at=l_flow_at(r, TIMES),
                        time_to_500=r['time_to_500'], steps=r['monitor']
                        ['steps'], run_time=r['monitor']['run_time'],
                        escaped=r['escaped'])

@@ -14,8 +14,7 @@ import argparse
 import sys
 import tempfile
 
-import numpy as np
-from common import run_many, write_result
+from common import failure, l_flow_at, run_many, write_result
 
 CASES = ((2e-3, 1), (2e-3, 2), (2e-3, 3), (2e-3, 6), (1e-3, 3), (1e-3, 1),
          (5e-4, 1), (2.5e-4, 1))
@@ -36,15 +35,12 @@ def main():
         row = dict(ceiling=dt, outer=k, returncode=p.returncode,
                    command='isph-bingham run l_flow ' + ' '.join(args))
         if p.returncode == 0 and r:
-            t = np.append(r['time'], r['t_final'])
-            lf = np.append(r['l_flow'], r['l_flow_last'])
-            row.update(l_flow_at={str(T): float(np.interp(T, t, lf))
-                                  for T in TIMES},
+            row.update(l_flow_at=l_flow_at(r, TIMES),
                        steps=r['monitor']['steps'],
                        run_time=r['monitor']['run_time'],
                        escaped=r['escaped'])
         else:
-            row['error'] = (p.stderr.strip().splitlines() or [''])[-1]
+            row['error'] = failure(p)
         rows.append(row)
     command = ' '.join(['python benchmarks/lflow_outer.py'] + sys.argv[1:])
     write_result('lflow_outer', dict(rows=rows, times=list(TIMES)),

@@ -18,7 +18,7 @@ import argparse
 import sys
 import tempfile
 
-from common import run_many, scene, write_result
+from common import failure, run_many, scene, write_result
 
 DTS = (1e-3, 2e-3, 5e-3)
 
@@ -59,7 +59,7 @@ def main():
                        p_rms_error=r['p_rms_error'], escaped=r['escaped'],
                        steps=r['steps'])
         else:
-            row['error'] = (p.stderr.strip().splitlines() or [''])[-1]
+            row['error'] = failure(p)
         rows.append(row)
     command = ' '.join(['python benchmarks/rest_state.py'] + sys.argv[1:])
     write_result('rest_state', dict(rows=rows), command=command)
