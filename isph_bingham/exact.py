@@ -93,3 +93,19 @@ def lubrication_profile(x, x_f, tau_y, rho, g):
     """Arrested height h = sqrt(2 B (x_f - x)) for x <= x_f."""
     B = tau_y / (rho * g)
     return np.sqrt(2.0 * B * np.clip(x_f - np.asarray(x, float), 0, None))
+
+
+def slump_spread(volume, tau_y, rho, g):
+    """Arrested spread diameter D = 2 R of a yield-stress volume V on a
+    plane in 3D, thin-pancake limit (Roussel and Coussot 2005):
+    R = (225 rho g V^2 / (128 pi^2 tau_y))^(1/5). From h(r) =
+    sqrt(2 B (R - r)) (:func:`slump_profile`) and V = int 2 pi r h dr =
+    (16 pi / 15) sqrt(2 B) R^(5/2)."""
+    return 2.0 * (225.0 * rho * g * volume ** 2 /
+                  (128.0 * np.pi ** 2 * tau_y)) ** 0.2
+
+
+def slump_profile(r, R, tau_y, rho, g):
+    """Arrested height h = sqrt(2 B (R - r)) of the thin pancake, r <= R,
+    B = tau_y / (rho g): the radial force balance rho g h dh/dr = -tau_y."""
+    return lubrication_profile(r, R, tau_y, rho, g)

@@ -59,9 +59,28 @@ def _categorical(pl, mesh, scalar, point_size):
                       size=(0.16, 0.05 * len(legend) + 0.02), loc='upper right')
 
 
-def _scene(pl, files, scalar, clim, point_size):
+#: camera of each view: 2D runs are drawn in their x-y plane; a 3D run
+#: (y up) from the side, obliquely or from above
+VIEWS = ('xy', 'iso', 'top')
+
+
+def _camera(pl, view):
+    if view == 'iso':
+        pl.view_isometric()
+        pl.camera.up = (0.0, 1.0, 0.0)
+        return
+    if view == 'top':
+        pl.view_xz(negative=True)
+    else:
+        pl.view_xy()
+    pl.camera.parallel_projection = True
+
+
+def _scene(pl, files, scalar, clim, point_size, view='xy', solids=True):
     pv = _pv()
     for part, f in sorted(files.items()):
+        if part != 'fluid' and not solids:
+            continue
         mesh = pv.read(f)
         if part == 'fluid' and scalar in mesh.point_data and \
                 scalar in CATEGORIES:
@@ -78,8 +97,7 @@ def _scene(pl, files, scalar, clim, point_size):
         else:
             pl.add_points(mesh, color='lightgray' if part == 'wall' else 'gray',
                           point_size=point_size * 0.8)
-    pl.view_xy()
-    pl.camera.parallel_projection = True
+    _camera(pl, view)
     # leave room above and below the particles for the title and the bar
     pl.camera.zoom(0.85)
 
@@ -106,14 +124,16 @@ def _clim(frames_, scalar):
 
 
 def snapshot(pvd_path, png, scalar='p', time=None, size=(1000, 700),
-             point_size=6.0):
-    """Render one dump (the last, or the nearest to ``time``) to a PNG."""
+             point_size=6.0, view='xy', solids=True):
+    """Render one dump (the last, or the nearest to ``time``) to a PNG,
+    seen as ``view`` (one of VIEWS), with or without the solid
+    particles."""
     pv = _pv()
     fr = frames(pvd_path)
     times = np.array(list(fr))
     t = times[-1] if time is None else times[np.argmin(abs(times - time))]
     pl = pv.Plotter(off_screen=True, window_size=size)
-    _scene(pl, fr[t], scalar, None, point_size)
+    _scene(pl, fr[t], scalar, None, point_size, view, solids)
     _title(pl, t, scalar)
     pl.screenshot(png)
     pl.close()

@@ -13,7 +13,8 @@ from conftest import results, run_example
 
 SMOKE = {'water_at_rest': ['--tf', 0.02], 'water_dam_break': ['--tf', 0.02],
          'bingham_poiseuille': ['--tf', 0.05], 'bingham_collapse': ['--tf', 0.02],
-         'l_flow': ['--tf', 0.03, '--tracer-every', 2]}
+         'l_flow': ['--tf', 0.03, '--tracer-every', 2],
+         'slump_flow': ['--tf', 0.02, '--dx', 0.025]}
 
 
 def test_every_example_has_a_smoke_run():
@@ -115,6 +116,11 @@ def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path)
     ('l_flow', ['--fill-height', '0.7'], '--fill-height 0.7 m is above'),
     ('l_flow', ['--tracers', '-1'], '--tracers = -1 is outside'),
     ('water_dam_break', ['--tank-width', '0.5'], 'does not fit in the tank'),
+    ('slump_flow', ['--plate-width', '0.2'], 'the cone (bottom radius 0.1 m) '
+     'is larger than the plate'),
+    ('slump_flow', ['--plate-width', '0'], '--plate-width = 0.0 m is outside'),
+    ('slump_flow', ['--cone-top-diameter', '0.3'],
+     '--cone-top-diameter 0.3 m is larger than --cone-bottom-diameter'),
 ])
 def test_bad_example_input_is_one_line_and_exit_2(name, args, message,
                                                   tmp_path):
