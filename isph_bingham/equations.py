@@ -115,11 +115,18 @@ class StrainRateStress(Equation):
     with :math:`\eta_\mathrm{eff}` from :func:`rheology.effective_viscosity`
     (eqs. (14)-(16)). Writes ``gradv`` (stride 9), ``tau`` (stride 9),
     ``Pi``, ``eta_eff`` and ``yielded`` (1 yielded, 0 plug).
+
+    With ``skip_dry = 1`` (solid destinations, after :class:`GhostVelocity`
+    has summed ``wsum``) a solid particle with no fluid within its kernel
+    support keeps a zero gradient: no fluid particle has it as a neighbour,
+    so its stress and viscosity enter no fluid equation, and in 3D most of
+    a plate is dry.
     """
 
     def __init__(self, dest, sources, tau_y=0.0, eta_p=1e-3, beta=0.5,
-                 law=0, m_reg=1000.0, dim=3):
+                 law=0, m_reg=1000.0, dim=3, skip_dry=0):
         self.dim = dim
+        self.skip_dry = skip_dry
         self.tau_y = tau_y
         self.eta_p = eta_p
         self.beta = beta
@@ -139,17 +146,18 @@ class StrainRateStress(Equation):
             d_gradv[9 * d_idx + i] = 0.0
 
     def loop(self, d_idx, s_idx, s_m, s_rho, d_u, d_v, d_w, s_u, s_v, s_w,
-             d_gradv, DWIJ):
+             d_gradv, d_wsum, DWIJ):
         a, b = declare('int', 2)
         uji = declare('matrix(3)')
-        Vj = s_m[s_idx] / s_rho[s_idx]
-        uji[0] = s_u[s_idx] - d_u[d_idx]
-        uji[1] = s_v[s_idx] - d_v[d_idx]
-        uji[2] = s_w[s_idx] - d_w[d_idx]
-        # the leading dim x dim block only: the rest is zero in 2D
-        for a in range(self.dim):
-            for b in range(self.dim):
-                d_gradv[9 * d_idx + 3 * a + b] += Vj * uji[a] * DWIJ[b]
+        if self.skip_dry == 0 or d_wsum[d_idx] > 0.0:
+            Vj = s_m[s_idx] / s_rho[s_idx]
+            uji[0] = s_u[s_idx] - d_u[d_idx]
+            uji[1] = s_v[s_idx] - d_v[d_idx]
+            uji[2] = s_w[s_idx] - d_w[d_idx]
+            # the leading dim x dim block only: the rest is zero in 2D
+            for a in range(self.dim):
+                for b in range(self.dim):
+                    d_gradv[9 * d_idx + 3 * a + b] += Vj * uji[a] * DWIJ[b]
 
     def post_loop(self, d_idx, d_gradv, d_tau, d_Pi, d_eta_eff, d_yielded):
         a, b = declare('int', 2)

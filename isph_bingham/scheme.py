@@ -353,7 +353,9 @@ class ISPHBinghamScheme(Scheme):
                     equations=[eq.StrainRateStress(
                         dest=d, sources=everything, tau_y=self.tau_y,
                         eta_p=self.eta_p, beta=self.beta, law=law,
-                        m_reg=self.m_reg, dim=self.dim) for d in everything]))
+                        m_reg=self.m_reg, dim=self.dim,
+                        skip_dry=int(d in self.solids))
+                        for d in everything]))
             if self.viscous_step == 'explicit':
                 viscous.append(Group(name='stress_divergence', equations=[
                     eq.StressDivergence(dest=f, sources=everything,
