@@ -155,7 +155,8 @@ class SlumpFlow(ISPHApp):
         if not self.output_files or not self.front.history:
             return
         s = self.scheme
-        last = load(self.output_files[-1])['arrays']['fluid']
+        arrays = load(self.output_files[-1])['arrays']
+        last = arrays['fluid']
         t, D = self.front.series()
         V = len(last.x) * self.dx ** 3
         # no arrested state without a yield stress
@@ -172,6 +173,7 @@ class SlumpFlow(ISPHApp):
                              (np.abs(last.z) > P)))
         res = dict(
             scene='slump_flow', volume=V, n_fluid=len(last.x),
+            particles={k: len(pa.x) for k, pa in arrays.items()},
             cone=dict(top_diameter=2 * self.r_top,
                       bottom_diameter=2 * self.r_bot, height=self.hcone),
             plate_width=self.plate, t_final=float(t[-1]),
