@@ -19,7 +19,7 @@ import tempfile
 import numpy as np
 from common import run_many, save_figure, scene_command, write_result
 
-DXS = (0.025, 0.025 / np.sqrt(2), 0.0125)
+DXS = (0.025, 0.025 / 2 ** 0.5, 0.0125)
 SWEEP_DX = DXS[1]
 SWEEP = (20.0, 40.0, 60.0, 100.0, 150.0, 200.0, 300.0, 500.0)
 CONVERGENCE = (60.0, 150.0)
