@@ -109,3 +109,53 @@ def slump_profile(r, R, tau_y, rho, g):
     """Arrested height h = sqrt(2 B (R - r)) of the thin pancake, r <= R,
     B = tau_y / (rho g): the radial force balance rho g h dh/dr = -tau_y."""
     return lubrication_profile(r, R, tau_y, rho, g)
+
+
+def channel_distance(h, width, tau_y, rho, g):
+    """Distance behind the front [m] at which an arrested yield-stress
+    layer in a channel of ``width`` with no-slip side walls is ``h`` deep:
+    the yield stress acts on the floor and on both walls, rho g h W dh/dx
+    = -tau_y (W + 2 h), so x_N - x = (rho g W / (2 tau_y)) [h - (W/2)
+    ln(1 + 2h/W)]. Tends to the 2D h^2 rho g / (2 tau_y) as W -> inf."""
+    h = np.asarray(h, float)
+    W = float(width)
+    return rho * g * W / (2.0 * tau_y) * (h - 0.5 * W * np.log1p(2.0 * h / W))
+
+
+def channel_runout(volume, width, tau_y, rho, g):
+    """Arrested runout x_N [m] from a back wall of a volume V in a channel
+    of ``width`` with no-slip side walls (:func:`channel_distance`), from
+    V = W int_0^{x_N} h dx. Also returns h(0) at the back wall:
+    ``(x_N, h_0)``."""
+    from scipy.optimize import brentq
+    W = float(width)
+    k = rho * g / tau_y
+
+    def volume_of(h0):
+        # int h dx = int_0^h0 h dS/dh dh, dS/dh = k W h / (W + 2 h)
+        hh = np.linspace(0.0, h0, 401)
+        f = hh * k * W * hh / (W + 2.0 * hh)
+        return W * float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(hh)))
+
+    hi = 1.0
+    while volume_of(hi) < volume:
+        hi *= 2.0
+    h0 = brentq(lambda h: volume_of(h) - volume, 0.0, hi, xtol=1e-12)
+    return float(channel_distance(h0, W, tau_y, rho, g)), float(h0)
+
+
+def channel_profile(x, x_front, width, tau_y, rho, g):
+    """Arrested depth h(x) [m] for x <= x_front (inverse of
+    :func:`channel_distance`)."""
+    from scipy.optimize import brentq
+    s = np.clip(x_front - np.asarray(x, float), 0.0, None)
+    out = np.zeros(np.shape(s))
+    for i, si in np.ndenumerate(s):
+        if si > 0:
+            hi = 1.0
+            while channel_distance(hi, width, tau_y, rho, g) < si:
+                hi *= 2.0
+            out[i] = brentq(lambda h: channel_distance(h, width, tau_y, rho,
+                                                       g) - si, 0.0, hi,
+                            xtol=1e-12)
+    return out

@@ -84,6 +84,8 @@ class LFlow(ISPHApp):
     PAPER_SOLVER = dict(dt=1e-4, tf=10.0, pfreq=2000)
     tracks_front = True
     front_end_wall = True
+    #: the box's width along z in 3D [m] (None: 2D)
+    depth = None
 
     def add_scene_options(self, group):
         add = group.add_argument
@@ -145,7 +147,7 @@ class LFlow(ISPHApp):
         self.front.end = self.wh + self.lc - 0.5 * self.dx
         fluid, boundary, wall = l_box(self.wh, self.hh, self.hf, self.hc,
                                       self.lc, self.dx, self.rho0, self.hdx,
-                                      self.dim)
+                                      self.dim, self.depth)
         # Tracers: evenly spaced columns at the middle height of each layer.
         fx, fy = fluid.x, fluid.y
         tracer = np.zeros(len(fx))
