@@ -4,7 +4,8 @@ their results.
     isph-bingham list
     isph-bingham run NAME [PySPH and example options]
     isph-bingham vtk OUTPUT_DIR           convert PySPH output files to VTK
-    isph-bingham view OUTPUT_DIR [--scalar p] [--gif] [--interactive]
+    isph-bingham view OUTPUT_DIR [--scalar p] [--view xy|iso|top] [--surface]
+                      [--no-solids] [--gif] [--interactive]
 
 ``run NAME`` is the same as ``python -m isph_bingham.examples.NAME``.
 ``view`` writes OUTPUT_DIR/view_<scalar>.png (and view_<scalar>.gif with
@@ -64,6 +65,11 @@ def _find_pvd(outdir):
     return convert(outdir)
 
 
+def viewer_views():
+    from .viewer import VIEWS
+    return VIEWS
+
+
 def _view(cmd, rest):
     import argparse
     import os
@@ -77,6 +83,14 @@ def _view(cmd, rest):
                         help='dump nearest to this time (default: last)')
         ap.add_argument('--gif', action='store_true',
                         help='also write an animation of every dump')
+        ap.add_argument('--view', default='xy', choices=viewer_views(),
+                        help='camera: xy (2D runs, the default), iso or '
+                        'top (3D runs, y up)')
+        ap.add_argument('--surface', action='store_true',
+                        help='3D runs: draw the fluid as its reconstructed '
+                        'free surface instead of particles')
+        ap.add_argument('--no-solids', action='store_false', dest='solids',
+                        help='leave the wall particles out')
         ap.add_argument('--interactive', action='store_true',
                         help='open a window (needs a display)')
     a = ap.parse_args(rest)
@@ -98,7 +112,8 @@ def _view(cmd, rest):
             viewer.interactive(pvd, a.scalar)
             return 0
         png = os.path.join(a.output_dir, 'view_%s.png' % a.scalar)
-        print(viewer.snapshot(pvd, png, a.scalar, a.time))
+        print(viewer.snapshot(pvd, png, a.scalar, a.time, view=a.view,
+                              solids=a.solids, surface=a.surface))
         if a.gif:
             print(viewer.animate(pvd, png[:-4] + '.gif', a.scalar))
     except FileNotFoundError as e:

@@ -76,12 +76,39 @@ def _camera(pl, view):
     pl.camera.parallel_projection = True
 
 
-def _scene(pl, files, scalar, clim, point_size, view='xy', solids=True):
+def free_surface(mesh, scale=2.0):
+    """A closed surface around the particles of ``mesh`` (3D): the
+    boundary of their alpha-shape tetrahedralisation (alpha = ``scale``
+    x the smoothing length h), carrying the particles' arrays."""
+    h = float(np.median(mesh.point_data['h'])) if 'h' in mesh.point_data \
+        else None
+    tets = mesh.delaunay_3d(alpha=scale * h if h else 0.0)
+    return tets.extract_surface(algorithm='dataset_surface')
+
+
+def _scene(pl, files, scalar, clim, point_size, view='xy', solids=True,
+           surface=False):
     pv = _pv()
     for part, f in sorted(files.items()):
         if part != 'fluid' and not solids:
             continue
         mesh = pv.read(f)
+        if part == 'fluid' and surface:
+            data = mesh.point_data.get(scalar)
+            if data is not None and data.ndim == 2:
+                mesh.point_data[scalar + '_magnitude'] = np.linalg.norm(
+                    data, axis=1)
+                scalar = scalar + '_magnitude'
+            surf = free_surface(mesh)
+            cat = scalar in CATEGORIES
+            pl.add_mesh(surf, scalars=scalar if scalar in surf.point_data
+                        else None, clim=clim,
+                        cmap='coolwarm' if cat else 'viridis',
+                        smooth_shading=True,
+                        scalar_bar_args=dict(title=scalar, vertical=False,
+                                             position_x=0.25,
+                                             position_y=0.04, width=0.5))
+            continue
         if part == 'fluid' and scalar in mesh.point_data and \
                 scalar in CATEGORIES:
             _categorical(pl, mesh, scalar, point_size)
@@ -124,16 +151,17 @@ def _clim(frames_, scalar):
 
 
 def snapshot(pvd_path, png, scalar='p', time=None, size=(1000, 700),
-             point_size=6.0, view='xy', solids=True):
+             point_size=6.0, view='xy', solids=True, surface=False):
     """Render one dump (the last, or the nearest to ``time``) to a PNG,
     seen as ``view`` (one of VIEWS), with or without the solid
-    particles."""
+    particles, the fluid as particles or (3D, ``surface``) as its
+    reconstructed free surface (:func:`free_surface`)."""
     pv = _pv()
     fr = frames(pvd_path)
     times = np.array(list(fr))
     t = times[-1] if time is None else times[np.argmin(abs(times - time))]
     pl = pv.Plotter(off_screen=True, window_size=size)
-    _scene(pl, fr[t], scalar, None, point_size, view, solids)
+    _scene(pl, fr[t], scalar, None, point_size, view, solids, surface)
     _title(pl, t, scalar)
     pl.screenshot(png)
     pl.close()
