@@ -251,6 +251,31 @@ def lflow(out):
                    '%.2fx.\n' % (d.get('threads', '?'), d['openmp_speedup']))
 
 
+def cost_3d(out):
+    d = load('cost_3d')
+    if not d:
+        return
+    out.append('## 2D and 3D: cost per particle and step, serial and OpenMP\n')
+    out.append('`%s`: a fixed number of steps of each case, serial and with '
+               '`--openmp` (%d threads), medians of the repeats. Per particle '
+               'counts every particle, fluid and solid; PySPH\'s WCSPH dam '
+               'break takes an acoustic time step, so only its cost per step '
+               'compares.\n' % (d['provenance']['command'], d['omp_threads']))
+    out.append('| case | particles (fluid) | time loop [s] serial / OpenMP | '
+               'us per particle-step serial / OpenMP | OpenMP speed-up | '
+               'serial cost over ours 2D |')
+    out.append('|---|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %s | %d (%d) | %.3g / %.3g | %.3g / %.3g | %.2fx | '
+                   '%.2f |' % (
+                       r['label'], r['particles'], r['fluid'],
+                       r['serial_time_loop'], r['openmp_time_loop'],
+                       r['serial_us_per_particle_step'],
+                       r['openmp_us_per_particle_step'], r['openmp_speedup'],
+                       r['over_2d']))
+    out.append('\n![cost per particle and step](figures/cost_3d.png)\n')
+
+
 def bingham(out):
     d = load('bingham_cost')
     if not d:
@@ -416,7 +441,25 @@ EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('water_dam_break', 'water column L x 2L in a 4L tank', 'Martin & Moyce '
      '(1952), converged PySPH EDAC front', ('validation_core',
                                            'water_dam_break')),
+    ('slump_flow', 'the Abrams cone lifted off a plate, in 3D, to rest',
+     'Roussel-Coussot spread', ('slump_flow', 'default')),
+    ('l_box', 'the EN 12350-10 L-box in 3D, to rest or the end wall',
+     'arrested state with side walls', ('l_box', 'default')),
 )
+
+
+def default_entry(d, key, name):
+    """The entry ``key`` of a benchmark JSON: from its ``cases``, or
+    ('default') the row of its ``rows`` run at the scene's defaults (the
+    scene's tau_y and dx)."""
+    if 'rows' in d and key == 'default':
+        from common import scene
+        s = scene(name).scheme
+        for r in d['rows']:
+            if r.get('tau_y') == s.tau_y and abs(r['dx'] - s.dx) < 1e-12:
+                return r
+        return {}
+    return d.get('cases', d).get(key) or {}
 
 
 def duration(s):
@@ -429,8 +472,7 @@ def readme_blocks():
     rows = ['| example | scene | reference | time loop of the default run |',
             '|---|---|---|---|']
     for name, what, ref, (js, key) in EXAMPLES:
-        d = read_result(js) or {}
-        r = d.get('cases', d).get(key) or {}
+        r = default_entry(read_result(js) or {}, key, name)
         rows.append('| `%s` | %s | %s | %s |' % (name, what, ref,
                                                  duration(r.get('run_time'))))
     rows.append('\n(Serial, on the machine and at the commit that '
@@ -486,7 +528,7 @@ def performance():
            'it and ends with the commit and machine that made its numbers.',
            '']
     for part in (summary, speed_accuracy, ppe_scaling, profiles, lflow,
-                 bingham, resolution, vtk):
+                 cost_3d, bingham, resolution, vtk):
         del LOADED[:]
         n = len(out)
         part(out)

@@ -793,6 +793,103 @@ def rest_state(out):
     out.append(prov(d, 'python benchmarks/rest_state.py') + '\n')
 
 
+def slump(out):
+    d = section(out, 'slump_flow', 'Slump flow (3D) against Roussel-Coussot',
+                'slump_flow.py')
+    if not d:
+        return
+    out.append('`python benchmarks/slump_flow.py`: `isph-bingham run '
+               'slump_flow --tau-y T --dx DX --tf %g` (the Abrams cone, '
+               'eta_p = 50 Pa s, rho0 = 2300, a 900 mm plate), against the '
+               'thin-pancake spread D = 2 (225 rho g V^2 / (128 pi^2 '
+               'tau_y))^(1/5) for the particles\' volume V. h(0)/R is the '
+               'formula\'s own aspect ratio (the thin-pancake limit needs it '
+               'small), h(0)/dx how many particles resolve its depth; the '
+               'thickness is the mean over the central disc of '
+               'radius 2 dx. The spread is the rest position from the late '
+               'history where the stop rule fired, else the last value.\n'
+               % d['tf'])
+    out.append('| tau_y [Pa] | dx [mm] | h(0)/R | h(0)/dx | spread [mm] (band) | '
+               'formula [mm] | error | thickness [mm] | formula [mm] | '
+               't500 [s] | stopped | run ends [s] | steps | time loop [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+    rows = sorted(d['rows'], key=lambda r: (r['tau_y'], -r['dx']))
+    for r in rows:
+        band = r['spread_final_band']
+        out.append('| %g | %.1f | %.2f | %.1f | %.0f%s | %.0f | %s | %.0f | '
+                   '%.0f | %s | %s | %.3g | %d | %.0f |' % (
+                       r['tau_y'], 1000 * r['dx'], r['aspect_exact'],
+                       r['thickness_exact'] / r['dx'],
+                       1000 * r['spread'],
+                       ' (%.0f-%.0f)' % (1000 * band[0], 1000 * band[1])
+                       if band else '', 1000 * r['spread_exact'],
+                       pct(r['spread_error'], 1),
+                       1000 * r['thickness_final'],
+                       1000 * r['thickness_exact'], g3(r['t500']),
+                       'yes' if r['stopped'] else 'no', r['t_final'],
+                       r['steps'], r['run_time']))
+    out.append('\nConvergence in dx (refinement ratio sqrt(2)):\n')
+    out.append('| tau_y [Pa] | spread at dx = %s mm [mm] | error | observed '
+               'order | change between the two finest |' % ', '.join(
+                   '%.1f' % (1000 * h) for h in d['convergence'][0]['dx']))
+    out.append('|---|---|---|---|---|')
+    for c in d['convergence']:
+        out.append('| %g | %s | %s | %s | %s |' % (
+            c['tau_y'], ', '.join('%.0f' % (1000 * v) for v in c['spread']),
+            ', '.join(pct(e, 1) for e in c['spread_error']),
+            '-' if c['order'] is None else '%.2f' % c['order'],
+            pct(c['finest_two_change'], 1)))
+    sweep = [r for r in rows if r['dx'] == d['sweep_dx']]
+    inside = [r['tau_y'] for r in sweep if abs(r['spread_error']) <= 0.05]
+    out.append('\nAt dx = %.1f mm the spread is within 5 %% of the formula '
+               'at tau_y = %s Pa, of the %d yield stresses swept.\n' % (
+                   1000 * d['sweep_dx'],
+                   ', '.join('%g' % t for t in inside) or 'none', len(sweep)))
+    out.append('![slump flow](figures/slump_flow.png)\n')
+    out.append(prov(d, 'python benchmarks/slump_flow.py') + '\n')
+
+
+def l_box(out):
+    d = section(out, 'l_box', 'L-box (3D) against the side-wall arrested '
+                'state', 'l_box.py')
+    if not d:
+        return
+    c = d['cases']
+    out.append('`python benchmarks/l_box.py`: the EN 12350-10 L-box (12 L, '
+               'a 200 mm wide trough, 600 mm from the gate) at tau_y = %g Pa '
+               'in dx, against the arrested state with the yield stress on '
+               'the floor and both walls (`exact.channel_runout`, S12) and '
+               'the 2D estimate of the same section; the paper\'s L-flow '
+               'box and material in 3D (200 mm wide) beside the 2D L-flow at '
+               'the same dx; and the default run. Fronts from the gate, in '
+               'mm; "rest" is the rest position from the late history where '
+               'the stop rule fired.\n' % d['tau_y'])
+    out.append('| run | fluid particles | front [mm] (band) | side walls '
+               '[mm] | 2D [mm] | front / side walls | H2/H1 | t200 [s] | '
+               't400 [s] | stopped | run ends [s] | steps | time loop [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+    for label, r in c.items():
+        band = r.get('final_band')
+        est = r.get('channel_estimate')
+        two = r.get('lubrication_estimate', r.get('lubrication_l_flow'))
+        out.append('| %s | %d | %.0f%s | %s | %s | %s | %s | %s | %s | %s | '
+                   '%.3g | %d | %.0f |' % (
+                       label, r['n_fluid'], 1000 * r['final'],
+                       ' (%.0f-%.0f)' % (1000 * band[0], 1000 * band[1])
+                       if band else '',
+                       '-' if est is None else '%.0f' % (1000 * est),
+                       '-' if two is None else '%.0f' % (1000 * two),
+                       '-' if not est else '%.2f' % (r['final'] / est),
+                       g3(r.get('H2_over_H1')), g3(r.get('t200')),
+                       g3(r.get('t400')), 'yes' if r['stopped'] else 'no',
+                       r['t_final'], r['steps'], r['run_time']))
+    out.append('\nObserved order of the front in dx at tau_y = %g Pa: %s.\n'
+               % (d['tau_y'], '-' if d['order'] is None else
+                  '%.2f' % d['order']))
+    out.append('![L-box](figures/l_box.png)\n')
+    out.append(prov(d, 'python benchmarks/l_box.py') + '\n')
+
+
 def long_runs(out):
     lr = read_result('long_runs')
     out.append('## Long runs\n')
@@ -882,7 +979,7 @@ def build():
     for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, outer, tau_sweep, materials,
-                 long_runs,
+                 slump, l_box, long_runs,
                  stability, faults):
         part(out)
     return out

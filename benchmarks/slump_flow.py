@@ -60,7 +60,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--tf', type=float, default=10.0)
+    ap.add_argument('--replot', action='store_true',
+                    help='only redraw the figure from the stored JSON')
     a = ap.parse_args()
+    if a.replot:
+        from common import read_result
+        d = read_result('slump_flow')
+        plot(sorted([r for r in d['rows'] if r['dx'] == d['sweep_dx']],
+                    key=lambda r: r['tau_y']), d['convergence'])
+        return
     tmp = tempfile.mkdtemp(prefix='isph_slump_')
     cases = [(tau, SWEEP_DX) for tau in SWEEP]
     cases += [(tau, dx) for tau in CONVERGENCE for dx in DXS
@@ -109,6 +117,9 @@ def plot(sweep, conv):
                    [1e3 * r['spread'] for r in moving], 'o', mfc='none',
                    mec='orange', ms=11, label='still moving at the end')
     ax[0].set_xscale('log')
+    ax[0].set_xticks(tau)
+    ax[0].set_xticks([], minor=True)
+    ax[0].set_xticklabels(['%g' % t for t in tau])
     ax[0].set_xlabel('tau_y [Pa]')
     ax[0].set_ylabel('final spread [mm]')
     ax[0].legend(fontsize=8)

@@ -11,10 +11,10 @@ Reference: the thin-pancake arrested state of Roussel and Coussot (2005):
            spread D = 2 R, R = (225 rho g V^2 / (128 pi^2 tau_y))^(1/5)
            (isph_bingham.exact.slump_spread), with V the particles' volume
            N dx^3. It holds where the layer is thin, h(0) << R.
-Settings:  dx = 12.5 mm, the semi-implicit viscous step, the critical
-           strain rate from the cone height (docs/theory.md), dt up to a
-           2 ms ceiling from the CFL and body-force limits, until the spread
-           stops (at most --tf 30 s).
+Settings:  dx = 17.7 mm (970 particles), the semi-implicit viscous step,
+           the critical strain rate from the cone height (docs/theory.md),
+           dt up to a 2 ms ceiling from the CFL and body-force limits, until
+           the spread stops (at most --tf 30 s).
 Run:       isph-bingham run slump_flow [--tau-y 150 --eta-p 50 --dx 0.0125]
 Results:   results.json (spread_final and spread_final_band [m]: where the
            spread comes to rest, from a fit of its late history; spread_last,
@@ -23,7 +23,8 @@ Results:   results.json (spread_final and spread_final_band [m]: where the
            thickness is the mean over the central disc of radius 2 dx),
            slump_flow.png (top view with the measured and the reference
            circles, the profile h(r) against the reference, the spread in
-           time) and slump_flow_3d.png (the particles coloured by speed).
+           time) and slump_flow_3d.png (the reconstructed free surface,
+           coloured by pressure).
 
 The spread is the standard's: the mean of diameters measured across the
 centre, here the 4 diameters through 8 sectors of 45 degrees. In each
@@ -91,8 +92,12 @@ def ring_profile(x, z, dx, width=2.0):
 
 class SlumpFlow(ISPHApp):
     dim = 3
-    scheme_defaults = dict(dx=0.0125, rho0=2300.0, tau_y=150.0, eta_p=50.0,
-                           viscous_step='implicit')
+    # dx = 25 / sqrt(2) mm (docs/validation.md, "Slump flow"): at tau_y =
+    # 150 Pa it is within 2 % of the formula and at rest in 1.6 s, with 3
+    # particles over the formula's depth h(0); 25 mm meets the 5 % target
+    # too with 2, and 12.5 mm is still creeping at 10 s
+    scheme_defaults = dict(dx=0.025 / 2 ** 0.5, rho0=2300.0, tau_y=150.0,
+                           eta_p=50.0, viscous_step='implicit')
     solver_defaults = dict(dt=2e-3, tf=30.0, pfreq=250)
     tracks_front = True
 
@@ -248,7 +253,7 @@ class SlumpFlow(ISPHApp):
             return
         from isph_bingham.viewer import snapshot
         snapshot(pvd[0], os.path.join(self.output_dir, 'slump_flow_3d.png'),
-                 scalar='velocity', view='iso', solids=False)
+                 scalar='p', view='iso', solids=False, surface=True)
 
 
 if __name__ == '__main__':

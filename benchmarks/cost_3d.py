@@ -1,0 +1,143 @@
+"""Cost per particle and step in 2D and 3D, serial and with OpenMP, beside
+PySPH's own 3D dam break (WCSPH).
+
+    python benchmarks/cost_3d.py [--repeats 2]
+
+Each case runs a fixed number of steps (`--max-steps`) with output off but
+for the first and last dumps; the time loop is PySPH's (the info file's
+cpu_time, which our runs also report as monitor.run_time). Cases:
+
+- ours, 2D: `isph-bingham run l_flow` at its default dx;
+- ours, 3D: `isph-bingham run slump_flow` and `isph-bingham run l_box` at
+  their default dx;
+- PySPH: `pysph run dam_break_3d --dx DX` (WCSPH, the SPHERIC dam break),
+  at the slump flow's default dx, 20 steps (its dt is an acoustic one, so
+  only the cost per step compares).
+
+each serial and with `--openmp` (OMP_NUM_THREADS=2), `--repeats` times,
+interleaved; the medians are kept. microseconds per particle and step
+counts every particle (fluid and solid); per fluid particle is given too.
+Writes benchmarks/results/cost_3d.json and docs/figures/cost_3d.png.
+"""
+import argparse
+import glob
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from common import save_figure, scene, scene_command, write_result
+
+OMP_THREADS = 2
+
+
+def cases():
+    dx3 = scene('slump_flow').dx
+    return [
+        ('ours 2D l_flow', 'l_flow', ['--max-steps', '300'], 2),
+        ('ours 3D slump_flow', 'slump_flow', ['--max-steps', '100'], 3),
+        ('ours 3D l_box', 'l_box', ['--max-steps', '100'], 3),
+        ('PySPH dam_break_3d (WCSPH)', None,
+         ['--dx', repr(dx3), '--max-steps', '20'], 3),
+    ]
+
+
+def run(name, args, out, openmp):
+    env = dict(os.environ, OMP_NUM_THREADS=str(OMP_THREADS))
+    extra = ['--openmp'] if openmp else []
+    if name is None:
+        cmd = [sys.executable, '-m', 'pysph.tools.cli', 'run',
+               'dam_break_3d'] + args + extra + ['-d', out, '-q',
+                                                '--pfreq', '1000000']
+        shown = 'pysph run dam_break_3d ' + ' '.join(args + extra)
+    else:
+        cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', name] + \
+            args + extra + ['--no-vtk', '--pfreq', '1000000', '-d', out, '-q']
+        shown = scene_command(name, args + extra)
+    print('$', shown, flush=True)
+    p = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError('%s failed: %s' % (shown, p.stderr.strip()[-500:]))
+    info = glob.glob(os.path.join(out, '*.info'))[0]
+    with open(info) as f:
+        meta = json.load(f)
+    n_all, n_fluid = particle_counts(out, name)
+    steps = int(args[args.index('--max-steps') + 1])
+    return dict(command=shown, time_loop=meta['cpu_time'], steps=steps,
+                particles=n_all, fluid=n_fluid)
+
+
+def particle_counts(out, name):
+    """(all particles, fluid particles) of the run in ``out``."""
+    if name is not None:
+        with open(os.path.join(out, 'results.json')) as f:
+            r = json.load(f)
+        parts = r.get('particles')
+        if parts:
+            return sum(parts.values()), parts['fluid']
+    from pysph.solver.utils import get_files, load
+    arrays = load(get_files(out)[0])['arrays']
+    return sum(len(a.x) for a in arrays.values()), len(arrays['fluid'].x)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--repeats', type=int, default=2)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix='isph_cost3d_')
+    rows = []
+    for label, name, args, dim in cases():
+        rows.append(dict(label=label, dim=dim, serial=[], openmp=[]))
+    for rep in range(a.repeats):
+        for row, (label, name, args, dim) in zip(rows, cases()):
+            for mode in ('serial', 'openmp'):
+                out = os.path.join(tmp, '%s_%s_%d' % (
+                    label.split()[1] + label.split()[2], mode, rep))
+                row[mode].append(run(name, args, out, mode == 'openmp'))
+    for row in rows:
+        for mode in ('serial', 'openmp'):
+            runs = row[mode]
+            t = float(np.median([r['time_loop'] for r in runs]))
+            r0 = runs[0]
+            row[mode + '_time_loop'] = t
+            row[mode + '_us_per_particle_step'] = (
+                1e6 * t / (r0['steps'] * r0['particles'])
+                if r0['particles'] else None)
+            row[mode + '_us_per_fluid_particle_step'] = (
+                1e6 * t / (r0['steps'] * r0['fluid']) if r0['fluid'] else None)
+        row['openmp_speedup'] = row['serial_time_loop'] / row['openmp_time_loop']
+        row['particles'] = row['serial'][0]['particles']
+        row['fluid'] = row['serial'][0]['fluid']
+    two = rows[0]['serial_us_per_particle_step']
+    for row in rows:
+        row['over_2d'] = row['serial_us_per_particle_step'] / two
+    command = ' '.join(['python benchmarks/cost_3d.py'] + sys.argv[1:])
+    write_result('cost_3d', dict(rows=rows, omp_threads=OMP_THREADS),
+                 command=command)
+    plot(rows)
+
+
+def plot(rows):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 4))
+    y = np.arange(len(rows))
+    ax.barh(y + 0.2, [r['serial_us_per_particle_step'] for r in rows], 0.4,
+            label='serial')
+    ax.barh(y - 0.2, [r['openmp_us_per_particle_step'] for r in rows], 0.4,
+            label='--openmp, %d threads' % OMP_THREADS)
+    ax.set_yticks(y)
+    ax.set_yticklabels(['%s\n(%d particles)' % (r['label'], r['particles'])
+                        for r in rows], fontsize=8)
+    ax.set_xlabel('microseconds per particle and step (all particles)')
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, axis='x')
+    fig.tight_layout()
+    save_figure(fig, 'cost_3d.png')
+
+
+if __name__ == '__main__':
+    main()
