@@ -105,22 +105,41 @@ class LinearSolver:
 
     def solve(self, A, b, x0=None):
         """Set up for ``A`` and solve; returns (x, SolveInfo)."""
-        b = np.asarray(b, dtype=float)
-        x0 = np.zeros_like(b) if x0 is None else np.asarray(x0, dtype=float)
+        return self.solve_columns(A, [b], [x0])[0]
+
+    def solve_columns(self, A, bs, x0s, pool=None):
+        """Set up for ``A`` once and solve for each right-hand side of
+        ``bs`` (initial guesses ``x0s``, None for zero); [(x, SolveInfo)].
+        With a ``pool`` (concurrent.futures executor) the solves run in its
+        threads: the compiled Krylov loops release the GIL, and each column
+        is solved exactly as alone (the same results to the bit)."""
+        bs = [np.asarray(b, dtype=float) for b in bs]
+        x0s = [np.zeros_like(b) if x0 is None else np.asarray(x0, dtype=float)
+               for b, x0 in zip(bs, x0s)]
         t0 = time.perf_counter()
         self.setup(A)
-        t1 = time.perf_counter()
-        x, its, ok = self._solve(b, x0)
-        t2 = time.perf_counter()
-        res = relative_residual(A, x, b)
+        setup = time.perf_counter() - t0
         name = getattr(self, 'chosen', self).name    # auto: the one it chose
-        info = SolveInfo(name, its, float(res), t1 - t0, t2 - t1, len(b))
-        if not ok or not np.isfinite(res) or res > max(self.tol, 1e-12) * 10:
-            raise PPESolverError(
-                '%s did not converge: relative residual %.3e after %d '
-                'iterations (tolerance %.1e, %d unknowns)'
-                % (name, res, its, self.tol, len(b)), info=info)
-        return x, info
+
+        def one(k):
+            t1 = time.perf_counter()
+            x, its, ok = self._solve(bs[k], x0s[k])
+            return x, its, ok, time.perf_counter() - t1
+        runs = list(pool.map(one, range(len(bs)))) if pool is not None \
+            else [one(k) for k in range(len(bs))]
+        out = []
+        for b, (x, its, ok, dt) in zip(bs, runs):
+            res = relative_residual(A, x, b)
+            info = SolveInfo(name, its, float(res), setup, dt, len(b))
+            if not ok or not np.isfinite(res) or \
+                    res > max(self.tol, 1e-12) * 10:
+                raise PPESolverError(
+                    '%s did not converge: relative residual %.3e after %d '
+                    'iterations (tolerance %.1e, %d unknowns)'
+                    % (name, res, its, self.tol, len(b)), info=info)
+            out.append((x, info))
+            setup = 0.0             # counted once, with the first column
+        return out
 
 
 class ICCG(LinearSolver):

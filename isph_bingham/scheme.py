@@ -249,12 +249,13 @@ class ISPHBinghamScheme(Scheme):
     # Solver ----------------------------------------------------------------
     def configure_solver(self, kernel=None, integrator_cls=None,
                          extra_steppers=None, dt_max=np.inf,
-                         keep_neighbours=False, **kw):
+                         keep_neighbours=False, threads=1, **kw):
         """Make the integrator, handed everything it needs at once (its
         :class:`integrator.StepSettings`), and the solver. ``dt_max``: the
         largest time step (already checked by :meth:`check_time_step`);
         ``keep_neighbours``: keep the neighbour lists while the skin
-        covers the motion (neighbours.py)."""
+        covers the motion (neighbours.py); ``threads``: threads the linear
+        solves may use (an --openmp run's)."""
         from pysph.base.kernels import CubicSpline
         if self.dx <= 0:
             raise InputError('--dx = %r m must be > 0' % self.dx)
@@ -264,20 +265,22 @@ class ISPHBinghamScheme(Scheme):
             steppers.setdefault(f, ProjectionStep(shift=self.shift, h=self.h))
         cls = integrator_cls or ProjectionIntegrator
         self.integrator = cls(**steppers)
-        self.integrator.configure(self.step_settings(dt_max, keep_neighbours))
+        self.integrator.configure(self.step_settings(dt_max, keep_neighbours,
+                                                     threads))
         kw.setdefault('adaptive_timestep', True)
         kw.setdefault('cfl', 0.3)        # PySPH's --cfl default
         self.solver = ProjectionSolver(dim=self.dim,
                                        integrator=self.integrator,
                                        kernel=kernel, **kw)
 
-    def step_settings(self, dt_max=np.inf, keep_neighbours=False):
+    def step_settings(self, dt_max=np.inf, keep_neighbours=False, threads=1):
         """What the projection step needs from the scheme, in one object."""
         viscous = None
         if self.viscous_step == 'implicit':
             viscous = ViscousSystem(solver=self.ppe_solver,
                                     stride=self.stride(),
-                                    pressure_load=self.viscous_pressure)
+                                    pressure_load=self.viscous_pressure,
+                                    threads=threads)
         return StepSettings(
             ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,
                           maxiter=self.ppe_maxiter, stride=self.stride(),

@@ -25,11 +25,18 @@ class ViscousSystem:
     """Assemble and solve the implicit viscous update of the fluids."""
 
     def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64,
-                 pressure_load=True):
+                 pressure_load=True, threads=1):
         self.pressure_load = bool(pressure_load)
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
         self.stride = int(stride)
         self.history = []
+        # the velocity components share the matrix: one set-up, and with
+        # threads > 1 (an --openmp run) the components solved side by side
+        self.pool = None
+        self.threads = int(threads)
+        if threads > 1:
+            from concurrent.futures import ThreadPoolExecutor
+            self.pool = ThreadPoolExecutor(threads)
 
     def solve(self, fluids, solids, dt, dim):
         rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
@@ -56,8 +63,11 @@ class ViscousSystem:
             np.add.at(rhs, rows[outer], contrib)
         new = np.empty_like(un)
         its = 0
-        for c in range(dim):
-            new[:, c], info = self.solver.solve(A, rhs[:, c], un[:, c])
+        solved = self.solver.solve_columns(
+            A, [rhs[:, c] for c in range(dim)], [un[:, c] for c in range(dim)],
+            self.pool)
+        for c, (x, info) in enumerate(solved):
+            new[:, c] = x
             its += info.iterations
         new[:, dim:] = rhs[:, dim:]
         if self.pressure_load:
@@ -75,5 +85,6 @@ class ViscousSystem:
             return {}
         it = np.array(self.history)
         return dict(solver=self.solver.name, solves=len(it),
+                    threads=self.threads,
                     iterations_mean=float(it.mean()),
                     iterations_max=int(it.max()))
