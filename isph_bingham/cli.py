@@ -116,7 +116,7 @@ def _view(cmd, rest):
                               solids=a.solids, surface=a.surface))
         if a.gif:
             print(viewer.animate(pvd, png[:-4] + '.gif', a.scalar))
-    except FileNotFoundError as e:
+    except (FileNotFoundError, ValueError) as e:
         print('error: %s' % e, file=sys.stderr)
         return 2
     return 0

@@ -80,6 +80,9 @@ def free_surface(mesh, scale=2.0):
     """A closed surface around the particles of ``mesh`` (3D): the
     boundary of their alpha-shape tetrahedralisation (alpha = ``scale``
     x the smoothing length h), carrying the particles' arrays."""
+    if np.ptp(np.asarray(mesh.points)[:, 2]) == 0.0:
+        raise ValueError('a free surface needs a 3D run (these particles '
+                         'lie in a plane)')
     h = float(np.median(mesh.point_data['h'])) if 'h' in mesh.point_data \
         else None
     tets = mesh.delaunay_3d(alpha=scale * h if h else 0.0)

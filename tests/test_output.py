@@ -106,6 +106,15 @@ def test_view_command_writes_pictures(run):
     assert os.path.getsize(os.path.join(run, 'view_velocity.gif')) > 1000
 
 
+def test_a_free_surface_of_a_2d_run_is_refused_in_one_line(run):
+    p = subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'view',
+                        str(run), '--surface'], capture_output=True,
+                       text=True, timeout=600)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and 'needs a 3D run' in lines[0], p.stderr
+
+
 def test_view_of_a_missing_directory_is_one_line(tmp_path):
     p = subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'view',
                         str(tmp_path / 'nope')], capture_output=True, text=True)

@@ -6,6 +6,8 @@ volume; the 3D picture is a real render. The measured values at every
 resolution are in docs/validation.md.
 """
 import os
+import subprocess
+import sys
 
 import imageio.v2 as imageio
 
@@ -26,5 +28,12 @@ def test_slump_flow_stops_at_the_roussel_coussot_spread(tmp_path):
     lo, hi = r['spread_final_band']
     assert lo <= r['spread_final'] <= hi and hi - lo <= 0.01 * hi
     assert r['t500'] is None            # it never reaches 500 mm
-    png = tmp_path / 'slump_flow_3d.png'
+    png = tmp_path / 'slump_flow_3d.png'          # the free surface
     assert os.path.exists(png) and imageio.imread(png).std() > 0
+    # the viewer's 3D cameras on the same run, particles only
+    p = subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'view',
+                        str(tmp_path), '--scalar', 'velocity', '--view',
+                        'top', '--no-solids'], capture_output=True,
+                       text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert imageio.imread(tmp_path / 'view_velocity.png').std() > 0
