@@ -51,7 +51,15 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--tf', type=float, default=20.0)
+    ap.add_argument('--replot', action='store_true',
+                    help='only redraw the figure from the stored JSON')
     a = ap.parse_args()
+    if a.replot:
+        from common import read_result
+        d = read_result('l_box')
+        plot(d['cases'], [d['cases']['dx %.1f mm' % (1000 * dx)]
+                          for dx in DXS])
+        return
     tmp = tempfile.mkdtemp(prefix='isph_lbox_')
     tail = ['--tf', repr(a.tf), '--no-vtk', '--pfreq', '100000']
     jobs = [('l_box', ['--tau-y', repr(TAU), '--dx', repr(dx)] + tail,
@@ -88,13 +96,15 @@ def plot(done, conv):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
-    for c, col in zip(conv, ('tab:orange', 'tab:green', 'tab:blue')):
+    for c, col, dx in zip(conv, ('tab:orange', 'tab:green', 'tab:blue'),
+                          DXS):
         ax[0].plot(c['time'], 1e3 * np.array(c['front']), '-', color=col,
-                   label=c['command'].split('--dx ')[1].split()[0] + ' m')
-    ax[0].axhline(1e3 * conv[0]['channel_estimate'], color='r', ls='--',
-                  label='arrested, side walls')
+                   label='dx = %.1f mm' % (1000 * dx))
+        # the estimate of each run's own (lattice) volume
+        ax[0].axhline(1e3 * c['channel_estimate'], color=col, ls='--', lw=1)
+    ax[0].plot([], [], 'k--', lw=1, label='arrested, side walls (each dx)')
     ax[0].axhline(1e3 * conv[0]['lubrication_estimate'], color='b', ls=':',
-                  label='arrested, 2D')
+                  label='arrested, 2D (dx = 25 mm)')
     ax[0].set_xlabel('t [s]')
     ax[0].set_ylabel('front from the gate [mm]')
     ax[0].set_title('EN L-box, tau_y = %g Pa' % TAU, fontsize=9)

@@ -5,6 +5,7 @@ each section names the script and command that made it and the commit
 the JSON records; a JSON that records no commit is flagged as stale.
 Called by ``python benchmarks/report.py``.
 """
+import numpy as np
 from common import read_result
 
 from isph_bingham.verify import fitted_order
@@ -862,30 +863,53 @@ def l_box(out):
                'the 2D estimate of the same section; the paper\'s L-flow '
                'box and material in 3D (200 mm wide) beside the 2D L-flow at '
                'the same dx; and the default run. Fronts from the gate, in '
-               'mm; "rest" is the rest position from the late history where '
-               'the stop rule fired.\n' % d['tau_y'])
-    out.append('| run | fluid particles | front [mm] (band) | side walls '
-               '[mm] | 2D [mm] | front / side walls | H2/H1 | t200 [s] | '
-               't400 [s] | stopped | run ends [s] | steps | time loop [s] |')
-    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+               'mm. The rest estimate is the fit of the late history '
+               '(front.arrest_estimate); where the run has not stopped it is '
+               'an extrapolation. Each run\'s estimates use its own lattice '
+               'volume (a dx that does not divide the hopper holds less).\n'
+               % d['tau_y'])
+    out.append('| run | fluid particles | front at the end [mm] | rest '
+               'estimate [mm] (band) | side walls [mm] | 2D [mm] | front at '
+               'the end / side walls | H2/H1 | t200 [s] | t400 [s] | stopped '
+               '| run ends [s] | steps | time loop [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
     for label, r in c.items():
         band = r.get('final_band')
         est = r.get('channel_estimate')
         two = r.get('lubrication_estimate', r.get('lubrication_l_flow'))
-        out.append('| %s | %d | %.0f%s | %s | %s | %s | %s | %s | %s | %s | '
-                   '%.3g | %d | %.0f |' % (
-                       label, r['n_fluid'], 1000 * r['final'],
-                       ' (%.0f-%.0f)' % (1000 * band[0], 1000 * band[1])
-                       if band else '',
+        out.append('| %s | %d | %.0f | %s | %s | %s | %s | %s | %s | %s | '
+                   '%s | %.3g | %d | %.0f |' % (
+                       label, r['n_fluid'], 1000 * r['last'],
+                       '%.0f (%.0f-%.0f)' % (1000 * r['final'],
+                                             1000 * band[0], 1000 * band[1])
+                       if band else '-',
                        '-' if est is None else '%.0f' % (1000 * est),
                        '-' if two is None else '%.0f' % (1000 * two),
-                       '-' if not est else '%.2f' % (r['final'] / est),
+                       '-' if not est else '%.2f' % (r['last'] / est),
                        g3(r.get('H2_over_H1')), g3(r.get('t200')),
                        g3(r.get('t400')), 'yes' if r['stopped'] else 'no',
                        r['t_final'], r['steps'], r['run_time']))
-    out.append('\nObserved order of the front in dx at tau_y = %g Pa: %s.\n'
-               % (d['tau_y'], '-' if d['order'] is None else
-                  '%.2f' % d['order']))
+    three, two = c.get('paper box, 3D'), c.get('paper box, 2D')
+    if three and two:
+        out.append('\nThe paper\'s box at t = %.3g s: 3D %.0f mm, 2D %.0f mm, '
+                   '%.0f mm shorter with the side walls; the arrested '
+                   'estimates differ by %.0f mm.\n' % (
+                       three['t_final'], 1000 * three['last'],
+                       1000 * two['last'], 1000 * (two['last'] -
+                                                   three['last']),
+                       1000 * (three['lubrication_estimate'] -
+                               three['channel_estimate'])))
+    conv = [c['dx %.1f mm' % (1000 * h)] for h in d['dx']]
+    q = [r['last'] / r['channel_estimate'] for r in conv]
+    out.append('At tau_y = %g Pa the front at the end over the side-wall '
+               'estimate is %s at dx = %s mm: %s.\n' % (
+                   d['tau_y'], ', '.join('%.2f' % v for v in q),
+                   ', '.join('%.1f' % (1000 * h) for h in d['dx']),
+                   'not monotone in dx, no observed order'
+                   if (q[0] - q[1]) * (q[1] - q[2]) <= 0 else
+                   'observed order %.2f' % (np.log(abs(q[0] - q[1]) /
+                                                   abs(q[1] - q[2])) /
+                                            np.log(d['dx'][0] / d['dx'][1]))))
     out.append('![L-box](figures/l_box.png)\n')
     out.append(prov(d, 'python benchmarks/l_box.py') + '\n')
 
