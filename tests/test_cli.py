@@ -15,7 +15,8 @@ SMOKE = {'water_at_rest': ['--tf', 0.02], 'water_dam_break': ['--tf', 0.02],
          'bingham_poiseuille': ['--tf', 0.05], 'bingham_collapse': ['--tf', 0.02],
          'l_flow': ['--tf', 0.03, '--tracer-every', 2],
          'slump_flow': ['--tf', 0.02, '--dx', 0.025],
-         'l_box': ['--tf', 0.02, '--dx', 0.025, '--tracer-every', 2]}
+         'l_box': ['--tf', 0.02, '--dx', 0.025, '--tracer-every', 2],
+         'channel_collapse': ['--tf', 0.02, '--dx', 0.02]}
 
 
 def test_every_example_has_a_smoke_run():
@@ -121,6 +122,8 @@ def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path)
      'is larger than the plate'),
     ('slump_flow', ['--plate-width', '0'], '--plate-width = 0.0 m is outside'),
     ('l_box', ['--paper'], "--paper is the paper's 2D L-flow setting"),
+    ('channel_collapse', ['--width', '0.02'],
+     '--width = 0.02 m holds fewer than 3'),
     ('l_box', ['--width', '0'], '--width = 0.0 m is outside'),
     ('l_box', ['--width', '0.03'], '--width = 0.03 m holds fewer than 3'),
     ('slump_flow', ['--cone-top-diameter', '0.3'],

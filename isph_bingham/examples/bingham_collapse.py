@@ -46,6 +46,8 @@ class BinghamCollapse(ISPHApp):
                            beta=0.0002, viscous_step='implicit')
     solver_defaults = dict(dt=1e-3, tf=16.0, pfreq=500)
     tracks_front = True
+    #: the channel's width along z in 3D [m] (None: 2D)
+    depth = None
 
     def add_scene_options(self, group):
         group.add_argument('--column-width', type=float, default=0.1,
@@ -76,15 +78,31 @@ class BinghamCollapse(ISPHApp):
     def create_particles(self):
         if self.symmetric:
             arrays = list(tank(2 * self.a, self.b, 2 * self.W, 1.5 * self.b,
-                               self.dx, self.rho0, self.hdx, self.dim))
+                               self.dx, self.rho0, self.hdx, self.dim,
+                               self.depth))
             for pa in arrays:
                 pa.x -= self.W       # column centred on the symmetry plane
             arrays[0].x += self.W - self.a
         else:
             arrays = list(tank(self.a, self.b, self.W, 1.5 * self.b, self.dx,
-                               self.rho0, self.hdx, self.dim))
+                               self.rho0, self.hdx, self.dim, self.depth))
         self.scheme.setup_properties(arrays)
         return arrays
+
+    #: what the arrested state is called in the picture, and its file
+    reference_name = 'lubrication theory'
+    picture = 'bingham_collapse.png'
+
+    def arrested_runout(self):
+        """The arrested runout of the reference [m] (2D lubrication for the
+        column's area)."""
+        s = self.scheme
+        return lubrication_runout(self.a * self.b, s.tau_y, s.rho0, self.g)
+
+    def arrested_profile(self, x, x_front):
+        """The reference's arrested height at x [m]."""
+        s = self.scheme
+        return lubrication_profile(x, x_front, s.tau_y, s.rho0, self.g)
 
     def runout_of(self, x):
         """Front distance from the back wall (or symmetry plane)."""
@@ -108,7 +126,7 @@ class BinghamCollapse(ISPHApp):
         s = self.scheme
         t, z = self.front.series()
         A = self.a * self.b
-        xN = lubrication_runout(A, s.tau_y, s.rho0, self.g)
+        xN = self.arrested_runout()
         xf = z[-1]
         fs = self.front.summary()
         v_end, ts = fs['front_speed_final'], fs['stop_time']
@@ -123,7 +141,7 @@ class BinghamCollapse(ISPHApp):
                 xc.append(0.5 * (edges[k] + edges[k + 1]))
                 hc.append(f.y[sel].max() + 0.5 * self.dx)
         xc, hc = np.array(xc), np.array(hc)
-        h_th = lubrication_profile(xc, xf, s.tau_y, s.rho0, self.g)
+        h_th = self.arrested_profile(xc, xf)
         inner = xc < xf - 2 * self.dx
         res = dict(scene='bingham_collapse', column_width=self.a,
                    column_height=self.b, area=A,
@@ -138,8 +156,8 @@ class BinghamCollapse(ISPHApp):
                    stop_time=ts, creep_speed=v_end,
                    shape_rms=float(np.sqrt(np.mean((hc - h_th)[inner] ** 2))),
                    height_at_wall=float(hc[0]),
-                   height_at_wall_exact=float(lubrication_profile(
-                       0.0, xN, s.tau_y, s.rho0, self.g)),
+                   height_at_wall_exact=float(self.arrested_profile(
+                       0.0, xN)),
                    time=t[::20], front=z[::20])
         self.write_results(res)
         self._plot(f, xc, hc, t, z, xN, res)
@@ -153,8 +171,9 @@ class BinghamCollapse(ISPHApp):
         ax[0].scatter(f.x, f.y, s=4, c=f.yielded, cmap='coolwarm', vmin=0,
                       vmax=1)
         xx = np.linspace(0, xN, 200)
-        ax[0].plot(xx, lubrication_profile(xx, xN, s.tau_y, s.rho0, self.g),
-                   'k-', label='lubrication theory, $x_N$ = %.3f m' % xN)
+        ax[0].plot(xx, self.arrested_profile(xx, xN),
+                   'k-', label='%s, $x_N$ = %.3f m' % (self.reference_name,
+                                                       xN))
         ax[0].plot(xc, hc, 'g.', label='computed surface')
         ax[0].set_aspect('equal')
         ax[0].set_xlabel('x [m]')
@@ -168,7 +187,7 @@ class BinghamCollapse(ISPHApp):
         ax[1].set_ylabel('front x [m]')
         ax[1].legend()
         fig.tight_layout()
-        fig.savefig(os.path.join(self.output_dir, 'bingham_collapse.png'),
+        fig.savefig(os.path.join(self.output_dir, self.picture),
                     dpi=110)
         plt.close(fig)
 
