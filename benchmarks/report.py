@@ -444,7 +444,10 @@ EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('slump_flow', 'the Abrams cone lifted off a plate, in 3D, to rest',
      'Roussel-Coussot spread', ('slump_flow', 'default')),
     ('l_box', 'the EN 12350-10 L-box in 3D, to rest or the end wall',
-     'arrested state with side walls', ('l_box', 'default')),
+     'arrested state with side walls (upper bound)', ('l_box', 'default')),
+    ('channel_collapse', 'yield-stress column collapse between side walls, '
+     'in 3D', 'arrested state with side walls', ('channel_collapse',
+                                                  'default')),
 )
 
 
@@ -454,9 +457,13 @@ def default_entry(d, key, name):
     scene's tau_y and dx)."""
     if 'rows' in d and key == 'default':
         from common import scene
-        s = scene(name).scheme
+        app = scene(name)
+        s = app.scheme
         for r in d['rows']:
-            if r.get('tau_y') == s.tau_y and abs(r['dx'] - s.dx) < 1e-12:
+            if r.get('tau_y', s.tau_y) == s.tau_y and \
+                    abs(r['dx'] - s.dx) < 1e-12 and \
+                    r.get('width', getattr(app, 'depth', None)) == \
+                    getattr(app, 'depth', None):
                 return r
         return {}
     return d.get('cases', d).get(key) or {}

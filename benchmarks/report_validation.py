@@ -850,6 +850,35 @@ def slump(out):
     out.append(prov(d, 'python benchmarks/slump_flow.py') + '\n')
 
 
+def channel_collapse(out):
+    d = section(out, 'channel_collapse', 'Column collapse (3D) between side '
+                'walls against S12', 'channel_collapse.py')
+    if not d:
+        return
+    out.append('`python benchmarks/channel_collapse.py`: the collapse\'s '
+               'column (0.1 x 0.1 m against a symmetry plane, tau_y 50 Pa, '
+               'eta_p 2 Pa s) in a channel of width W with no-slip floor and '
+               'side walls, against the arrested state with the yield stress '
+               'on the floor and both walls (`exact.channel_runout`, S12) '
+               'and the 2D lubrication runout (no side walls).\n')
+    out.append('| W [m] | dx [mm] | runout [m] (band) | side walls [m] | '
+               'error | 2D [m] | stopped | run ends [s] | steps | time loop '
+               '[s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        band = r['runout_band']
+        out.append('| %g | %g | %.3f%s | %.3f | %s | %.3f | %s | %.3g | %d | '
+                   '%.0f |' % (r['width'], 1000 * r['dx'], r['runout'],
+                               ' (%.3f-%.3f)' % tuple(band) if band else '',
+                               r['runout_exact'], pct(r['runout_error'], 1),
+                               r['runout_2d'],
+                               'yes' if r['stopped'] else 'no', r['t_final'],
+                               r['steps'], r['run_time']))
+    out.append('')
+    out.append('![channel collapse](figures/channel_collapse.png)\n')
+    out.append(prov(d, 'python benchmarks/channel_collapse.py') + '\n')
+
+
 def l_box(out):
     d = section(out, 'l_box', 'L-box (3D) against the side-wall arrested '
                 'state', 'l_box.py')
@@ -1003,7 +1032,7 @@ def build():
     for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, outer, tau_sweep, materials,
-                 slump, l_box, long_runs,
+                 slump, channel_collapse, l_box, long_runs,
                  stability, faults):
         part(out)
     return out

@@ -37,3 +37,16 @@ def test_slump_flow_stops_at_the_roussel_coussot_spread(tmp_path):
                        text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     assert imageio.imread(tmp_path / 'view_velocity.png').std() > 0
+
+
+def test_channel_collapse_stops_at_the_side_wall_arrested_state(tmp_path):
+    # the defaults: W = 0.1 m (10 particles across), dx = 10 mm, tau_y 50
+    # Pa. Measured: at rest at 0.318 m, -2.9 % of the side-wall state
+    # 0.328 m; the 2D (no side walls) runout is 0.370 m. At 5 particles
+    # across (W = 0.05 m) the error is -9.7 % (docs/validation.md)
+    run_example('channel_collapse', tmp_path, '--no-vtk')
+    r = results(tmp_path)
+    assert r['stopped'] and r['guard']['steps_checked'] == r['monitor']['steps']
+    assert abs(r['runout_error']) < 0.05, r['runout_error']
+    # the side walls hold it back: well short of the 2D runout
+    assert r['runout'] < 0.9 * r['runout_2d']
