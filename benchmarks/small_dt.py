@@ -1,0 +1,105 @@
+"""The default L-flow and collapse down to the small time steps: does the
+answer converge as dt shrinks, and does the step stay stable?
+
+    python benchmarks/small_dt.py [--jobs 2]
+
+- `isph-bingham run l_flow --timestep DT --tf 3 --no-until-stop --no-vtk`
+  at DT = 2, 1, 0.5, 0.25 and 0.1 ms (the ceiling of the adaptive step;
+  the CFL limit is above it here): the L-flow value at 1, 2 and 3 s and
+  the velocity noise at 3 s, the RMS of each particle's velocity minus
+  the mean over its neighbours within 2h, over the mean of that smoothed
+  speed;
+- `isph-bingham run bingham_collapse --timestep DT --no-vtk` at DT = 1,
+  0.25 and 0.125 ms: the runout, or the one-line error of a run that
+  fails.
+
+Writes benchmarks/results/small_dt.json and docs/figures/small_dt.png.
+"""
+import argparse
+import glob
+import os
+import sys
+import tempfile
+
+import numpy as np
+from common import (failure, l_flow_at, run_many, save_figure, scene_command,
+                    write_result)
+
+LFLOW_DT = (2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4)
+COLLAPSE_DT = (1e-3, 2.5e-4, 1.25e-4)
+TIMES = (1.0, 2.0, 3.0)
+
+
+def noise(out):
+    """(RMS of u - <u>_2h, mean |<u>_2h|) of the last dump's fluid."""
+    from pysph.solver.utils import load
+    from scipy.spatial import cKDTree
+    f = sorted(glob.glob(os.path.join(out, '*_[0-9]*.npz')))[-1]
+    a = load(f)['arrays']['fluid']
+    X = np.column_stack([a.x, a.y])
+    U = np.column_stack([a.u, a.v])
+    nb = cKDTree(X).query_ball_point(X, 2 * float(a.h[0]))
+    smooth = np.array([U[j].mean(axis=0) for j in nb])
+    dev = np.linalg.norm(U - smooth, axis=1)
+    return float(np.sqrt(np.mean(dev ** 2))), \
+        float(np.linalg.norm(smooth, axis=1).mean())
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--jobs', type=int, default=2)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
+    largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
+              '--no-vtk', '--pfreq', '1000000'] for dt in LFLOW_DT]
+    cargs = [['--timestep', repr(dt), '--no-vtk', '--pfreq', '1000000']
+             for dt in COLLAPSE_DT]
+    lflow = []
+    for k, (dt, args, (r, p)) in enumerate(zip(
+            LFLOW_DT, largs, run_many('l_flow', largs, tmp + '/l', a.jobs))):
+        rms, mean = noise(os.path.join(tmp + '/l', 'c%d' % k))
+        at = l_flow_at(r, TIMES)
+        lflow.append(dict(dt=dt, command=scene_command('l_flow', args),
+                          l_flow_at=at,
+                          noise_rms=rms, smoothed_speed=mean,
+                          noise_ratio=rms / mean if mean > 0 else None,
+                          steps=r['monitor']['steps'],
+                          run_time=r['monitor']['run_time']))
+    collapse = []
+    for dt, args, (r, p) in zip(COLLAPSE_DT, cargs, run_many(
+            'bingham_collapse', cargs, tmp + '/c', a.jobs, check=False)):
+        row = dict(dt=dt, command=scene_command('bingham_collapse', args),
+                   returncode=p.returncode)
+        if p.returncode == 0:
+            row.update(runout=r['runout'], runout_error=r['runout_error'],
+                       stopped=r['stopped'], t_final=r['t_final'])
+        else:
+            row.update(error=failure(p))
+        collapse.append(row)
+    command = ' '.join(['python benchmarks/small_dt.py'] + sys.argv[1:])
+    write_result('small_dt', dict(l_flow=lflow, collapse=collapse,
+                                  times=list(TIMES)), command=command)
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    dts = np.array([r['dt'] for r in lflow])
+    for t, m in zip(TIMES, 'os^'):
+        ax[0].semilogx(dts, [1000 * r['l_flow_at'][str(t)] for r in lflow],
+                       'k-' + m, label='t = %g s' % t)
+    ax[0].set_xlabel('dt ceiling [s]')
+    ax[0].set_ylabel('L-flow value [mm]')
+    ax[0].legend(fontsize=8)
+    ax[0].grid(alpha=0.3)
+    ax[1].semilogx(dts, [r['noise_ratio'] for r in lflow], 'ko-')
+    ax[1].set_xlabel('dt ceiling [s]')
+    ax[1].set_ylabel('velocity noise / smoothed speed at 3 s')
+    ax[1].grid(alpha=0.3)
+    fig.suptitle('Default L-flow (tau_y 150 Pa, eta_p 50 Pa s) against the '
+                 'time step', fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, 'small_dt.png')
+
+
+if __name__ == '__main__':
+    main()
