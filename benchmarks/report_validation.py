@@ -615,6 +615,53 @@ def dt_relax(out):
     out.append(prov(d, 'python benchmarks/lflow_dt_relax.py') + '\n')
 
 
+def small_dt(out):
+    d = section(out, 'small_dt', 'L-flow and collapse down to small time '
+                'steps', 'small_dt.py')
+    if not d:
+        return
+    out.append('`python benchmarks/small_dt.py`: the default L-flow for 3 s '
+               'at each dt ceiling (the adaptive step stays at the ceiling '
+               'here), and the default collapse. The velocity noise is the '
+               'RMS of each particle\'s velocity minus the mean over its '
+               'neighbours within 2h, over the mean of that smoothed speed, '
+               'at 3 s.\n')
+    out.append('| dt ceiling [s] | %s | velocity noise / speed | steps | '
+               'time loop [s] |' % ' | '.join(
+                   'L-flow at %g s [mm]' % t for t in d['times']))
+    out.append('|---|%s---|---|---|' % ('---|' * len(d['times'])))
+    for r in d['l_flow']:
+        out.append('| %g | %s | %.2f | %d | %.0f |' % (
+            r['dt'], ' | '.join('%.0f' % (1000 * r['l_flow_at'][str(t)])
+                                for t in d['times']),
+            r['noise_ratio'], r['steps'], r['run_time']))
+    out.append('\n| collapse dt ceiling [s] | runout [m] | error against '
+               'lubrication | run |')
+    out.append('|---|---|---|---|')
+    for r in d['collapse']:
+        if r['returncode'] == 0:
+            out.append('| %g | %.3f | %s | to t = %.3g s |' % (
+                r['dt'], r['runout'], pct(r['runout_error'], 1),
+                r['t_final']))
+        else:
+            out.append('| %g | - | - | failed: %s |' % (r['dt'], r['error']))
+    last = str(d['times'][-1])
+    z = [r['l_flow_at'][last] for r in d['l_flow']]      # dt falling
+    steps = [a - b for a, b in zip(z[:-1], z[1:])]
+    failed = [r['dt'] for r in d['collapse'] if r['returncode'] != 0]
+    out.append('\nAt %s s the L-flow value %s as dt falls from %g to %g s '
+               '(%.0f to %.0f mm; the last halving-or-more moves it by %.0f '
+               'mm). The collapse %s.\n' % (
+                   last, 'falls at every step' if all(x > 0 for x in steps)
+                   else 'does not change monotonically',
+                   d['l_flow'][0]['dt'], d['l_flow'][-1]['dt'],
+                   1000 * z[0], 1000 * z[-1], 1000 * steps[-1],
+                   'runs at every dt' if not failed else 'fails at dt = ' +
+                   ', '.join('%g s' % x for x in failed)))
+    out.append('![small dt](figures/small_dt.png)\n')
+    out.append(prov(d, 'python benchmarks/small_dt.py') + '\n')
+
+
 def outer(out):
     d = section(out, 'lflow_outer', 'L-flow with outer correctors',
                 'lflow_outer.py')
@@ -1031,7 +1078,7 @@ def build():
            'that made it. All runs are serial.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
                  collapse_references, l_flow,
-                 l_flow_converged, dt_relax, outer, tau_sweep, materials,
+                 l_flow_converged, dt_relax, small_dt, outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, long_runs,
                  stability, faults):
         part(out)
