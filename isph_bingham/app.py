@@ -383,6 +383,15 @@ class ISPHApp(Application):
         """results.json: the scene's observables and every part's summary."""
         return self.record.write_results(results, self.parts_summary())
 
+    def render_last(self, png, **view):
+        """OUTPUT_DIR/``png``: the viewer's picture of the last dump (keyword
+        arguments of :func:`viewer.snapshot`), where VTK was written."""
+        import glob
+        pvd = sorted(glob.glob(os.path.join(self.output_dir, 'vtk', '*.pvd')))
+        if pvd:
+            from .viewer import snapshot
+            snapshot(pvd[0], os.path.join(self.output_dir, png), **view)
+
     def monitor_series(self, volume=False):
         return self.record.monitor_series(volume)
 

@@ -34,3 +34,32 @@ def results(outdir):
 @pytest.fixture
 def example():
     return run_example
+
+
+def row_stride(pa):
+    """Entries per row of the strided PPE/viscous row storage of ``pa``."""
+    return len(pa.ppe_col) // pa.get_number_of_particles()
+
+
+def apply_rows(pa, f):
+    """sum_j c_ij (f_i - f_j) from the strided rows of ``pa`` (-<lap f>
+    for the PPE's, -<div(eta grad f)>/rho for the viscous ones)."""
+    import numpy as np
+    n, S = pa.get_number_of_particles(), row_stride(pa)
+    col, val = pa.ppe_col.reshape(n, S), pa.ppe_val.reshape(n, S)
+    k = np.arange(S)[None, :] < pa.ppe_nnz[:, None]
+    off = np.where(k, val * f[np.where(k, col, 0)], 0.0).sum(axis=1)
+    return pa.ppe_diag * f - off
+
+
+def rows_matrix(pa):
+    """The off-diagonal coefficients of the strided rows as a dense
+    matrix (small blocks only)."""
+    import numpy as np
+    n, S = pa.get_number_of_particles(), row_stride(pa)
+    col, val = pa.ppe_col.reshape(n, S), pa.ppe_val.reshape(n, S)
+    M = np.zeros((n, n))
+    for i in range(n):
+        k = pa.ppe_nnz[i]
+        M[i, col[i, :k]] = val[i, :k]
+    return M

@@ -11,6 +11,8 @@ from pysph.base.kernels import CubicSpline
 from pysph.sph.equation import Group
 from pysph.tools.sph_evaluator import SPHEvaluator
 
+from conftest import apply_rows, row_stride, rows_matrix
+
 from isph_bingham import equations as eq
 from isph_bingham.geometry import lattice, make_array
 from isph_bingham.scheme import ISPHBinghamScheme
@@ -90,39 +92,20 @@ def test_velocity_gradient_of_linear_field(block):
     assert np.allclose(pa.Pi[inner], 2 * np.sum(D * D), rtol=0.02)
 
 
-def _apply_rows(pa, p):
-    S = block_stride(pa)
-    n = pa.get_number_of_particles()
-    col = pa.ppe_col.reshape(n, S)
-    val = pa.ppe_val.reshape(n, S)
-    k = np.arange(S)[None, :] < pa.ppe_nnz[:, None]
-    off = np.where(k, val * p[np.where(k, col, 0)], 0.0).sum(axis=1)
-    return pa.ppe_diag * p - off
-
-
-def block_stride(pa):
-    return len(pa.ppe_col) // pa.get_number_of_particles()
-
-
 def test_ppe_laplacian_of_quadratic_field(block):
     pa, inner = block['pa'], block['inner']
     block['first'].evaluate(0.0, 1e-3)
     p = pa.x ** 2 + 3.0 * pa.y ** 2           # lap p = 8
-    Ap = _apply_rows(pa, p)                    # A = -<lap>
+    Ap = apply_rows(pa, p)                    # A = -<lap>
     err = np.abs(Ap[inner] + 8.0).max() / 8.0
     assert err < 0.02, err
-    assert pa.ppe_nnz.max() <= block_stride(pa)
+    assert pa.ppe_nnz.max() <= row_stride(pa)
 
 
 def test_ppe_rows_are_symmetric(block):
     pa = block['pa']
     block['first'].evaluate(0.0, 1e-3)
-    n, S = pa.get_number_of_particles(), block_stride(pa)
-    col, val = pa.ppe_col.reshape(n, S), pa.ppe_val.reshape(n, S)
-    M = np.zeros((n, n))
-    for i in range(n):
-        k = pa.ppe_nnz[i]
-        M[i, col[i, :k]] = val[i, :k]
+    M = rows_matrix(pa)
     assert np.allclose(M, M.T, rtol=1e-12, atol=0)
 
 

@@ -13,6 +13,8 @@ from pysph.base.kernels import CubicSpline
 from pysph.sph.equation import Group
 from pysph.tools.sph_evaluator import SPHEvaluator
 
+from conftest import apply_rows, row_stride, rows_matrix
+
 from isph_bingham import equations as eq
 from isph_bingham.geometry import lattice, make_array
 from isph_bingham.scheme import ISPHBinghamScheme
@@ -65,17 +67,6 @@ def cubic_spline_3d(r, h):
     return w / (np.pi * h ** 3)
 
 
-def apply_rows(pa, f):
-    """sum_j c_ij (f_i - f_j) from the strided rows (-<lap f> for the
-    PPE's, -<div(eta grad f)>/rho for the viscous ones)."""
-    n = pa.get_number_of_particles()
-    S = len(pa.ppe_col) // n
-    col, val = pa.ppe_col.reshape(n, S), pa.ppe_val.reshape(n, S)
-    k = np.arange(S)[None, :] < pa.ppe_nnz[:, None]
-    off = np.where(k, val * f[np.where(k, col, 0)], 0.0).sum(axis=1)
-    return pa.ppe_diag * f - off
-
-
 def test_number_density_interior_equals_the_hand_summed_cubic_lattice_n0(
         block):
     pa, inner = block['pa'], block['inner']
@@ -114,14 +105,8 @@ def test_ppe_laplacian_of_a_quadratic_field_in_3d(block):
 def test_ppe_rows_are_symmetric_in_3d(block):
     pa = block['pa']
     block['rows'].evaluate(0.0, 1e-3)
-    n = pa.get_number_of_particles()
-    S = len(pa.ppe_col) // n
-    assert pa.ppe_nnz.max() <= S
-    col, val = pa.ppe_col.reshape(n, S), pa.ppe_val.reshape(n, S)
-    M = np.zeros((n, n))
-    for i in range(n):
-        k = pa.ppe_nnz[i]
-        M[i, col[i, :k]] = val[i, :k]
+    assert pa.ppe_nnz.max() <= row_stride(pa)
+    M = rows_matrix(pa)
     assert np.allclose(M, M.T, rtol=1e-12, atol=0)
 
 

@@ -92,6 +92,7 @@ class BinghamCollapse(ISPHApp):
     #: what the arrested state is called in the picture, and its file
     reference_name = 'lubrication theory'
     picture = 'bingham_collapse.png'
+    scene_name = 'bingham_collapse'
 
     def arrested_runout(self):
         """The arrested runout of the reference [m] (2D lubrication for the
@@ -103,6 +104,10 @@ class BinghamCollapse(ISPHApp):
         """The reference's arrested height at x [m]."""
         s = self.scheme
         return lubrication_profile(x, x_front, s.tau_y, s.rho0, self.g)
+
+    def reference_results(self):
+        """results.json entries the scene's reference adds (none here)."""
+        return {}
 
     def runout_of(self, x):
         """Front distance from the back wall (or symmetry plane)."""
@@ -143,7 +148,8 @@ class BinghamCollapse(ISPHApp):
         xc, hc = np.array(xc), np.array(hc)
         h_th = self.arrested_profile(xc, xf)
         inner = xc < xf - 2 * self.dx
-        res = dict(scene='bingham_collapse', column_width=self.a,
+        res = dict(scene=self.scene_name, **self.reference_results(),
+                   column_width=self.a,
                    column_height=self.b, area=A,
                    B=s.tau_y / (s.rho0 * self.g), t_final=float(t[-1]),
                    runout=float(xf), runout_exact=float(xN),

@@ -29,6 +29,7 @@ class ChannelCollapse(BinghamCollapse):
     dim = 3
     reference_name = 'side walls'
     picture = 'channel_collapse.png'
+    scene_name = 'channel_collapse'
 
     def add_scene_options(self, group):
         super().add_scene_options(group)
@@ -54,15 +55,11 @@ class ChannelCollapse(BinghamCollapse):
         return channel_profile(x, x_front, self.depth, s.tau_y, s.rho0,
                                self.g)
 
-    def write_results(self, results):
+    def reference_results(self):
+        """The width and the 2D (no side walls) runout beside S12's."""
         s = self.scheme
-        if results.get('scene') == 'bingham_collapse':
-            results = dict(results, scene='channel_collapse',
-                           width=self.depth, runout_2d=float(
-                               lubrication_runout(self.a * self.b, s.tau_y,
-                                                  s.rho0, self.g)))
-        return super().write_results(results)
-
+        return dict(width=self.depth, runout_2d=float(lubrication_runout(
+            self.a * self.b, s.tau_y, s.rho0, self.g)))
 
 if __name__ == '__main__':
     main(ChannelCollapse)

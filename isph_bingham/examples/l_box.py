@@ -83,11 +83,7 @@ class LBox(LFlow):
         lf = z - self.wh
         fs = self.front.summary()
         arrest = fs['arrest'] or {}
-        if arrest.get('final') is not None:
-            final = min(arrest['final'] - self.wh, self.lc)
-            band = [min(b - self.wh, self.lc) for b in arrest['band']]
-        else:
-            final, band = float(lf[-1]), None
+        final, band = self.rest_value(arrest, lf)
         W, dx = self.depth, self.dx
         V = len(last.x) * dx ** 3
         L = self.wh + self.lc
@@ -102,16 +98,8 @@ class LBox(LFlow):
             est = channel_runout(V, W, s.tau_y, s.rho0, self.g)[0] - self.wh
             est2d = lubrication_runout(V / W, s.tau_y, s.rho0, self.g) - \
                 self.wh
-        escaped = int(np.sum((last.x < -dx) | (last.x > L + dx) |
-                             (last.y < -dx) | (last.z < -dx) |
-                             (last.z > W + dx) |
-                             ((last.x > self.wh + dx) &
-                              (last.y > self.hc + dx))))
-        order = []
-        for lay in flayer[lf > 2 * dx]:
-            name = ('lower', 'middle', 'upper')[int(lay)]
-            if name not in order:
-                order.append(name)
+        escaped = self.escaped(last)
+        order = self.arrival(t, lf, flayer)[0]
         res = dict(
             scene='l_box', width=W, volume=V, n_fluid=len(last.x),
             particles={k: len(pa.x) for k, pa in arrays.items()},
@@ -132,12 +120,8 @@ class LBox(LFlow):
             time=t[::50], l_box=lf[::50])
         self.write_results(res)
         self._plot_l_box(last, t, lf, res)
-        import glob
-        pvd = sorted(glob.glob(os.path.join(self.output_dir, 'vtk', '*.pvd')))
-        if pvd:
-            from isph_bingham.viewer import snapshot
-            snapshot(pvd[0], os.path.join(self.output_dir, 'l_box_3d.png'),
-                     scalar='layer', view='iso', solids=False)
+        self.render_last('l_box_3d.png', scalar='layer', view='iso',
+                         solids=False)
 
     def _plot_l_box(self, last, t, lf, res):
         import matplotlib

@@ -196,15 +196,7 @@ class LFlow(ISPHApp):
         fs = self.front.summary()
         v_end, ts = fs['front_speed_final'], fs['stop_time']
         arrest = fs['arrest'] or {}
-        # the answer: where the front comes to rest (from the late
-        # history), the end wall, or, with no estimate, the last value
-        if arrest.get('final') is not None:
-            # the front cannot pass the end wall: a fit that would is
-            # bounded there
-            final = min(arrest['final'] - self.wh, self.lc)
-            band = [min(b - self.wh, self.lc) for b in arrest['band']]
-        else:
-            final, band = float(lf[-1]), None
+        final, band = self.rest_value(arrest, lf)
         at_end = lf >= self.lc - 0.5 * self.dx
         t_end_wall = float(t[np.argmax(at_end)]) if at_end.any() else None
         # the test's second observable: when the front passes 500 mm
@@ -212,22 +204,11 @@ class LFlow(ISPHApp):
         # L-flow speed: the mean front speed from 100 to 300 mm
         t100, t300 = (self.passage_time(t, lf, d) for d in (0.1, 0.3))
         speed = 0.2 / (t300 - t100) if t300 is not None else None
-        # Layer arrival order: the layers of the front particle, in the
-        # order in which each first leads the front after the gate.
-        order, first_lead = [], {}
+        order, first_lead = self.arrival(t, lf, flayer)
         past = lf > 2 * self.dx          # the front has left the gate
-        for tt, lay in zip(t[past], flayer[past]):
-            name = LAYERS[int(lay)]
-            if name not in first_lead:
-                first_lead[name] = float(tt)
-                order.append(name)
         lead_fraction = {LAYERS[k]: float(np.mean(flayer[past] == k))
                          if past.any() else 0.0 for k in range(3)}
-        L = self.wh + self.lc
-        escaped = int(np.sum((last.x < -self.dx) | (last.x > L + self.dx) |
-                             (last.y < -self.dx) |
-                             ((last.x > self.wh + self.dx) &
-                              (last.y > self.hc + self.dx))))
+        escaped = self.escaped(last)
         # Stagnation zone: particles in the hopper's lower corner region
         # (below the channel roof, behind the gate) that moved less than dx.
         x0 = self._initial_positions(last)
@@ -276,6 +257,38 @@ class LFlow(ISPHApp):
                             trx, try_, trid, layer=tr_layer)
         self._plots(data, times, t, lf, trx, try_, trid, last, res)
         self._displacement_plot(x0, disp, still, last)
+
+    def rest_value(self, arrest, lf):
+        """(final, band) from the gate [m]: where the front comes to rest
+        (the arrest estimate of its late history), bounded by the end wall
+        (a fit that would pass it), or the last value with no band."""
+        if arrest.get('final') is None:
+            return float(lf[-1]), None
+        return (min(arrest['final'] - self.wh, self.lc),
+                [min(b - self.wh, self.lc) for b in arrest['band']])
+
+    def arrival(self, t, lf, flayer):
+        """Layer arrival order: the layers of the front particle in the
+        order in which each first leads the front after the gate, and the
+        time each first leads."""
+        order, first_lead = [], {}
+        past = lf > 2 * self.dx          # the front has left the gate
+        for tt, lay in zip(t[past], flayer[past]):
+            name = LAYERS[int(lay)]
+            if name not in first_lead:
+                first_lead[name] = float(tt)
+                order.append(name)
+        return order, first_lead
+
+    def escaped(self, last):
+        """Particles outside the box (and, in 3D, beyond its side walls)
+        by more than dx."""
+        dx, L = self.dx, self.wh + self.lc
+        out = ((last.x < -dx) | (last.x > L + dx) | (last.y < -dx) |
+               ((last.x > self.wh + dx) & (last.y > self.hc + dx)))
+        if self.depth is not None:
+            out |= (last.z < -dx) | (last.z > self.depth + dx)
+        return int(np.sum(out))
 
     @staticmethod
     def passage_time(t, lf, value):

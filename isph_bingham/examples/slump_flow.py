@@ -199,7 +199,8 @@ class SlumpFlow(ISPHApp):
             time=t[::20], spread=D[::20])
         self.write_results(res)
         self._plot(last, rc, hc, t, D, res)
-        self._render()
+        self.render_last('slump_flow_3d.png', scalar='p', view='iso',
+                         solids=False, surface=True)
 
     def _plot(self, f, rc, hc, t, D, res):
         import matplotlib
@@ -244,16 +245,6 @@ class SlumpFlow(ISPHApp):
         fig.tight_layout()
         fig.savefig(os.path.join(self.output_dir, 'slump_flow.png'), dpi=100)
         plt.close(fig)
-
-    def _render(self):
-        """A 3D picture of the last dump, where VTK was written."""
-        import glob
-        pvd = sorted(glob.glob(os.path.join(self.output_dir, 'vtk', '*.pvd')))
-        if not pvd:
-            return
-        from isph_bingham.viewer import snapshot
-        snapshot(pvd[0], os.path.join(self.output_dir, 'slump_flow_3d.png'),
-                 scalar='p', view='iso', solids=False, surface=True)
 
 
 if __name__ == '__main__':
