@@ -89,6 +89,12 @@ def lubrication_runout(area, tau_y, rho, g):
     return (3.0 * area / (2.0 * np.sqrt(2.0 * B))) ** (2.0 / 3.0)
 
 
+def lubrication_yield_stress(area, x_N, rho, g):
+    """The yield stress whose arrested 2D runout (:func:`lubrication_runout`)
+    is x_N: tau_y = 9 rho g A^2 / (8 x_N^3)."""
+    return 9.0 * rho * g * area ** 2 / (8.0 * np.asarray(x_N, float) ** 3)
+
+
 def lubrication_profile(x, x_f, tau_y, rho, g):
     """Arrested height h = sqrt(2 B (x_f - x)) for x <= x_f."""
     B = tau_y / (rho * g)
@@ -103,6 +109,13 @@ def slump_spread(volume, tau_y, rho, g):
     (16 pi / 15) sqrt(2 B) R^(5/2)."""
     return 2.0 * (225.0 * rho * g * volume ** 2 /
                   (128.0 * np.pi ** 2 * tau_y)) ** 0.2
+
+
+def slump_yield_stress(volume, D, rho, g):
+    """The yield stress whose thin-pancake spread (:func:`slump_spread`) is
+    D: tau_y = 225 rho g V^2 / (128 pi^2 (D/2)^5)."""
+    R = 0.5 * np.asarray(D, float)
+    return 225.0 * rho * g * volume ** 2 / (128.0 * np.pi ** 2 * R ** 5)
 
 
 def slump_profile(r, R, tau_y, rho, g):

@@ -1,0 +1,516 @@
+"""Rheology from a measured test: tau_y (and eta_p) from an L-flow or a
+slump-flow result.
+
+    isph-bingham fit l_flow --l-flow-value 0.56 [--time-to-500 2.1]
+                 [--rho0 2300] [--tolerance 0.005] [--time-tolerance 0.1]
+                 [--eta-p 50] [--exact] [--output fit.json]
+    isph-bingham fit slump_flow --spread 0.62 [--t500 3.4] [...]
+
+The answer comes from the scene's *surrogate*: forward runs of the scene at
+its default settings over a grid of (tau_y / rho0, eta_p / rho0), shipped
+as package data (``isph_bingham/data/fit_<scene>.json``, made by
+``benchmarks/fit_surrogate.py``, which records its commit) and interpolated
+linearly in (log tau_y, log eta_p). The flow of a Bingham material under
+gravity depends on tau_y and eta_p only through tau_y / rho0 and
+eta_p / rho0 (divide the momentum equation by rho0), so one grid serves
+every density (docs/theory.md, "Rheology from a measured test").
+
+- A final value alone gives tau_y: a bracketing root find (Brent) of the
+  final value against tau_y, a monotone curve, at ``--eta-p`` (default:
+  the scene's); the interval spans every tau_y whose final value is within
+  the tolerance plus the forward runs' own band, for every eta_p of the
+  grid's range (the final value depends on eta_p through inertia).
+- A final value and a time give (tau_y, eta_p): least squares (SciPy) of
+  both residuals, each over its tolerance; the intervals span every
+  (tau_y, eta_p) whose final value and time are both within tolerance plus
+  band.
+- ``--exact`` refines the answer with one forward run at it (kept in the
+  forward-run cache, :mod:`isph_bingham.forward`): the surrogate is shifted
+  by its error there and solved again.
+
+Writes the estimate as JSON (``--output``, SI units: tau_y, eta_p,
+tau_y_interval, eta_p_interval, ...) and a PNG of the measured point on
+the model's curves beside it (``--plot``, default: the JSON's name with
+.png).
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from .errors import InputError
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+G = 9.81
+
+
+class FitScene:
+    """What a fit needs to know about a scene: the names of its observables
+    in results.json, its flags and its geometry's limit."""
+
+    def __init__(self, name, final, band, time, value_flag, time_flag,
+                 value_label, time_label, time_at, limit_label):
+        self.name, self.final, self.band, self.time = name, final, band, time
+        self.value_flag, self.time_flag = value_flag, time_flag
+        self.value_label, self.time_label = value_label, time_label
+        #: the value [m] the time is read at (its passage)
+        self.time_at = time_at
+        self.limit_label = limit_label
+
+    def limit(self):
+        """The largest value the geometry can give [m]."""
+        app = self.configured()
+        if self.name == 'l_flow':
+            return float(app.lc)
+        return float(app.plate)
+
+    def configured(self):
+        from .examples import configured
+        return configured(self.name)
+
+    def analytic(self, value, rho0):
+        """tau_y [Pa] of the scene's analytical arrested state at the
+        measured value [m] (None where it has none)."""
+        from . import exact
+        app = self.configured()
+        if self.name == 'l_flow':
+            return exact.lubrication_yield_stress(
+                app.wh * app.hf, value + app.wh, rho0, G)
+        return exact.slump_yield_stress(app.cone_volume(), value, rho0, G)
+
+    def analytic_value(self, tau_y, rho0):
+        """The analytical arrested value [m] at tau_y."""
+        from . import exact
+        app = self.configured()
+        if self.name == 'l_flow':
+            return exact.lubrication_runout(app.wh * app.hf, tau_y, rho0,
+                                            G) - app.wh
+        return exact.slump_spread(app.cone_volume(), tau_y, rho0, G)
+
+
+SCENES = {
+    'l_flow': FitScene('l_flow', 'l_flow_final', 'l_flow_final_band',
+                       'time_to_500', '--l-flow-value', '--time-to-500',
+                       'L-flow value', 'time to 500 mm', 0.5,
+                       'the channel'),
+    'slump_flow': FitScene('slump_flow', 'spread_final', 'spread_final_band',
+                           't500', '--spread', '--t500', 'spread',
+                           't500', 0.5, 'the plate'),
+}
+
+
+def data_path(scene):
+    return os.path.join(HERE, 'data', 'fit_%s.json' % scene)
+
+
+class Surrogate:
+    """The scene's forward runs over a grid of (tau_y, eta_p) at the
+    reference density, interpolated linearly in (log tau_y, log eta_p):
+    final value, its band, the time, as functions of (tau_y, eta_p) at
+    any density (through tau_y / rho0, eta_p / rho0)."""
+
+    def __init__(self, data):
+        self.data = data
+        self.scene = SCENES[data['scene']]
+        self.rho_ref = float(data['rho0'])
+        self.tau = np.asarray(data['tau_y'], float)
+        self.eta = np.asarray(data['eta_p'], float)
+        nt, ne = len(self.tau), len(self.eta)
+        grid = {(r['tau_y'], r['eta_p']): r for r in data['runs']}
+        self.F = np.full((nt, ne), np.nan)
+        self.B = np.full((nt, ne), np.nan)
+        self.T = np.full((nt, ne), np.nan)
+        for i, a in enumerate(self.tau):
+            for j, b in enumerate(self.eta):
+                r = grid[(a, b)]
+                self.F[i, j] = r['final']
+                lo, hi = r['band'] if r['band'] else (r['final'], r['final'])
+                self.B[i, j] = max(hi - r['final'], r['final'] - lo)
+                if r['time'] is not None:
+                    self.T[i, j] = r['time']
+
+    @classmethod
+    def load(cls, scene):
+        path = data_path(scene)
+        if not os.path.exists(path):
+            raise InputError('no surrogate for %s (%s is missing; '
+                             'benchmarks/fit_surrogate.py makes it)'
+                             % (scene, path))
+        with open(path) as f:
+            return cls(json.load(f))
+
+    def range(self, rho0):
+        """(tau_y, eta_p) ranges [Pa], [Pa s] at density rho0."""
+        s = rho0 / self.rho_ref
+        return ((self.tau[0] * s, self.tau[-1] * s),
+                (self.eta[0] * s, self.eta[-1] * s))
+
+    def _interp(self, table, tau, eta, rho0):
+        s = self.rho_ref / rho0
+        u = np.log(np.asarray(tau, float) * s)
+        v = np.log(np.asarray(eta, float) * s)
+        lu, lv = np.log(self.tau), np.log(self.eta)
+        i = np.clip(np.searchsorted(lu, u) - 1, 0, len(lu) - 2)
+        j = np.clip(np.searchsorted(lv, v) - 1, 0, len(lv) - 2)
+        a = (u - lu[i]) / (lu[i + 1] - lu[i])
+        b = (v - lv[j]) / (lv[j + 1] - lv[j])
+        return ((1 - a) * (1 - b) * table[i, j] + a * (1 - b) * table[i + 1, j]
+                + (1 - a) * b * table[i, j + 1] + a * b * table[i + 1, j + 1])
+
+    def final(self, tau, eta, rho0):
+        return self._interp(self.F, tau, eta, rho0)
+
+    def band(self, tau, eta, rho0):
+        return self._interp(self.B, tau, eta, rho0)
+
+    def time(self, tau, eta, rho0):
+        """The time [s], in log so that it stays positive; NaN where a
+        corner run never reached the value."""
+        return np.exp(self._interp(np.log(self.T), tau, eta, rho0))
+
+
+class Fit:
+    """One fit: the measurement, the surrogate, the shift of ``--exact``."""
+
+    #: points per axis of the lattice the intervals are read on
+    LATTICE = 241
+
+    def __init__(self, surrogate, value, tol, rho0, time=None, time_tol=0.1,
+                 eta_p=None):
+        self.s, self.value, self.tol, self.rho0 = surrogate, value, tol, rho0
+        self.t, self.time_tol = time, time_tol
+        (self.tlo, self.thi), (self.elo, self.ehi) = surrogate.range(rho0)
+        sc = surrogate.scene
+        default_eta = sc.configured().scheme.eta_p
+        self.eta_p = float(eta_p if eta_p is not None else default_eta)
+        self.shift_final, self.shift_time = 0.0, 1.0
+        self.check()
+
+    # the model with the shift that --exact measured --------------------
+    def final(self, tau, eta):
+        return self.s.final(tau, eta, self.rho0) + self.shift_final
+
+    def time(self, tau, eta):
+        return self.s.time(tau, eta, self.rho0) * self.shift_time
+
+    def band(self, tau, eta):
+        return self.s.band(tau, eta, self.rho0)
+
+    def lattice(self):
+        u = np.exp(np.linspace(np.log(self.tlo), np.log(self.thi),
+                               self.LATTICE))
+        v = np.exp(np.linspace(np.log(self.elo), np.log(self.ehi),
+                               self.LATTICE))
+        return np.meshgrid(u, v, indexing='ij')
+
+    # input checks: one line naming the model's range -------------------
+    def check(self):
+        sc = self.s.scene
+        limit = sc.limit()
+        if not np.isfinite(self.value) or self.value <= 0:
+            raise InputError('%s %r m: a length must be positive'
+                             % (sc.value_flag, self.value))
+        if self.value > limit:
+            raise InputError('%s %g m is longer than %s (%g m)'
+                             % (sc.value_flag, self.value, sc.limit_label,
+                                limit))
+        if not np.isfinite(self.tol) or self.tol <= 0:
+            raise InputError('--tolerance %r m must be positive' % self.tol)
+        if self.t is not None:
+            if not np.isfinite(self.t) or self.t <= 0:
+                raise InputError('%s %r s: a time must be positive'
+                                 % (sc.time_flag, self.t))
+            if self.value < sc.time_at:
+                raise InputError('%s %g s with %s %g m: the flow never '
+                                 'reaches %g m' % (
+                                     sc.time_flag, self.t, sc.value_flag,
+                                     self.value, sc.time_at))
+            if not np.isfinite(self.time_tol) or self.time_tol <= 0:
+                raise InputError('--time-tolerance %r s must be positive'
+                                 % self.time_tol)
+        tau, eta = self.lattice()
+        F = self.final(tau, eta)
+        lo, hi = float(np.nanmin(F)), float(np.nanmax(F))
+        if not lo - self.tol <= self.value <= hi + self.tol:
+            raise InputError(
+                '%s %g m is outside the model\'s range %.3f-%.3f m (tau_y '
+                '%.4g-%.4g Pa, eta_p %.4g-%.4g Pa s at rho0 %g)'
+                % (sc.value_flag, self.value, lo, hi, self.tlo, self.thi,
+                   self.elo, self.ehi, self.rho0))
+        if not self.elo <= self.eta_p <= self.ehi:
+            raise InputError('--eta-p %g Pa s is outside the model\'s range '
+                             '%.4g-%.4g Pa s' % (self.eta_p, self.elo,
+                                                 self.ehi))
+
+    # the estimates -----------------------------------------------------
+    def tau_at(self, eta):
+        """tau_y [Pa] whose final value is the measured one at ``eta``: a
+        bracketing (Brent) root find on the final value against log tau_y;
+        None if the curve does not cross the value in range."""
+        from scipy.optimize import brentq
+        u = np.linspace(np.log(self.tlo), np.log(self.thi), self.LATTICE)
+        r = self.final(np.exp(u), eta) - self.value
+        cross = np.where(np.sign(r[:-1]) * np.sign(r[1:]) <= 0)[0]
+        if not len(cross):
+            return None
+        k = int(cross[0])
+        f = lambda x: float(self.final(np.exp(x), eta) - self.value)  # noqa
+        if r[k] == 0:
+            return float(np.exp(u[k]))
+        return float(np.exp(brentq(f, u[k], u[k + 1], xtol=1e-12)))
+
+    def solve_tau(self):
+        """tau_y from the final value alone."""
+        tau0 = self.tau_at(self.eta_p)
+        tau, eta = self.lattice()
+        ok = (np.abs(self.final(tau, eta) - self.value) <=
+              self.tol + self.band(tau, eta))
+        if tau0 is None or not ok.any():
+            sc = self.s.scene
+            raise InputError('%s %g m is outside the model\'s range at '
+                             'eta_p %g Pa s' % (sc.value_flag, self.value,
+                                                self.eta_p))
+        return dict(tau_y=tau0, eta_p=None,
+                    tau_y_interval=[float(tau[ok].min()),
+                                    float(tau[ok].max())],
+                    eta_p_interval=None)
+
+    def solve_both(self):
+        """(tau_y, eta_p) from the final value and the time: least squares
+        of both residuals over their tolerances, in log parameters."""
+        from scipy.optimize import least_squares
+        sc = self.s.scene
+        tau, eta = self.lattice()
+        F, T, B = self.final(tau, eta), self.time(tau, eta), self.band(tau, eta)
+        ok = ((np.abs(F - self.value) <= self.tol + B) &
+              (np.abs(T - self.t) <= self.time_tol))
+        # the times the model gives at this final value, for the error
+        near = np.abs(F - self.value) <= self.tol + B
+        if not ok.any():
+            tt = T[near & np.isfinite(T)]
+            span = ('%.3g-%.3g s' % (tt.min(), tt.max()) if len(tt) else
+                    'no time')
+            raise InputError(
+                '%s %g s is impossible for eta_p in %.4g-%.4g Pa s at %s '
+                '%g m: the model gives %s' % (
+                    sc.time_flag, self.t, self.elo, self.ehi,
+                    sc.value_flag, self.value, span))
+
+        def res(x):
+            a, b = np.exp(x)
+            return [(self.final(a, b) - self.value) / self.tol,
+                    (np.log(self.time(a, b)) - np.log(self.t)) /
+                    (self.time_tol / self.t)]
+        # start from the lattice point that fits best
+        cost = (((F - self.value) / self.tol) ** 2 +
+                ((T - self.t) / self.time_tol) ** 2)
+        cost[~np.isfinite(cost)] = np.inf
+        k = np.unravel_index(np.argmin(cost), cost.shape)
+        lo = np.log([self.tlo, self.elo])
+        hi = np.log([self.thi, self.ehi])
+        x0 = np.clip(np.log([tau[k], eta[k]]), lo + 1e-9, hi - 1e-9)
+        sol = least_squares(res, x0, bounds=(lo, hi), xtol=1e-12,
+                            ftol=1e-12, gtol=1e-12)
+        a, b = np.exp(sol.x)
+        return dict(tau_y=float(a), eta_p=float(b),
+                    tau_y_interval=[float(tau[ok].min()),
+                                    float(tau[ok].max())],
+                    eta_p_interval=[float(eta[ok].min()),
+                                    float(eta[ok].max())],
+                    residual=[float(r) for r in sol.fun])
+
+    def solve(self):
+        return self.solve_tau() if self.t is None else self.solve_both()
+
+
+def model_point(results, scene):
+    """(final, band, time) of a forward run's results.json."""
+    final = results[scene.final]
+    band = results.get(scene.band) or [final, final]
+    return final, band, results.get(scene.time)
+
+
+def refine(fit, est, cache):
+    """--exact: one forward run at the surrogate's estimate; shift the
+    surrogate by its error there and solve again. Returns the run's
+    (params, final, band, time)."""
+    from . import forward
+    sc = fit.s.scene
+    eta = est['eta_p'] if est['eta_p'] is not None else fit.eta_p
+    params = dict(tau_y=est['tau_y'], eta_p=eta, rho0=fit.rho0)
+    res = forward.run(sc.name, params, cache)
+    final, band, t = model_point(res, sc)
+    fit.shift_final = final - float(fit.s.final(est['tau_y'], eta, fit.rho0))
+    if fit.t is not None and t is not None:
+        fit.shift_time = t / float(fit.s.time(est['tau_y'], eta, fit.rho0))
+    return dict(params=params, final=final, band=band, time=t,
+                command=res.get('command'), run_time=res.get('run_time'))
+
+
+def plot(fit, out, png):
+    """The measured point on the model's curves: final value against
+    tau_y at several eta_p (and the analytical arrested state); time
+    against eta_p at the estimated tau_y."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    sc = fit.s.scene
+    both = fit.t is not None
+    fig, axes = plt.subplots(1, 2 if both else 1, figsize=(11 if both else
+                                                           6, 4.2))
+    ax = axes[0] if both else axes
+    tau = np.exp(np.linspace(np.log(fit.tlo), np.log(fit.thi), 200))
+    etas = np.exp(np.linspace(np.log(fit.elo), np.log(fit.ehi), 5))
+    cmap = plt.get_cmap('viridis')
+    for k, e in enumerate(etas):
+        ax.plot(tau, fit.final(tau, e) * 1e3, color=cmap(k / 4.0), lw=1.2,
+                label='model, eta_p %.3g Pa s' % e)
+    ax.plot(tau, sc.analytic_value(tau, fit.rho0) * 1e3, 'r--', lw=1,
+            label='analytical arrested state')
+    lo, hi = out['tau_y_interval']
+    ax.axvspan(lo, hi, color='tab:orange', alpha=0.25, label='interval')
+    ax.errorbar([out['tau_y']], [fit.value * 1e3], yerr=[fit.tol * 1e3],
+                fmt='ko', ms=5, capsize=3, label='measured')
+    ax.set_xscale('log')
+    ax.set_xlabel('tau_y [Pa]')
+    ax.set_ylabel('%s [mm]' % sc.value_label)
+    ax.set_title('%s, rho0 %g: tau_y %.4g Pa [%.4g, %.4g]'
+                 % (sc.name, fit.rho0, out['tau_y'], lo, hi), fontsize=9)
+    ax.legend(fontsize=7)
+    if both:
+        ax = axes[1]
+        eta = np.exp(np.linspace(np.log(fit.elo), np.log(fit.ehi), 200))
+        for k, f in enumerate((0.95, 1.0, 1.05)):
+            ax.plot(eta, fit.time(out['tau_y'] * f, eta), lw=1.2,
+                    color=('tab:blue', 'k', 'tab:green')[k],
+                    label='model, tau_y %.4g Pa' % (out['tau_y'] * f))
+        lo, hi = out['eta_p_interval']
+        ax.axvspan(lo, hi, color='tab:orange', alpha=0.25, label='interval')
+        ax.errorbar([out['eta_p']], [fit.t], yerr=[fit.time_tol], fmt='ko',
+                    ms=5, capsize=3, label='measured')
+        ax.set_xscale('log')
+        ax.set_yscale('log')
+        ax.set_xlabel('eta_p [Pa s]')
+        ax.set_ylabel('%s [s]' % sc.time_label)
+        ax.set_title('eta_p %.4g Pa s [%.4g, %.4g]' % (out['eta_p'], lo, hi),
+                     fontsize=9)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+
+
+def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
+        eta_p=None, exact=False, cache=None):
+    """The estimate as a dict (the JSON that ``isph-bingham fit`` writes)."""
+    t0 = __import__('time').time()
+    s = Surrogate.load(scene)
+    rho0 = float(rho0 if rho0 is not None else s.rho_ref)
+    if not np.isfinite(rho0) or rho0 <= 0:
+        raise InputError('--rho0 %r kg/m^3 must be positive' % rho0)
+    f = Fit(s, value, tol, rho0, time, time_tol, eta_p)
+    est = f.solve()
+    out = dict(scene=scene, method='surrogate', rho0=rho0,
+               measured={'value': value, 'tolerance': tol, 'time': time,
+                         'time_tolerance': time_tol if time else None},
+               surrogate=dict(path=os.path.relpath(data_path(scene), HERE),
+                              commit=s.data['provenance']['commit']))
+    out['surrogate_estimate'] = dict(est)
+    if exact:
+        run = refine(f, est, cache)
+        est = f.solve()
+        out.update(method='surrogate shifted by a forward run (--exact)',
+                   forward_run=run)
+    out.update(est)
+    if time is None:
+        out['eta_p_assumed'] = f.eta_p
+    ana = scene_analytic(f.s.scene, value, rho0)
+    out['analytic_tau_y'] = ana
+    (tl, th), (el, eh) = s.range(rho0)
+    out['model_range'] = dict(tau_y=[tl, th], eta_p=[el, eh])
+    out['fit_time'] = __import__('time').time() - t0
+    return out, f
+
+
+def scene_analytic(sc, value, rho0):
+    v = sc.analytic(value, rho0)
+    return None if v is None else float(v)
+
+
+def parser(scene):
+    sc = SCENES[scene]
+    ap = argparse.ArgumentParser(prog='isph-bingham fit ' + scene)
+    ap.add_argument(sc.value_flag, type=float, required=True,
+                    dest='value', help='measured %s [m]' % sc.value_label)
+    ap.add_argument(sc.time_flag, type=float, default=None, dest='time',
+                    help='measured %s [s]: then eta_p is fitted too'
+                    % sc.time_label)
+    ap.add_argument('--rho0', type=float, default=None,
+                    help='density [kg/m^3] (default: the scene\'s)')
+    ap.add_argument('--tolerance', type=float, default=0.005,
+                    help='measurement tolerance of the value [m]')
+    ap.add_argument('--time-tolerance', type=float, default=0.1,
+                    help='measurement tolerance of the time [s]')
+    ap.add_argument('--eta-p', type=float, default=None,
+                    help='eta_p [Pa s] assumed when no time is given '
+                    '(default: the scene\'s)')
+    ap.add_argument('--exact', action='store_true',
+                    help='refine with a forward run (kept in the cache)')
+    ap.add_argument('--cache', default=None,
+                    help='forward-run cache file (default: %s)'
+                    % '$ISPH_BINGHAM_CACHE or ~/.cache/isph_bingham/'
+                    'forward_runs.sqlite')
+    ap.add_argument('--no-cache', action='store_true',
+                    help='neither read nor keep forward runs')
+    ap.add_argument('--output', default='fit.json',
+                    help='JSON of the estimate (default fit.json)')
+    ap.add_argument('--plot', default=None,
+                    help='PNG of the fit (default: the JSON\'s name, .png)')
+    return ap
+
+
+class _Parser(argparse.ArgumentParser):
+    pass
+
+
+def main(argv):
+    if not argv or argv[0] not in SCENES:
+        print('error: fit needs a scene: one of %s'
+              % ', '.join(sorted(SCENES)), file=sys.stderr)
+        return 2
+    scene, rest = argv[0], argv[1:]
+    a = parser(scene).parse_args(rest)
+    from . import forward
+    try:
+        cache = None
+        if a.exact and not a.no_cache:
+            cache = forward.Cache(a.cache or forward.default_path())
+        out, f = fit(scene, a.value, a.tolerance, a.rho0, a.time,
+                     a.time_tolerance, a.eta_p, a.exact, cache)
+    except InputError as e:
+        print('error: %s' % e, file=sys.stderr)
+        return 2
+    png = a.plot or os.path.splitext(a.output)[0] + '.png'
+    d = os.path.dirname(os.path.abspath(a.output))
+    os.makedirs(d, exist_ok=True)
+    with open(a.output, 'w') as fh:
+        json.dump(out, fh, indent=2, sort_keys=True)
+        fh.write('\n')
+    plot(f, out, png)
+    lo, hi = out['tau_y_interval']
+    print('tau_y = %.4g Pa  [%.4g, %.4g]' % (out['tau_y'], lo, hi))
+    if out['eta_p'] is not None:
+        lo, hi = out['eta_p_interval']
+        print('eta_p = %.4g Pa s  [%.4g, %.4g]' % (out['eta_p'], lo, hi))
+    else:
+        print('eta_p: not fitted (give %s); tau_y at eta_p = %g Pa s, its '
+              'interval over %g-%g Pa s' % (
+                  SCENES[scene].time_flag, f.eta_p, f.elo, f.ehi))
+    if out['analytic_tau_y'] is not None:
+        print('analytical arrested state: tau_y = %.4g Pa'
+              % out['analytic_tau_y'])
+    print('wrote %s and %s' % (a.output, png))
+    return 0
