@@ -6,10 +6,15 @@ their results.
     isph-bingham vtk OUTPUT_DIR           convert PySPH output files to VTK
     isph-bingham view OUTPUT_DIR [--scalar p] [--view xy|iso|top] [--surface]
                       [--no-solids] [--gif] [--interactive]
+    isph-bingham fit l_flow --l-flow-value 0.56 [--time-to-500 2.1]
+                      [--rho0 2300] [--tolerance 0.005] [--exact]
+                      [--output fit.json]
 
 ``run NAME`` is the same as ``python -m isph_bingham.examples.NAME``.
 ``view`` writes OUTPUT_DIR/view_<scalar>.png (and view_<scalar>.gif with
 --gif) off-screen; --interactive opens a window where a display exists.
+``fit`` estimates tau_y (and eta_p, given a time) from a measured test
+(isph_bingham.fit; ``fit l_flow -h`` lists its options).
 """
 import sys
 
@@ -26,7 +31,8 @@ def _summary(module):
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     usage = ('usage: isph-bingham list | run NAME [options] | vtk DIR | '
-             'view DIR (run NAME -h lists the options)')
+             'view DIR | fit SCENE [options] (run NAME -h lists the '
+             'options)')
     if not argv or argv[0] in ('-h', '--help'):
         print(__doc__.strip())
         return 0
@@ -51,6 +57,9 @@ def main(argv=None):
         return 0
     if cmd in ('vtk', 'view'):
         return _view(cmd, rest)
+    if cmd == 'fit':
+        from .fit import main as fit_main
+        return fit_main(rest)
     print('error: unknown command %r; %s' % (cmd, usage), file=sys.stderr)
     return 2
 

@@ -1,0 +1,195 @@
+"""The rheology fit: its inversion on a surrogate made from a known smooth
+model (so the answer is known off the grid), the forward-run cache, and the
+command line on the shipped surrogate."""
+import json
+import os
+import sqlite3
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from isph_bingham import fit, forward
+from isph_bingham.errors import InputError
+
+TAU = [100.0, 125.0, 150.0, 175.0, 200.0, 250.0, 300.0, 400.0, 500.0]
+ETA = [10.0, 20.0, 40.0, 80.0, 160.0]
+RHO = 2300.0
+
+
+def model(tau, eta, rho=RHO):
+    """A smooth stand-in for the L-flow: the final value falls with tau_y
+    and grows a little with inertia (small eta_p); the time to 500 mm grows
+    with eta_p and diverges where the final value nears 500 mm. A function
+    of tau / rho and eta / rho, like the flow."""
+    a, b = tau * RHO / rho, eta * RHO / rho
+    final = 0.69 - 0.18 * np.log(a / 100.0) + 0.01 * np.log(160.0 / b)
+    t = 0.05 * b ** 0.8 / np.maximum(final - 0.5, 1e-3) ** 0.5
+    return final, (t if final > 0.5 else None)
+
+
+def synthetic():
+    runs = []
+    for a in TAU:
+        for b in ETA:
+            f, t = model(a, b)
+            runs.append(dict(tau_y=a, eta_p=b, final=f, band=[f - 0.002, f],
+                             time=t))
+    return fit.Surrogate(dict(scene='l_flow', rho0=RHO, tau_y=TAU, eta_p=ETA,
+                              runs=runs, provenance=dict(commit='test')))
+
+
+@pytest.mark.parametrize('tau,eta', [(137.0, 33.0), (188.0, 14.0),
+                                     (113.0, 120.0)])
+def test_both_recovered_off_grid(tau, eta):
+    value, t = model(tau, eta)
+    f = fit.Fit(synthetic(), value, 0.005, RHO, t, 0.1)
+    est = f.solve()
+    # linear interpolation in log parameters of a smooth model
+    assert est['tau_y'] == pytest.approx(tau, rel=0.02)
+    assert est['eta_p'] == pytest.approx(eta, rel=0.05)
+    lo, hi = est['tau_y_interval']
+    assert lo <= tau <= hi
+    lo, hi = est['eta_p_interval']
+    assert lo <= eta <= hi
+
+
+def test_tau_alone_and_its_interval_over_eta():
+    value, _ = model(260.0, 50.0)
+    f = fit.Fit(synthetic(), value, 0.005, RHO, eta_p=50.0)
+    est = f.solve()
+    assert est['tau_y'] == pytest.approx(260.0, rel=0.01)
+    assert est['eta_p'] is None
+    lo, hi = est['tau_y_interval']
+    # the interval spans eta_p 10-160 too: wider than the tolerance alone
+    at_10, at_160 = f.tau_at(10.0), f.tau_at(160.0)
+    assert lo <= min(at_10, at_160) and hi >= max(at_10, at_160)
+
+
+def test_density_through_tau_over_rho():
+    value, t = model(150.0, 40.0, rho=2000.0)
+    est = fit.Fit(synthetic(), value, 0.005, 2000.0, t, 0.1).solve()
+    assert est['tau_y'] == pytest.approx(150.0, rel=0.02)
+    assert est['eta_p'] == pytest.approx(40.0, rel=0.05)
+
+
+def test_bad_input_names_the_range():
+    s = synthetic()
+    with pytest.raises(InputError, match='longer than the channel'):
+        fit.Fit(s, 0.75, 0.005, RHO)
+    with pytest.raises(InputError, match="outside the model's range"):
+        fit.Fit(s, 0.05, 0.005, RHO)
+    with pytest.raises(InputError, match='a time must be positive'):
+        fit.Fit(s, 0.6, 0.005, RHO, -1.0)
+    with pytest.raises(InputError, match='never reaches'):
+        fit.Fit(s, 0.45, 0.005, RHO, 2.0)
+    with pytest.raises(InputError, match='impossible for eta_p in 10-160'):
+        fit.Fit(s, 0.6, 0.005, RHO, 500.0).solve()
+
+
+# the forward-run cache ---------------------------------------------------
+RES = dict(scene='l_flow', l_flow_final=0.6, l_flow_final_band=[0.59, 0.6],
+           time_to_500=3.0)
+P = dict(tau_y=150.0, eta_p=50.0, rho0=2300.0)
+
+
+def test_cache_keeps_runs(tmp_path):
+    path = str(tmp_path / 'c.sqlite')
+    forward.Cache(path).put('l_flow', P, RES)
+    again = forward.Cache(path)
+    assert again.get('l_flow', P) == RES
+    assert again.get('l_flow', dict(P, tau_y=151.0)) is None
+    assert again.get('slump_flow', P) is None
+
+
+def test_cache_hit_runs_nothing(tmp_path, monkeypatch):
+    import isph_bingham.examples as ex
+    c = forward.Cache(str(tmp_path / 'c.sqlite'))
+    c.put('l_flow', P, RES)
+
+    def no_run(*a, **k):
+        raise AssertionError('ran a forward run the cache holds')
+    monkeypatch.setattr(ex, 'run_in_subprocess', no_run)
+    assert forward.run('l_flow', P, c) == RES
+    assert forward.run_many('l_flow', [P, P], c) == [RES, RES]
+    with pytest.raises(AssertionError):
+        forward.run('l_flow', dict(P, tau_y=160.0), c)
+
+
+@pytest.mark.parametrize('kind', ['garbage', 'foreign', 'schema'])
+def test_foreign_or_corrupt_cache_is_ignored(tmp_path, capfd, kind):
+    path = str(tmp_path / 'c.sqlite')
+    if kind == 'garbage':
+        with open(path, 'wb') as f:
+            f.write(b'this is not a database' * 100)
+    else:
+        db = sqlite3.connect(path)
+        if kind == 'foreign':
+            db.execute('CREATE TABLE runs (key TEXT, results TEXT)')
+        else:
+            forward.Cache._create(db)
+            db.execute("UPDATE meta SET value = '0' WHERE key = 'schema'")
+        db.commit()
+        db.close()
+    before = open(path, 'rb').read()
+    c = forward.Cache(path)
+    assert 'warning: ignoring the forward-run cache' in capfd.readouterr().err
+    assert c.get('l_flow', P) is None
+    c.put('l_flow', P, RES)
+    assert open(path, 'rb').read() == before
+
+
+def test_corrupt_entry_is_not_trusted(tmp_path, capfd):
+    path = str(tmp_path / 'c.sqlite')
+    c = forward.Cache(path)
+    c.put('l_flow', P, RES)
+    with c.db:
+        c.db.execute("UPDATE runs SET results = '{broken'")
+    assert c.get('l_flow', P) is None
+    assert 'corrupted entry' in capfd.readouterr().err
+    with c.db:
+        c.db.execute("UPDATE runs SET results = ?",
+                     (json.dumps(dict(RES, scene='slump_flow')),))
+    assert c.get('l_flow', P) is None
+
+
+# the command line, on the shipped surrogate ------------------------------
+def cli(*args, cwd=None):
+    return subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'fit']
+                          + list(args), capture_output=True, text=True,
+                          cwd=cwd)
+
+
+shipped = pytest.mark.skipif(not os.path.exists(fit.data_path('l_flow')),
+                             reason='no shipped surrogate')
+
+
+@shipped
+@pytest.mark.parametrize('args,message', [
+    (['--l-flow-value', '0.8'], 'longer than the channel (0.7 m)'),
+    (['--l-flow-value', '0.6', '--time-to-500', '-2'],
+     'a time must be positive'),
+    (['--l-flow-value', '0.6', '--time-to-500', '900'],
+     'impossible for eta_p in'),
+    (['--l-flow-value', '0.6', '--rho0', '-5'], 'must be positive'),
+])
+def test_cli_bad_input_one_line(tmp_path, args, message):
+    p = cli(*args, cwd=str(tmp_path))
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('error: ')
+    assert message in lines[0]
+    assert not (tmp_path / 'fit.json').exists()
+
+
+@shipped
+def test_cli_writes_json_and_png(tmp_path):
+    p = cli('--l-flow-value', '0.58', '--time-to-500', '6', '--output',
+            str(tmp_path / 'f.json'))
+    assert p.returncode == 0, p.stderr
+    out = json.load(open(tmp_path / 'f.json'))
+    for k in ('tau_y', 'eta_p', 'tau_y_interval', 'eta_p_interval'):
+        assert out[k] is not None
+    assert out['tau_y_interval'][0] <= out['tau_y'] <= out['tau_y_interval'][1]
+    assert (tmp_path / 'f.png').stat().st_size > 10000
