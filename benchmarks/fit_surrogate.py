@@ -45,7 +45,7 @@ def build(scene, jobs, cache):
                          band=band, time=t, stopped=r.get('stopped'),
                          t_final=r.get('t_final'), command=r['command'],
                          run_time=r.get('run_time')))
-    return dict(scene=scene, rho0=rho0, tau_y=grid['tau_y'],
+    return dict(scene=scene, rho0=rho0, facts=sc.facts(results[0]), tau_y=grid['tau_y'],
                 eta_p=grid['eta_p'], observables=dict(
                     final=sc.final, band=sc.band, time=sc.time),
                 runs=runs)

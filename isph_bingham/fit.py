@@ -49,7 +49,8 @@ G = 9.81
 
 class FitScene:
     """What a fit needs to know about a scene: the names of its observables
-    in results.json, its flags and its geometry's limit."""
+    in results.json, its flags, and the facts of its geometry (recorded in
+    the surrogate when it is made, so that a fit needs no scene set-up)."""
 
     def __init__(self, name, final, band, time, value_flag, time_flag,
                  value_label, time_label, time_at, limit_label):
@@ -60,35 +61,39 @@ class FitScene:
         self.time_at = time_at
         self.limit_label = limit_label
 
-    def limit(self):
-        """The largest value the geometry can give [m]."""
-        app = self.configured()
-        if self.name == 'l_flow':
-            return float(app.lc)
-        return float(app.plate)
-
-    def configured(self):
+    def facts(self, results):
+        """The scene's defaults and geometry, from its configured app and
+        one run's ``results``: the longest value it can give (limit), the
+        default eta_p and rho0, and what the analytical state needs (the
+        2D area and the hopper width, or the 3D volume)."""
         from .examples import configured
-        return configured(self.name)
+        app = configured(self.name)
+        f = dict(eta_p=float(app.scheme.eta_p), rho0=float(app.scheme.rho0))
+        if self.name == 'l_flow':
+            f.update(limit=float(app.lc), area=float(app.wh * app.hf),
+                     offset=float(app.wh))
+        else:
+            f.update(limit=float(app.plate), volume=float(results['volume']),
+                     offset=0.0)
+        return f
 
-    def analytic(self, value, rho0):
+    def analytic(self, value, rho0, facts):
         """tau_y [Pa] of the scene's analytical arrested state at the
-        measured value [m] (None where it has none)."""
+        measured value [m]: the 2D lubrication runout from the back wall
+        (L-flow) or the Roussel-Coussot pancake (slump flow)."""
         from . import exact
-        app = self.configured()
         if self.name == 'l_flow':
             return exact.lubrication_yield_stress(
-                app.wh * app.hf, value + app.wh, rho0, G)
-        return exact.slump_yield_stress(app.cone_volume(), value, rho0, G)
+                facts['area'], value + facts['offset'], rho0, G)
+        return exact.slump_yield_stress(facts['volume'], value, rho0, G)
 
-    def analytic_value(self, tau_y, rho0):
+    def analytic_value(self, tau_y, rho0, facts):
         """The analytical arrested value [m] at tau_y."""
         from . import exact
-        app = self.configured()
         if self.name == 'l_flow':
-            return exact.lubrication_runout(app.wh * app.hf, tau_y, rho0,
-                                            G) - app.wh
-        return exact.slump_spread(app.cone_volume(), tau_y, rho0, G)
+            return exact.lubrication_runout(facts['area'], tau_y, rho0,
+                                            G) - facts['offset']
+        return exact.slump_spread(facts['volume'], tau_y, rho0, G)
 
 
 SCENES = {
@@ -115,6 +120,7 @@ class Surrogate:
     def __init__(self, data):
         self.data = data
         self.scene = SCENES[data['scene']]
+        self.facts = data['facts']
         self.rho_ref = float(data['rho0'])
         self.tau = np.asarray(data['tau_y'], float)
         self.eta = np.asarray(data['eta_p'], float)
@@ -183,9 +189,8 @@ class Fit:
         self.s, self.value, self.tol, self.rho0 = surrogate, value, tol, rho0
         self.t, self.time_tol = time, time_tol
         (self.tlo, self.thi), (self.elo, self.ehi) = surrogate.range(rho0)
-        sc = surrogate.scene
-        default_eta = sc.configured().scheme.eta_p
-        self.eta_p = float(eta_p if eta_p is not None else default_eta)
+        self.eta_p = float(eta_p if eta_p is not None
+                           else surrogate.facts['eta_p'])
         self.shift_final, self.shift_time = 0.0, 1.0
         self.check()
 
@@ -209,7 +214,7 @@ class Fit:
     # input checks: one line naming the model's range -------------------
     def check(self):
         sc = self.s.scene
-        limit = sc.limit()
+        limit = self.s.facts['limit']
         if not np.isfinite(self.value) or self.value <= 0:
             raise InputError('%s %r m: a length must be positive'
                              % (sc.value_flag, self.value))
@@ -368,7 +373,7 @@ def plot(fit, out, png):
     for k, e in enumerate(etas):
         ax.plot(tau, fit.final(tau, e) * 1e3, color=cmap(k / 4.0), lw=1.2,
                 label='model, eta_p %.3g Pa s' % e)
-    ax.plot(tau, sc.analytic_value(tau, fit.rho0) * 1e3, 'r--', lw=1,
+    ax.plot(tau, sc.analytic_value(tau, fit.rho0, fit.s.facts) * 1e3, 'r--', lw=1,
             label='analytical arrested state')
     lo, hi = out['tau_y_interval']
     ax.axvspan(lo, hi, color='tab:orange', alpha=0.25, label='interval')
@@ -427,17 +432,11 @@ def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
     out.update(est)
     if time is None:
         out['eta_p_assumed'] = f.eta_p
-    ana = scene_analytic(f.s.scene, value, rho0)
-    out['analytic_tau_y'] = ana
+    out['analytic_tau_y'] = float(f.s.scene.analytic(value, rho0, s.facts))
     (tl, th), (el, eh) = s.range(rho0)
     out['model_range'] = dict(tau_y=[tl, th], eta_p=[el, eh])
     out['fit_time'] = __import__('time').time() - t0
     return out, f
-
-
-def scene_analytic(sc, value, rho0):
-    v = sc.analytic(value, rho0)
-    return None if v is None else float(v)
 
 
 def parser(scene):
@@ -472,10 +471,6 @@ def parser(scene):
     return ap
 
 
-class _Parser(argparse.ArgumentParser):
-    pass
-
-
 def main(argv):
     if not argv or argv[0] not in SCENES:
         print('error: fit needs a scene: one of %s'
@@ -494,12 +489,17 @@ def main(argv):
         print('error: %s' % e, file=sys.stderr)
         return 2
     png = a.plot or os.path.splitext(a.output)[0] + '.png'
-    d = os.path.dirname(os.path.abspath(a.output))
-    os.makedirs(d, exist_ok=True)
-    with open(a.output, 'w') as fh:
-        json.dump(out, fh, indent=2, sort_keys=True)
-        fh.write('\n')
-    plot(f, out, png)
+    out['plot'] = png
+    try:
+        d = os.path.dirname(os.path.abspath(a.output))
+        os.makedirs(d, exist_ok=True)
+        with open(a.output, 'w') as fh:
+            json.dump(out, fh, indent=2, sort_keys=True)
+            fh.write('\n')
+    except OSError as e:
+        print('error: cannot write %s (%s)' % (a.output, e.strerror),
+              file=sys.stderr)
+        return 2
     lo, hi = out['tau_y_interval']
     print('tau_y = %.4g Pa  [%.4g, %.4g]' % (out['tau_y'], lo, hi))
     if out['eta_p'] is not None:
@@ -509,8 +509,9 @@ def main(argv):
         print('eta_p: not fitted (give %s); tau_y at eta_p = %g Pa s, its '
               'interval over %g-%g Pa s' % (
                   SCENES[scene].time_flag, f.eta_p, f.elo, f.ehi))
-    if out['analytic_tau_y'] is not None:
-        print('analytical arrested state: tau_y = %.4g Pa'
-              % out['analytic_tau_y'])
-    print('wrote %s and %s' % (a.output, png))
+    print('analytical arrested state: tau_y = %.4g Pa'
+          % out['analytic_tau_y'])
+    print('wrote %s' % a.output, flush=True)
+    plot(f, out, png)
+    print('wrote %s' % png)
     return 0

@@ -37,7 +37,9 @@ def synthetic():
             runs.append(dict(tau_y=a, eta_p=b, final=f, band=[f - 0.002, f],
                              time=t))
     return fit.Surrogate(dict(scene='l_flow', rho0=RHO, tau_y=TAU, eta_p=ETA,
-                              runs=runs, provenance=dict(commit='test')))
+                              runs=runs, provenance=dict(commit='test'),
+                              facts=dict(limit=0.7, eta_p=50.0, rho0=RHO,
+                                         area=0.05, offset=0.1)))
 
 
 @pytest.mark.parametrize('tau,eta', [(137.0, 33.0), (188.0, 14.0),
