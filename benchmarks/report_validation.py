@@ -990,6 +990,119 @@ def l_box(out):
     out.append(prov(d, 'python benchmarks/l_box.py') + '\n')
 
 
+def rheology_fit(out):
+    d = section(out, 'fit_roundtrip', 'Rheology from a measured L-flow test',
+                'fit_roundtrip.py')
+    if not d:
+        return
+    import json
+    from isph_bingham import fit
+    with open(fit.data_path(d['scene'])) as f:
+        sur = json.load(f)
+    sm = d['summary']
+    runs = {(r['tau_y'], r['eta_p']): r for r in sur['runs']}
+    out.append('`isph-bingham fit l_flow` (docs/user_guide.md) reads tau_y '
+               'and eta_p off a surrogate: `python benchmarks/'
+               'fit_surrogate.py` ran the default L-flow at each node of '
+               'the grid below (rho0 = %g kg/m^3), and the fit interpolates '
+               'it (docs/theory.md, "Rheology from a measured test"). Each '
+               'cell: the final L-flow value [mm] and the time to 500 mm '
+               '[s]; * marks a run still moving at --tf (its value is the '
+               'arrested estimate or, creeping, its last), "wall" one at the '
+               'end wall.\n' % sur['rho0'])
+    out.append('| tau_y [Pa] \\ eta_p [Pa s] | %s |' % ' | '.join(
+        '%g' % e for e in sur['eta_p']))
+    out.append('|---|%s' % ('---|' * len(sur['eta_p'])))
+    for a in sur['tau_y']:
+        cells = []
+        for e in sur['eta_p']:
+            r = runs[(a, e)]
+            v = ('wall' if r['final'] >= sur['facts']['limit'] - 0.01 else
+                 '%.0f' % (1000 * r['final']))
+            cells.append('%s%s%s' % (v, '' if r['stopped'] else '*',
+                                     '' if r['time'] is None else
+                                     ' (%.3g s)' % r['time']))
+        out.append('| %g | %s |' % (a, ' | '.join(cells)))
+    out.append('')
+    out.append('`python benchmarks/fit_roundtrip.py` runs the default '
+               'L-flow at known (tau_y, eta_p) midway between the grid\'s '
+               'nodes (where linear interpolation errs most), feeds each '
+               'run\'s final value and time to the fit (tolerances %g mm and '
+               '%g s), and compares. Pairs without a time are beyond 500 '
+               'mm\'s reach: tau_y alone, at the assumed 50 Pa s; "eta_p '
+               'known" gives the true eta_p (`--eta-p`).\n'
+               % (1000 * d['tolerance'], d['time_tolerance']))
+    out.append('| known tau_y, eta_p | run: value [mm], time [s] | '
+               'surrogate there: value, time | fit: tau_y [Pa] (interval) | '
+               'eta_p [Pa s] (interval) | tau_y, eta_p error | eta_p known: '
+               'tau_y error | --exact: tau_y, eta_p error | --exact wall '
+               'time [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        e, x = r['fit'], r['exact']
+        eta_cell = ('-' if e['eta_p'] is None else '%.3g (%.3g-%.3g)' % (
+            e['eta_p'], e['eta_p_interval'][0], e['eta_p_interval'][1]))
+        out.append('| %g, %g | %.0f, %s | %.0f, %s | %.4g (%.4g-%.4g) | %s | '
+                   '%s, %s | %s | %s, %s | %.0f |' % (
+                       r['tau_y'], r['eta_p'], 1000 * r['final'],
+                       g3(r['time']), 1000 * r['surrogate_final'],
+                       g3(r['surrogate_time']), e['tau_y'],
+                       e['tau_y_interval'][0], e['tau_y_interval'][1],
+                       eta_cell, pct(e['tau_y'] / r['tau_y'] - 1, 1),
+                       pct(None if e['eta_p'] is None else
+                           e['eta_p'] / r['eta_p'] - 1, 1),
+                       pct(r['fit_known_eta']['tau_y'] / r['tau_y'] - 1, 1),
+                       pct(x['tau_y'] / r['tau_y'] - 1, 1),
+                       pct(None if x['eta_p'] is None else
+                           x['eta_p'] / r['eta_p'] - 1, 1),
+                       r['exact_time']))
+    rc = d['rho_check']
+    out.append('\nOn the %d pairs with a time the fit recovers tau_y within '
+               '%s and eta_p within %s (targets 5 %% and 15 %%); with '
+               '--exact within %s and %s. tau_y alone is within %s (%s with '
+               'eta_p known). %d of %d intervals hold the known values. The '
+               'surrogate\'s error against these direct runs, off its grid: '
+               'up to %.1f mm in the final value and %s in the time. A fit '
+               'from the surrogate, as the command `isph-bingham fit` in a '
+               'fresh Python (start, estimate, JSON and PNG), takes %.2f s '
+               '(median; at most %.2f s; the estimate itself at most %.3f '
+               's); with --exact %.0f s (median; at most %.0f s), and the '
+               'same --exact fit again, from the cache, %.2f s.\n' % (
+                   sm['pairs'], pct(sm['tau_error_max'], 1),
+                   pct(sm['eta_error_max'], 1),
+                   pct(sm['exact_tau_error_max'], 1),
+                   pct(sm['exact_eta_error_max'], 1),
+                   pct(sm['tau_only_error_max'], 1),
+                   pct(sm['known_eta_tau_error_max'], 1),
+                   sm['intervals_hold'], sm['fits'],
+                   1000 * sm['surrogate_final_error_max'],
+                   pct(sm['surrogate_time_error_max'], 1),
+                   sm['cli_time_median'], sm['cli_time_max'],
+                   sm['surrogate_fit_time_max'], sm['exact_time_median'],
+                   sm['exact_time_max'], sm['exact_repeat_time']))
+    out.append('Density: the node tau_y = %g Pa, eta_p = %g Pa s at %g '
+               'kg/m^3 run again at rho0 = %g with both scaled by %.4f '
+               '(docs/theory.md) ends at %.1f mm against %.1f mm (%+.1f mm), '
+               'its time to 500 mm %s against %s.\n' % (
+                   rc['node'][0], rc['node'][1], sur['rho0'], rc['rho0'],
+                   rc['rho0'] / sur['rho0'], 1000 * rc['final'],
+                   1000 * rc['final_ref'],
+                   1000 * (rc['final'] - rc['final_ref']), g3(rc['time']),
+                   g3(rc['time_ref'])))
+    lo, hi = sm['analytic_ratio_range']
+    out.append('Against the analytical arrested state (S13), the yield '
+               'stress it infers from each grid run\'s final value is %.2f '
+               'to %.2f times the run\'s own (right): the full model\'s '
+               'front stops short of the thin-layer state, whose tau_y is '
+               'the lower the longer the value.\n' % (lo, hi))
+    out.append('![fit round trip](figures/fit_roundtrip.png)\n')
+    out.append('![model against analytical](figures/fit_analytic.png)\n')
+    out.append('Surrogate: ' + prov(sur, 'python benchmarks/fit_surrogate.py'))
+    out.append('')
+    out.append('Round trip: ' + prov(d, 'python benchmarks/fit_roundtrip.py')
+               + '\n')
+
+
 def long_runs(out):
     lr = read_result('long_runs')
     out.append('## Long runs\n')
@@ -1079,7 +1192,7 @@ def build():
     for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, small_dt, outer, tau_sweep, materials,
-                 slump, channel_collapse, l_box, long_runs,
+                 slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, faults):
         part(out)
     return out

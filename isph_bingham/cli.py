@@ -19,7 +19,6 @@ their results.
 import sys
 
 from . import examples
-from .app import main as run_app
 from .examples import example_names
 
 
@@ -53,6 +52,9 @@ def main(argv=None):
             return 2
         name = examples.resolve(name)
         sys.argv = ['isph-bingham run ' + name] + rest[1:]
+        # PySPH's Application (half a second to import) only where a run
+        # needs it
+        from .app import main as run_app
         run_app(examples.app_class(name), rest[1:], fname=name)
         return 0
     if cmd in ('vtk', 'view'):

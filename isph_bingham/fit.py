@@ -37,7 +37,7 @@ import argparse
 import json
 import os
 import sys
-import time
+from time import perf_counter as clock
 
 import numpy as np
 
@@ -129,6 +129,8 @@ class Surrogate:
         self.F = np.full((nt, ne), np.nan)
         self.B = np.full((nt, ne), np.nan)
         self.T = np.full((nt, ne), np.nan)
+        #: the node's run came to rest (or to the end wall) before --tf
+        self.rest = np.zeros((nt, ne), bool)
         for i, a in enumerate(self.tau):
             for j, b in enumerate(self.eta):
                 r = grid[(a, b)]
@@ -137,6 +139,7 @@ class Surrogate:
                 self.B[i, j] = max(hi - r['final'], r['final'] - lo)
                 if r['time'] is not None:
                     self.T[i, j] = r['time']
+                self.rest[i, j] = bool(r.get('stopped'))
 
     @classmethod
     def load(cls, scene):
@@ -168,6 +171,13 @@ class Surrogate:
 
     def final(self, tau, eta, rho0):
         return self._interp(self.F, tau, eta, rho0)
+
+    def at_rest(self, tau, eta, rho0):
+        """Whether the runs at the four nodes around (tau, eta) all came
+        to rest: otherwise the final value there is a creeping front's
+        estimate at --tf."""
+        return bool(self._interp(self.rest.astype(float), tau, eta, rho0)
+                    > 1 - 1e-9) if np.isscalar(tau) else None
 
     def band(self, tau, eta, rho0):
         return self._interp(self.B, tau, eta, rho0)
@@ -359,17 +369,20 @@ def plot(fit, out, png):
     """The measured point on the model's curves: final value against
     tau_y at several eta_p (and the analytical arrested state); time
     against eta_p at the estimated tau_y."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+    # matplotlib's Figure and its Agg canvas, without pyplot: half the
+    # import time, which is most of a fit's
+    from matplotlib import colormaps
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
     sc = fit.s.scene
     both = fit.t is not None
-    fig, axes = plt.subplots(1, 2 if both else 1, figsize=(11 if both else
-                                                           6, 4.2))
+    fig = Figure(figsize=(11 if both else 6, 4.2))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(1, 2 if both else 1)
     ax = axes[0] if both else axes
     tau = np.exp(np.linspace(np.log(fit.tlo), np.log(fit.thi), 200))
     etas = np.exp(np.linspace(np.log(fit.elo), np.log(fit.ehi), 5))
-    cmap = plt.get_cmap('viridis')
+    cmap = colormaps['viridis']
     for k, e in enumerate(etas):
         ax.plot(tau, fit.final(tau, e) * 1e3, color=cmap(k / 4.0), lw=1.2,
                 label='model, eta_p %.3g Pa s' % e)
@@ -403,15 +416,15 @@ def plot(fit, out, png):
         ax.set_title('eta_p %.4g Pa s [%.4g, %.4g]' % (out['eta_p'], lo, hi),
                      fontsize=9)
         ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08 if both else 0.13, right=0.98,
+                        bottom=0.12, top=0.92, wspace=0.25)
     fig.savefig(png, dpi=100)
-    plt.close(fig)
 
 
 def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
         eta_p=None, exact=False, cache=None):
     """The estimate as a dict (the JSON that ``isph-bingham fit`` writes)."""
-    t0 = __import__('time').time()
+    t0 = clock()
     s = Surrogate.load(scene)
     rho0 = float(rho0 if rho0 is not None else s.rho_ref)
     if not np.isfinite(rho0) or rho0 <= 0:
@@ -430,12 +443,14 @@ def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
         out.update(method='surrogate shifted by a forward run (--exact)',
                    forward_run=run)
     out.update(est)
+    out['model_at_rest'] = s.at_rest(est['tau_y'], est['eta_p'] or f.eta_p,
+                                     rho0)
     if time is None:
         out['eta_p_assumed'] = f.eta_p
     out['analytic_tau_y'] = float(f.s.scene.analytic(value, rho0, s.facts))
     (tl, th), (el, eh) = s.range(rho0)
     out['model_range'] = dict(tau_y=[tl, th], eta_p=[el, eh])
-    out['fit_time'] = __import__('time').time() - t0
+    out['fit_time'] = clock() - t0
     return out, f
 
 
@@ -511,6 +526,10 @@ def main(argv):
                   SCENES[scene].time_flag, f.eta_p, f.elo, f.ehi))
     print('analytical arrested state: tau_y = %.4g Pa'
           % out['analytic_tau_y'])
+    if not out['model_at_rest']:
+        print('note: some of the model\'s runs around this estimate were '
+              'still moving at their end (a creeping front); there the '
+              'final value is their arrested estimate')
     print('wrote %s' % a.output, flush=True)
     plot(f, out, png)
     print('wrote %s' % png)

@@ -4,7 +4,9 @@ A rheology fit (:mod:`isph_bingham.fit`) asks the model "what does this
 scene give at tau_y, eta_p, rho0?". Each answer is a full run of the scene
 at its default settings in a fresh Python (``isph-bingham run NAME``), and
 its results.json is kept in a local SQLite cache keyed by the scene, the
-parameters and the code's version, so asking again costs nothing.
+parameters and the model's code (its version and a hash of the source a
+run's numbers come from), so asking again costs nothing and a changed
+model never reads an old run.
 
 The cache lives at ``$ISPH_BINGHAM_CACHE`` or, without it, in the user's
 cache folder (``$XDG_CACHE_HOME``, else ``~/.cache``) as
@@ -44,11 +46,35 @@ def default_path():
     return os.path.join(base, 'isph_bingham', 'forward_runs.sqlite')
 
 
+#: modules that do not change a run's numbers: a change to them keeps the
+#: cache
+NOT_MODEL = ('fit.py', 'forward.py', 'cli.py', 'viewer.py')
+_fingerprint = []
+
+
+def model_fingerprint():
+    """A hash of the package's version and of the source of everything a
+    run's numbers come from (the package's .py and .pyx files but
+    NOT_MODEL), so that a changed model never reads an old run."""
+    if not _fingerprint:
+        here = os.path.dirname(os.path.abspath(__file__))
+        h = hashlib.sha256(__version__.encode())
+        for sub in ('', 'examples'):
+            d = os.path.join(here, sub)
+            for name in sorted(os.listdir(d)):
+                if name.endswith(('.py', '.pyx')) and name not in NOT_MODEL:
+                    h.update(name.encode())
+                    with open(os.path.join(d, name), 'rb') as f:
+                        h.update(f.read())
+        _fingerprint.append(h.hexdigest())
+    return _fingerprint[0]
+
+
 def run_key(scene, params):
     """The cache key of a run: the scene, its parameters (to 10 digits) and
-    the code's version."""
+    the model's fingerprint."""
     canon = [scene, sorted((k, '%.10g' % float(v)) for k, v in params.items()),
-             __version__]
+             model_fingerprint()]
     return hashlib.sha256(json.dumps(canon).encode()).hexdigest()
 
 

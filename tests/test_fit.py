@@ -105,6 +105,13 @@ def test_cache_keeps_runs(tmp_path):
     assert again.get('slump_flow', P) is None
 
 
+def test_changed_model_misses(tmp_path, monkeypatch):
+    c = forward.Cache(str(tmp_path / 'c.sqlite'))
+    c.put('l_flow', P, RES)
+    monkeypatch.setattr(forward, '_fingerprint', ['another model'])
+    assert c.get('l_flow', P) is None
+
+
 def test_cache_hit_runs_nothing(tmp_path, monkeypatch):
     import isph_bingham.examples as ex
     c = forward.Cache(str(tmp_path / 'c.sqlite'))
