@@ -5,13 +5,14 @@ the known ones; the surrogate's own error there; the fit's time from the
 surrogate and with --exact; the analytical inversions against the full
 model; the density scaling checked by a run at another rho0.
 
-    python benchmarks/fit_roundtrip.py [--scene l_flow] [--jobs 2]
-    python benchmarks/fit_roundtrip.py --replot
+    python benchmarks/fit_roundtrip.py [--scene l_flow|slump_flow] [--jobs 2]
+    python benchmarks/fit_roundtrip.py --replot [--scene ...]
 
-Writes benchmarks/results/fit_roundtrip.json, docs/figures/fit_roundtrip.png
-(recovered against known) and docs/figures/fit_analytic.png (the final value
-against tau_y: the model's curves, the analytical arrested state, and the
-yield stress each inversion gives).
+Writes benchmarks/results/fit_roundtrip_SCENE.json,
+docs/figures/fit_roundtrip_SCENE.png (recovered against known) and
+docs/figures/fit_analytic_SCENE.png (the final value against tau_y: the
+model's curves, the analytical arrested state, and the yield stress each
+inversion gives).
 """
 import argparse
 import os
@@ -29,14 +30,22 @@ from common import read_result, save_figure, write_result  # noqa: E402
 
 from isph_bingham import fit, forward  # noqa: E402
 
-#: (tau_y, eta_p) off the grid: midway in tau_y between nodes, at the
-#: geometric middle of eta_p's nodes; the time to 500 mm exists for all
-PAIRS = [(112.5, 28.3), (137.5, 14.1), (162.5, 56.6), (187.5, 28.3),
-         (137.5, 113.0)]
-#: beyond 500 mm's reach: tau_y alone
-TAU_ONLY = [(225.0, 28.3), (350.0, 56.6), (450.0, 14.1)]
-#: a grid node run again at another density, through tau/rho, eta/rho
-RHO_CHECK = dict(node=(150.0, 40.0), rho0=2000.0)
+#: per scene: (tau_y, eta_p) off the grid, midway in tau_y between nodes
+#: and at the geometric middle of eta_p's nodes: PAIRS where the time (to
+#: 500 mm) exists, TAU_ONLY beyond its reach; and a grid node run again
+#: at another density (through tau/rho, eta/rho)
+CASES = {
+    'l_flow': dict(
+        pairs=[(112.5, 28.3), (137.5, 14.1), (162.5, 56.6), (187.5, 28.3),
+               (137.5, 113.0)],
+        tau_only=[(225.0, 28.3), (350.0, 56.6), (450.0, 14.1)],
+        rho_check=dict(node=(150.0, 40.0), rho0=2000.0)),
+    'slump_flow': dict(
+        pairs=[(28.3, 14.1), (28.3, 56.6), (56.6, 28.3), (56.6, 113.0),
+               (28.3, 113.0)],
+        tau_only=[(113.0, 28.3), (226.0, 56.6)],
+        rho_check=dict(node=(40.0, 40.0), rho0=2000.0)),
+}
 TOL, TIME_TOL = 0.005, 0.1
 
 
@@ -56,6 +65,9 @@ def cli_time(scene, value, t, out):
 
 
 def run(scene, jobs):
+    case = CASES[scene]
+    PAIRS, TAU_ONLY, RHO_CHECK = (case['pairs'], case['tau_only'],
+                                  case['rho_check'])
     sc = fit.SCENES[scene]
     s = fit.Surrogate.load(scene)
     rho = s.rho_ref
@@ -213,7 +225,7 @@ def plot(d):
                      d['scene'], sm['tau_error_max'] * 100,
                      sm['eta_error_max'] * 100, sm['pairs']), fontsize=10)
     fig.tight_layout()
-    save_figure(fig, 'fit_roundtrip.png')
+    save_figure(fig, 'fit_roundtrip_%s.png' % d['scene'])
 
     s = fit.Surrogate.load(d['scene'])
     sc = s.scene
@@ -248,21 +260,21 @@ def plot(d):
     fig.suptitle('%s: the full model against the analytical arrested state'
                  % d['scene'], fontsize=10)
     fig.tight_layout()
-    save_figure(fig, 'fit_analytic.png')
+    save_figure(fig, 'fit_analytic_%s.png' % d['scene'])
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('--scene', default='l_flow', choices=['l_flow'])
+    ap.add_argument('--scene', default='l_flow', choices=sorted(CASES))
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--replot', action='store_true')
     a = ap.parse_args()
     if a.replot:
-        d = read_result('fit_roundtrip')
+        d = read_result('fit_roundtrip_' + a.scene)
         plot(summarise(d))
         return
     d = summarise(run(a.scene, a.jobs))
-    write_result('fit_roundtrip', d)
+    write_result('fit_roundtrip_' + a.scene, d)
     plot(d)
 
 

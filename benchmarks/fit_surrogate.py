@@ -6,11 +6,12 @@ machine that made it.
     python benchmarks/fit_surrogate.py [--scene l_flow] [--jobs 2]
 
 The runs go through the forward-run cache (isph_bingham.forward), so an
-interrupted build resumes where it stopped. The grid: tau_y from where the
-L-flow front just reaches the end wall (100 Pa at 2300 kg/m^3) to where it
-barely leaves the hopper's foot (500 Pa), eta_p over 10-160 Pa s (fresh
-concrete's plastic viscosity, self-compacting to stiff); the time to 500 mm
-exists where the final value passes 500 mm.
+interrupted build resumes where it stopped. The L-flow grid: tau_y from
+where the front just reaches the end wall (100 Pa at 2300 kg/m^3) to where
+it barely leaves the hopper's foot (500 Pa); the slump flow's from a 600
+mm spread (20 Pa) to a stiff 350 mm one (320 Pa); eta_p over 10-160 Pa s
+(fresh concrete's plastic viscosity, self-compacting to stiff) for both.
+The time to 500 mm exists where the final value passes 500 mm.
 """
 import argparse
 import json
@@ -28,6 +29,9 @@ GRIDS = {
     'l_flow': dict(tau_y=[100.0, 125.0, 150.0, 175.0, 200.0, 250.0, 300.0,
                           400.0, 500.0],
                    eta_p=[10.0, 20.0, 40.0, 80.0, 160.0]),
+    # the spread passes 500 mm below about 80 Pa; 20 Pa spreads to 600 mm
+    'slump_flow': dict(tau_y=[20.0, 40.0, 80.0, 160.0, 320.0],
+                       eta_p=[10.0, 20.0, 40.0, 80.0, 160.0]),
 }
 
 

@@ -991,25 +991,39 @@ def l_box(out):
 
 
 def rheology_fit(out):
-    d = section(out, 'fit_roundtrip', 'Rheology from a measured L-flow test',
-                'fit_roundtrip.py')
-    if not d:
-        return
+    for scene, title in (('l_flow', 'Rheology from a measured L-flow test'),
+                         ('slump_flow', 'Rheology from a measured slump '
+                          'flow')):
+        fit_section(out, scene, title)
+
+
+def fit_section(out, scene, title):
     import json
+    import os
     from isph_bingham import fit
-    with open(fit.data_path(d['scene'])) as f:
+    d = read_result('fit_roundtrip_' + scene)
+    if not d and not os.path.exists(fit.data_path(scene)):
+        return
+    out.append('## %s\n' % title)
+    if not d:
+        out.append(STALE % ('python benchmarks/fit_roundtrip.py --scene '
+                            + scene) + '\n')
+        return
+    sc = fit.SCENES[scene]
+    with open(fit.data_path(scene)) as f:
         sur = json.load(f)
     sm = d['summary']
     runs = {(r['tau_y'], r['eta_p']): r for r in sur['runs']}
-    out.append('`isph-bingham fit l_flow` (docs/user_guide.md) reads tau_y '
+    out.append('`isph-bingham fit %s` (docs/user_guide.md) reads tau_y '
                'and eta_p off a surrogate: `python benchmarks/'
-               'fit_surrogate.py` ran the default L-flow at each node of '
-               'the grid below (rho0 = %g kg/m^3), and the fit interpolates '
-               'it (docs/theory.md, "Rheology from a measured test"). Each '
-               'cell: the final L-flow value [mm] and the time to 500 mm '
-               '[s]; * marks a run still moving at --tf (its value is the '
-               'arrested estimate or, creeping, its last), "wall" one at the '
-               'end wall.\n' % sur['rho0'])
+               'fit_surrogate.py --scene %s` ran the default scene at each '
+               'node of the grid below (rho0 = %g kg/m^3), and the fit '
+               'interpolates it (docs/theory.md, "Rheology from a measured '
+               'test"). Each cell: the final %s [mm] and the %s [s]; * '
+               'marks a run still moving at --tf (its value is the arrested '
+               'estimate or, creeping, its last), "wall" one at the end '
+               'wall.\n' % (scene, scene, sur['rho0'], sc.value_label,
+                            sc.time_label))
     out.append('| tau_y [Pa] \\ eta_p [Pa s] | %s |' % ' | '.join(
         '%g' % e for e in sur['eta_p']))
     out.append('|---|%s' % ('---|' * len(sur['eta_p'])))
@@ -1024,14 +1038,15 @@ def rheology_fit(out):
                                      ' (%.3g s)' % r['time']))
         out.append('| %g | %s |' % (a, ' | '.join(cells)))
     out.append('')
-    out.append('`python benchmarks/fit_roundtrip.py` runs the default '
-               'L-flow at known (tau_y, eta_p) midway between the grid\'s '
-               'nodes (where linear interpolation errs most), feeds each '
-               'run\'s final value and time to the fit (tolerances %g mm and '
-               '%g s), and compares. Pairs without a time are beyond 500 '
-               'mm\'s reach: tau_y alone, at the assumed 50 Pa s; "eta_p '
+    out.append('`python benchmarks/fit_roundtrip.py --scene %s` runs the '
+               'default scene at known (tau_y, eta_p) midway between the '
+               'grid\'s nodes (where linear interpolation errs most), feeds '
+               'each run\'s final value and time to the fit (tolerances %g '
+               'mm and %g s), and compares. Pairs without a time are beyond '
+               '500 mm\'s reach: tau_y alone, at the assumed %g Pa s; "eta_p '
                'known" gives the true eta_p (`--eta-p`).\n'
-               % (1000 * d['tolerance'], d['time_tolerance']))
+               % (scene, 1000 * d['tolerance'], d['time_tolerance'],
+                  sur['facts']['eta_p']))
     out.append('| known tau_y, eta_p | run: value [mm], time [s] | '
                'surrogate there: value, time | fit: tau_y [Pa] (interval) | '
                'eta_p [Pa s] (interval) | tau_y, eta_p error | eta_p known: '
@@ -1090,13 +1105,14 @@ def rheology_fit(out):
                    1000 * (rc['final'] - rc['final_ref']), g3(rc['time']),
                    g3(rc['time_ref'])))
     lo, hi = sm['analytic_ratio_range']
-    out.append('Against the analytical arrested state (S13), the yield '
+    out.append('Against the analytical arrested state (%s), the yield '
                'stress it infers from each grid run\'s final value is %.2f '
-               'to %.2f times the run\'s own (right): the full model\'s '
-               'front stops short of the thin-layer state, whose tau_y is '
-               'the lower the longer the value.\n' % (lo, hi))
-    out.append('![fit round trip](figures/fit_roundtrip.png)\n')
-    out.append('![model against analytical](figures/fit_analytic.png)\n')
+               'to %.2f times the run\'s own (right; the grid\'s runs at '
+               'the end wall left out).\n' % (
+                   'S13' if scene == 'l_flow' else 'S14', lo, hi))
+    out.append('![fit round trip](figures/fit_roundtrip_%s.png)\n' % scene)
+    out.append('![model against analytical](figures/fit_analytic_%s.png)\n'
+               % scene)
     out.append('Surrogate: ' + prov(sur, 'python benchmarks/fit_surrogate.py'))
     out.append('')
     out.append('Round trip: ' + prov(d, 'python benchmarks/fit_roundtrip.py')

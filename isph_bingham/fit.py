@@ -52,9 +52,11 @@ class FitScene:
     in results.json, its flags, and the facts of its geometry (recorded in
     the surrogate when it is made, so that a fit needs no scene set-up)."""
 
-    def __init__(self, name, final, band, time, value_flag, time_flag,
+    def __init__(self, name, final, last, band, time, value_flag, time_flag,
                  value_label, time_label, time_at, limit_label):
         self.name, self.final, self.band, self.time = name, final, band, time
+        #: the last value, where a run still moving has no rest estimate
+        self.last = last
         self.value_flag, self.time_flag = value_flag, time_flag
         self.value_label, self.time_label = value_label, time_label
         #: the value [m] the time is read at (its passage)
@@ -97,11 +99,13 @@ class FitScene:
 
 
 SCENES = {
-    'l_flow': FitScene('l_flow', 'l_flow_final', 'l_flow_final_band',
+    'l_flow': FitScene('l_flow', 'l_flow_final', 'l_flow_last',
+                       'l_flow_final_band',
                        'time_to_500', '--l-flow-value', '--time-to-500',
                        'L-flow value', 'time to 500 mm', 0.5,
                        'the channel'),
-    'slump_flow': FitScene('slump_flow', 'spread_final', 'spread_final_band',
+    'slump_flow': FitScene('slump_flow', 'spread_final', 'spread_last',
+                           'spread_final_band',
                            't500', '--spread', '--t500', 'spread',
                            't500', 0.5, 'the plate'),
 }
@@ -342,8 +346,11 @@ class Fit:
 
 
 def model_point(results, scene):
-    """(final, band, time) of a forward run's results.json."""
+    """(final, band, time) of a forward run's results.json: where it comes
+    to rest, or its last value if it has no rest estimate."""
     final = results[scene.final]
+    if final is None:
+        final = results[scene.last]
     band = results.get(scene.band) or [final, final]
     return final, band, results.get(scene.time)
 
