@@ -79,6 +79,8 @@ BENCHMARKS = [
               'water_dam_break', '--dx', '0.014', '--tf', '0.3'),
     benchmark('LFlowTiming', 'lflow_timing.py'),
     benchmark('VTKOverhead', 'vtk_overhead.py'),
+    benchmark('FitSurrogate', 'fit_surrogate.py'),
+    benchmark('FitRoundtrip', 'fit_roundtrip.py'),
 ]
 
 
