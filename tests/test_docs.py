@@ -30,7 +30,8 @@ def in_history(commit):
 
 
 @pytest.mark.parametrize('path', sorted(glob.glob(
-    os.path.join(ROOT, 'benchmarks', 'results', '*.json'))),
+    os.path.join(ROOT, 'benchmarks', 'results', '*.json')) + glob.glob(
+    os.path.join(ROOT, 'isph_bingham', 'data', 'fit_*.json'))),
     ids=os.path.basename)
 def test_every_result_records_a_commit_of_this_repository(path):
     with open(path) as f:
