@@ -206,6 +206,8 @@ class Fit:
         self.eta_p = float(eta_p if eta_p is not None
                            else surrogate.facts['eta_p'])
         self.shift_final, self.shift_time = 0.0, 1.0
+        #: the band of --exact's forward run [m]
+        self.run_band = 0.0
         self.check()
 
     # the model with the shift that --exact measured --------------------
@@ -216,7 +218,7 @@ class Fit:
         return self.s.time(tau, eta, self.rho0) * self.shift_time
 
     def band(self, tau, eta):
-        return self.s.band(tau, eta, self.rho0)
+        return np.maximum(self.s.band(tau, eta, self.rho0), self.run_band)
 
     def lattice(self):
         u = np.exp(np.linspace(np.log(self.tlo), np.log(self.thi),
@@ -366,6 +368,7 @@ def refine(fit, est, cache):
     res = forward.run(sc.name, params, cache)
     final, band, t = model_point(res, sc)
     fit.shift_final = final - float(fit.s.final(est['tau_y'], eta, fit.rho0))
+    fit.run_band = max(band[1] - final, final - band[0])
     if fit.t is not None and t is not None:
         fit.shift_time = t / float(fit.s.time(est['tau_y'], eta, fit.rho0))
     return dict(params=params, final=final, band=band, time=t,
