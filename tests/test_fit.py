@@ -202,3 +202,25 @@ def test_cli_writes_json_and_png(tmp_path):
         assert out[k] is not None
     assert out['tau_y_interval'][0] <= out['tau_y'] <= out['tau_y_interval'][1]
     assert (tmp_path / 'f.png').stat().st_size > 10000
+
+
+def test_exact_shifts_onto_the_forward_model(monkeypatch):
+    # the "forward model" is the surrogate's model 15 mm longer: the plain
+    # fit is biased, one forward run at its estimate removes the bias
+    def true(tau, eta):
+        f, t = model(tau, eta)
+        return f + 0.015, t
+
+    def run(scene, params, cache=None, env=None):
+        f, t = true(params['tau_y'], params['eta_p'])
+        return dict(scene=scene, l_flow_final=f, l_flow_final_band=[f, f],
+                    time_to_500=t)
+    monkeypatch.setattr(forward, 'run', run)
+    value, t = true(160.0, 30.0)
+    f = fit.Fit(synthetic(), value, 0.002, RHO, t, 0.05)
+    plain = f.solve()
+    assert abs(plain['tau_y'] / 160.0 - 1) > 0.05
+    fit.refine(f, plain, None)
+    exact = f.solve()
+    assert exact['tau_y'] == pytest.approx(160.0, rel=0.02)
+    assert exact['eta_p'] == pytest.approx(30.0, rel=0.05)
