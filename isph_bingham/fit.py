@@ -152,8 +152,12 @@ class Surrogate:
             raise InputError('no surrogate for %s (%s is missing; '
                              'benchmarks/fit_surrogate.py makes it)'
                              % (scene, path))
-        with open(path) as f:
-            return cls(json.load(f))
+        try:
+            with open(path) as f:
+                return cls(json.load(f))
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise InputError('the surrogate %s is unreadable (%s: %s)'
+                             % (path, type(e).__name__, e))
 
     def range(self, rho0):
         """(tau_y, eta_p) ranges [Pa], [Pa s] at density rho0."""
@@ -321,10 +325,13 @@ class Fit:
                     sc.value_flag, self.value, span))
 
         def res(x):
+            # beyond where the model's time exists (a run that never got
+            # there): a large residual keeps the search out
             a, b = np.exp(x)
-            return [(self.final(a, b) - self.value) / self.tol,
-                    (np.log(self.time(a, b)) - np.log(self.t)) /
-                    (self.time_tol / self.t)]
+            r = np.array([(self.final(a, b) - self.value) / self.tol,
+                          (np.log(self.time(a, b)) - np.log(self.t)) /
+                          (self.time_tol / self.t)])
+            return np.where(np.isfinite(r), r, 1e6)
         # start from the lattice point that fits best
         cost = (((F - self.value) / self.tol) ** 2 +
                 ((T - self.t) / self.time_tol) ** 2)
