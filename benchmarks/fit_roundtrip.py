@@ -50,18 +50,25 @@ TOL, TIME_TOL = 0.005, 0.1
 
 
 def cli_time(scene, value, t, out):
-    """Wall time [s] of `isph-bingham fit` from the surrogate, in a fresh
-    Python (the estimate, then with the PNG)."""
+    """Wall times [s] of `isph-bingham fit` from the surrogate in a fresh
+    Python: to the estimate (printed, JSON written) and to the end (its
+    PNG drawn)."""
     sc = fit.SCENES[scene]
     cmd = [sys.executable, '-m', 'isph_bingham.cli', 'fit', scene,
            sc.value_flag, repr(float(value)), '--output', out]
     if t is not None:
         cmd += [sc.time_flag, repr(float(t))]
     t0 = time.time()
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(p.stderr)
-    return time.time() - t0
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    answered = None
+    for line in p.stdout:
+        if answered is None and line.startswith('wrote ' + out):
+            answered = time.time() - t0
+    err = p.stderr.read()
+    if p.wait() != 0 or answered is None:
+        raise RuntimeError(err)
+    return answered, time.time() - t0
 
 
 def run(scene, jobs):
@@ -98,8 +105,9 @@ def run(scene, jobs):
                              eta_p=p['eta_p'])
         row['fit_known_eta'] = dict(tau_y=est_eta['tau_y'],
                                     tau_y_interval=est_eta['tau_y_interval'])
-        row['cli_time'] = cli_time(scene, final, t if with_time else None,
-                                   os.path.join(tmp, 'f%d.json' % k))
+        row['cli_answer_time'], row['cli_time'] = cli_time(
+            scene, final, t if with_time else None,
+            os.path.join(tmp, 'f%d.json' % k))
         rows.append(row)
         print('%6.1f %6.1f -> %s' % (p['tau_y'], p['eta_p'],
                                       (est['tau_y'], est['eta_p'])),
@@ -171,6 +179,9 @@ def summarise(d):
                                       for r in rows),
         surrogate_time_error_max=max(abs(err(r['surrogate_time'], r['time']))
                                      for r in rows if r['time'] is not None),
+        cli_answer_time_median=float(np.median([r['cli_answer_time']
+                                                for r in rows])),
+        cli_answer_time_max=max(r['cli_answer_time'] for r in rows),
         cli_time_median=float(np.median([r['cli_time'] for r in rows])),
         cli_time_max=max(r['cli_time'] for r in rows),
         surrogate_fit_time_max=max(r['fit']['fit_time'] for r in rows),

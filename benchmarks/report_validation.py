@@ -1079,10 +1079,12 @@ def fit_section(out, scene, title):
                'surrogate\'s error against these direct runs, off its grid: '
                'up to %.1f mm in the final value and %s in the time. A fit '
                'from the surrogate, as the command `isph-bingham fit` in a '
-               'fresh Python (start, estimate, JSON and PNG), takes %.2f s '
-               '(median; at most %.2f s; the estimate itself at most %.3f '
-               's); with --exact %.0f s (median; at most %.0f s), and the '
-               'same --exact fit again, from the cache, %.2f s.\n' % (
+               'fresh Python, prints its estimate and writes its JSON in '
+               '%.2f s (median; at most %.2f s; the computation itself at '
+               'most %.3f s) and ends, its PNG drawn, in %.2f s (median; at '
+               'most %.2f s); with --exact it takes %.0f s (median; at most '
+               '%.0f s), and the same --exact fit again, from the cache, '
+               '%.2f s.\n' % (
                    sm['pairs'], pct(sm['tau_error_max'], 1),
                    pct(sm['eta_error_max'], 1),
                    pct(sm['exact_tau_error_max'], 1),
@@ -1092,8 +1094,9 @@ def fit_section(out, scene, title):
                    sm['intervals_hold'], sm['fits'],
                    1000 * sm['surrogate_final_error_max'],
                    pct(sm['surrogate_time_error_max'], 1),
-                   sm['cli_time_median'], sm['cli_time_max'],
-                   sm['surrogate_fit_time_max'], sm['exact_time_median'],
+                   sm['cli_answer_time_median'], sm['cli_answer_time_max'],
+                   sm['surrogate_fit_time_max'], sm['cli_time_median'],
+                   sm['cli_time_max'], sm['exact_time_median'],
                    sm['exact_time_max'], sm['exact_repeat_time']))
     out.append('Density: the node tau_y = %g Pa, eta_p = %g Pa s at %g '
                'kg/m^3 run again at rho0 = %g with both scaled by %.4f '
