@@ -32,8 +32,9 @@ GRIDS = {
 
 
 def build(scene, jobs, cache):
+    from isph_bingham.examples import configured
     sc = fit.SCENES[scene]
-    rho0 = float(sc.configured().scheme.rho0)
+    rho0 = float(configured(scene).scheme.rho0)
     grid = GRIDS[scene]
     points = [dict(tau_y=a, eta_p=b, rho0=rho0)
               for a in grid['tau_y'] for b in grid['eta_p']]
