@@ -117,9 +117,25 @@ def data_path(scene):
 
 class Surrogate:
     """The scene's forward runs over a grid of (tau_y, eta_p) at the
-    reference density, interpolated linearly in (log tau_y, log eta_p):
-    final value, its band, the time, as functions of (tau_y, eta_p) at
-    any density (through tau_y / rho0, eta_p / rho0)."""
+    reference density, as functions of (tau_y, eta_p) at any density
+    (through tau_y / rho0, eta_p / rho0):
+
+    - the final value: a weighted least-squares quadratic in (log tau_y,
+      log eta_p) through the runs that did not reach the geometry's limit,
+      capped at the limit (:meth:`_surface`). The runs' final values
+      scatter about any smooth surface (neighbouring parameters end some
+      dx apart); interpolating them would make that scatter a wavy,
+      non-monotone curve, so the surface smooths it and the scatter
+      (``scatter``, a standard deviation) is carried into the intervals;
+    - the runs' own bands and the time: linear in (log tau_y, log eta_p),
+      the time in log (a passage time scatters little; it is NaN where a
+      corner run never got there).
+    """
+
+    @staticmethod
+    def _design(u, v):
+        u, v = np.broadcast_arrays(np.asarray(u, float), np.asarray(v, float))
+        return np.stack([np.ones_like(u), u, v, u * u, u * v, v * v], -1)
 
     def __init__(self, data):
         self.data = data
@@ -144,6 +160,40 @@ class Surrogate:
                 if r['time'] is not None:
                     self.T[i, j] = r['time']
                 self.rest[i, j] = bool(r.get('stopped'))
+        self.coef, self.scatter = self._surface()
+
+    def _surface(self):
+        """The quadratic surface of the final value and the runs' scatter
+        about it. Each run counts with weight 1 / (scatter^2 + band^2),
+        its band the arrested estimate's (wide for a front still creeping
+        at --tf), and the scatter is the one whose weighted residuals have
+        a reduced chi-square of 1 (found by bisection, alternately with
+        the weighted fit)."""
+        U, V = np.meshgrid(np.log(self.tau), np.log(self.eta), indexing='ij')
+        free = self.F < self.facts['limit'] - 0.01
+        A, y, b = self._design(U[free], V[free]), self.F[free], self.B[free]
+        dof = max(len(y) - A.shape[1], 1)
+        sd = float(np.std(y))
+        for _ in range(20):
+            w = 1.0 / np.sqrt(sd ** 2 + b ** 2)
+            coef = np.linalg.lstsq(A * w[:, None], y * w, rcond=None)[0]
+            r2 = (A @ coef - y) ** 2
+            lo, hi = 0.0, float(np.sqrt(r2.max())) + 1e-12
+            if np.sum(r2 / (1e-24 + b ** 2)) <= dof:
+                new = 0.0
+            else:
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    if np.sum(r2 / (mid ** 2 + b ** 2)) > dof:
+                        lo = mid
+                    else:
+                        hi = mid
+                new = hi
+            if abs(new - sd) < 1e-6:
+                sd = new
+                break
+            sd = new
+        return coef, sd
 
     @classmethod
     def load(cls, scene):
@@ -178,7 +228,10 @@ class Surrogate:
                 + (1 - a) * b * table[i, j + 1] + a * b * table[i + 1, j + 1])
 
     def final(self, tau, eta, rho0):
-        return self._interp(self.F, tau, eta, rho0)
+        s = self.rho_ref / rho0
+        u = np.log(np.asarray(tau, float) * s)
+        v = np.log(np.asarray(eta, float) * s)
+        return np.minimum(self._design(u, v) @ self.coef, self.facts['limit'])
 
     def at_rest(self, tau, eta, rho0):
         """Whether the runs at the four nodes around (tau, eta) all came
@@ -210,6 +263,11 @@ class Fit:
         self.eta_p = float(eta_p if eta_p is not None
                            else surrogate.facts['eta_p'])
         self.shift_final, self.shift_time = 0.0, 1.0
+        #: how far the final value may be from the surface: the
+        #: measurement's tolerance and twice the runs' scatter about it [m]
+        self.reach = tol + 2 * surrogate.scatter
+        #: the final value's standard uncertainty in the least squares
+        self.sd_final = float(np.hypot(tol, surrogate.scatter))
         #: the band of --exact's forward run [m]
         self.run_band = 0.0
         self.check()
@@ -259,7 +317,7 @@ class Fit:
         tau, eta = self.lattice()
         F = self.final(tau, eta)
         lo, hi = float(np.nanmin(F)), float(np.nanmax(F))
-        if not lo - self.tol <= self.value <= hi + self.tol:
+        if not lo - self.reach <= self.value <= hi + self.reach:
             raise InputError(
                 '%s %g m is outside the model\'s range %.3f-%.3f m (tau_y '
                 '%.4g-%.4g Pa, eta_p %.4g-%.4g Pa s at rho0 %g)'
@@ -292,7 +350,7 @@ class Fit:
         tau0 = self.tau_at(self.eta_p)
         tau, eta = self.lattice()
         ok = (np.abs(self.final(tau, eta) - self.value) <=
-              self.tol + self.band(tau, eta))
+              self.reach + self.band(tau, eta))
         if tau0 is None or not ok.any():
             sc = self.s.scene
             raise InputError('%s %g m is outside the model\'s range at '
@@ -310,10 +368,10 @@ class Fit:
         sc = self.s.scene
         tau, eta = self.lattice()
         F, T, B = self.final(tau, eta), self.time(tau, eta), self.band(tau, eta)
-        ok = ((np.abs(F - self.value) <= self.tol + B) &
+        ok = ((np.abs(F - self.value) <= self.reach + B) &
               (np.abs(T - self.t) <= self.time_tol))
         # the times the model gives at this final value, for the error
-        near = np.abs(F - self.value) <= self.tol + B
+        near = np.abs(F - self.value) <= self.reach + B
         if not ok.any():
             tt = T[near & np.isfinite(T)]
             span = ('%.3g-%.3g s' % (tt.min(), tt.max()) if len(tt) else
@@ -328,12 +386,12 @@ class Fit:
             # beyond where the model's time exists (a run that never got
             # there): a large residual keeps the search out
             a, b = np.exp(x)
-            r = np.array([(self.final(a, b) - self.value) / self.tol,
+            r = np.array([(self.final(a, b) - self.value) / self.sd_final,
                           (np.log(self.time(a, b)) - np.log(self.t)) /
                           (self.time_tol / self.t)])
             return np.where(np.isfinite(r), r, 1e6)
         # start from the lattice point that fits best
-        cost = (((F - self.value) / self.tol) ** 2 +
+        cost = (((F - self.value) / self.sd_final) ** 2 +
                 ((T - self.t) / self.time_tol) ** 2)
         cost[~np.isfinite(cost)] = np.inf
         k = np.unravel_index(np.argmin(cost), cost.shape)

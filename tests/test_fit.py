@@ -165,7 +165,8 @@ def test_corrupt_entry_is_not_trusted(tmp_path, capfd):
 
 # the command line, on the shipped surrogate ------------------------------
 def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'fit']
+    return subprocess.run([sys.executable, '-m', 'isph_bingham.cli', 'fit',
+                           'l_flow']
                           + list(args), capture_output=True, text=True,
                           cwd=cwd)
 
