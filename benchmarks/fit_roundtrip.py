@@ -29,6 +29,7 @@ sys.path.insert(0, os.path.dirname(HERE))
 from common import read_result, save_figure, write_result  # noqa: E402
 
 from isph_bingham import fit, forward  # noqa: E402
+from isph_bingham.errors import InputError  # noqa: E402
 
 #: per scene: (tau_y, eta_p) off the grid, midway in tau_y between nodes
 #: and at the geometric middle of eta_p's nodes: PAIRS where the time (to
@@ -65,10 +66,18 @@ def cli_time(scene, value, t, out):
     for line in p.stdout:
         if answered is None and line.startswith('wrote ' + out):
             answered = time.time() - t0
-    err = p.stderr.read()
+    p.stderr.read()
     if p.wait() != 0 or answered is None:
-        raise RuntimeError(err)
+        return None, None           # the fit's one-line error, recorded
     return answered, time.time() - t0
+
+
+def attempt(*args, **kw):
+    """fit.fit's estimate, or {'error': its one-line message}."""
+    try:
+        return fit.fit(*args, **kw)[0]
+    except InputError as e:
+        return dict(error=str(e), tau_y=None, eta_p=None)
 
 
 def run(scene, jobs):
@@ -97,14 +106,15 @@ def run(scene, jobs):
         row['surrogate_final'] = float(s.final(p['tau_y'], p['eta_p'], rho))
         row['surrogate_time'] = (float(s.time(p['tau_y'], p['eta_p'], rho))
                                  if t is not None else None)
-        est, _ = fit.fit(scene, final, TOL, rho, t if with_time else None,
-                         TIME_TOL)
+        est = attempt(scene, final, TOL, rho, t if with_time else None,
+                      TIME_TOL)
         row['fit'] = est
         # tau alone, eta_p known (what a rheometer's eta_p gives)
-        est_eta, _ = fit.fit(scene, final, TOL, rho, None, TIME_TOL,
-                             eta_p=p['eta_p'])
-        row['fit_known_eta'] = dict(tau_y=est_eta['tau_y'],
-                                    tau_y_interval=est_eta['tau_y_interval'])
+        est_eta = attempt(scene, final, TOL, rho, None, TIME_TOL,
+                          eta_p=p['eta_p'])
+        row['fit_known_eta'] = dict(
+            tau_y=est_eta['tau_y'], error=est_eta.get('error'),
+            tau_y_interval=est_eta.get('tau_y_interval'))
         row['cli_answer_time'], row['cli_time'] = cli_time(
             scene, final, t if with_time else None,
             os.path.join(tmp, 'f%d.json' % k))
@@ -117,16 +127,18 @@ def run(scene, jobs):
     exact_cache = forward.Cache(os.path.join(tmp, 'exact.sqlite'))
     for row in rows:
         t0 = time.time()
-        est, _ = fit.fit(scene, row['final'], TOL, rho,
-                         row['time'] if row['with_time'] else None, TIME_TOL,
-                         exact=True, cache=exact_cache)
+        est = attempt(scene, row['final'], TOL, rho,
+                      row['time'] if row['with_time'] else None, TIME_TOL,
+                      exact=True, cache=exact_cache)
         row['exact'] = est
         row['exact_time'] = time.time() - t0
         print('exact %6.1f %6.1f -> %s in %.0f s' % (
             row['tau_y'], row['eta_p'], (est['tau_y'], est['eta_p']),
             row['exact_time']), flush=True)
+    again = [r for r in rows if 'error' not in r['exact']][0]
     t0 = time.time()
-    fit.fit(scene, rows[0]['final'], TOL, rho, rows[0]['time'], TIME_TOL,
+    attempt(scene, again['final'], TOL, rho,
+            again['time'] if again['with_time'] else None, TIME_TOL,
             exact=True, cache=exact_cache)
     repeat = time.time() - t0
     # the density scaling: the node's run at rho, again at RHO_CHECK's rho0
@@ -146,51 +158,71 @@ def run(scene, jobs):
                 rows=rows, exact_repeat_time=repeat, rho_check=rho_check,
                 analytic=analytic, grid=dict(tau_y=s.data['tau_y'],
                                              eta_p=s.data['eta_p']),
+                scatter=s.scatter,
                 surrogate_commit=s.data['provenance']['commit'])
 
 
 def summarise(d):
     rows = d['rows']
 
-    def err(a, b):
-        return a / b - 1.0
-    pairs = [r for r in rows if r['with_time']]
+    def err(e, r, key):
+        return None if e.get(key) is None else e[key] / r[key] - 1.0
+
+    def worst(key, what, sel):
+        v = [abs(err(r[what], r, key)) for r in rows if sel(r)
+             and err(r[what], r, key) is not None]
+        return max(v) if v else None
+
+    def failed(what, sel):
+        return sum(1 for r in rows if sel(r) and 'error' in r[what]
+                   and r[what]['error'])
+
+    def inside(r):
+        e = r['fit']
+        if e.get('error'):
+            return False
+        ok = e['tau_y_interval'][0] <= r['tau_y'] <= e['tau_y_interval'][1]
+        if r['with_time']:
+            ok = ok and (e['eta_p_interval'][0] <= r['eta_p'] <=
+                         e['eta_p_interval'][1])
+        return ok
+    both = lambda r: r['with_time']       # noqa: E731
+    alone = lambda r: not r['with_time']  # noqa: E731
+    every = lambda r: True                # noqa: E731
+    cli = [r['cli_answer_time'] for r in rows if r['cli_answer_time']]
+    ends = [r['cli_time'] for r in rows if r['cli_time']]
+    fits = [r['fit']['fit_time'] for r in rows if 'fit_time' in r['fit']]
+    rc = d['rho_check']
     d['summary'] = dict(
-        pairs=len(pairs),
-        tau_error_max=max(abs(err(r['fit']['tau_y'], r['tau_y']))
-                          for r in pairs),
-        eta_error_max=max(abs(err(r['fit']['eta_p'], r['eta_p']))
-                          for r in pairs),
-        exact_tau_error_max=max(abs(err(r['exact']['tau_y'], r['tau_y']))
-                                for r in pairs),
-        exact_eta_error_max=max(abs(err(r['exact']['eta_p'], r['eta_p']))
-                                for r in pairs),
-        tau_only_error_max=max(abs(err(r['fit']['tau_y'], r['tau_y']))
-                               for r in rows if not r['with_time']),
-        known_eta_tau_error_max=max(abs(err(r['fit_known_eta']['tau_y'],
-                                            r['tau_y'])) for r in rows),
-        intervals_hold=sum(
-            r['fit']['tau_y_interval'][0] <= r['tau_y'] <=
-            r['fit']['tau_y_interval'][1] and (
-                not r['with_time'] or r['fit']['eta_p_interval'][0] <=
-                r['eta_p'] <= r['fit']['eta_p_interval'][1]) for r in rows),
-        fits=len(rows),
+        pairs=sum(map(both, rows)), fits=len(rows),
+        tau_error_max=worst('tau_y', 'fit', both),
+        eta_error_max=worst('eta_p', 'fit', both),
+        failed=failed('fit', both),
+        exact_tau_error_max=worst('tau_y', 'exact', both),
+        exact_eta_error_max=worst('eta_p', 'exact', both),
+        exact_failed=failed('exact', both),
+        tau_only_error_max=worst('tau_y', 'fit', alone),
+        tau_only_failed=failed('fit', alone),
+        known_eta_tau_error_max=worst('tau_y', 'fit_known_eta', every),
+        known_eta_failed=failed('fit_known_eta', every),
+        intervals_hold=sum(map(inside, rows)),
         surrogate_final_error_max=max(abs(r['surrogate_final'] - r['final'])
                                       for r in rows),
-        surrogate_time_error_max=max(abs(err(r['surrogate_time'], r['time']))
+        surrogate_final_error_rms=float(np.sqrt(np.mean(
+            [(r['surrogate_final'] - r['final']) ** 2 for r in rows]))),
+        surrogate_time_error_max=max(abs(r['surrogate_time'] / r['time'] - 1)
                                      for r in rows if r['time'] is not None),
-        cli_answer_time_median=float(np.median([r['cli_answer_time']
-                                                for r in rows])),
-        cli_answer_time_max=max(r['cli_answer_time'] for r in rows),
-        cli_time_median=float(np.median([r['cli_time'] for r in rows])),
-        cli_time_max=max(r['cli_time'] for r in rows),
-        surrogate_fit_time_max=max(r['fit']['fit_time'] for r in rows),
+        scatter=d.get('scatter'),
+        cli_answer_time_median=float(np.median(cli)),
+        cli_answer_time_max=max(cli),
+        cli_time_median=float(np.median(ends)), cli_time_max=max(ends),
+        surrogate_fit_time_max=max(fits),
         exact_time_median=float(np.median([r['exact_time'] for r in rows])),
         exact_time_max=max(r['exact_time'] for r in rows),
         exact_repeat_time=d['exact_repeat_time'],
-        rho_final_change=d['rho_check']['final'] - d['rho_check']['final_ref'],
-        rho_time_change=(d['rho_check']['time'] / d['rho_check']['time_ref']
-                         - 1.0 if d['rho_check']['time'] else None),
+        rho_final_change=rc['final'] - rc['final_ref'],
+        rho_time_change=(rc['time'] / rc['time_ref'] - 1.0
+                         if rc['time'] else None),
         analytic_ratio_range=[min(a['analytic_tau_y'] / a['tau_y']
                                   for a in d['analytic']),
                               max(a['analytic_tau_y'] / a['tau_y']
@@ -207,13 +239,14 @@ def plot(d):
     for r in rows:
         for a, key, what in ((ax[0], 'tau_y', 'fit'), (ax[1], 'eta_p', 'fit')):
             e = r[what]
-            if e[key] is None:
+            if e.get(key) is None:
                 continue
             lo, hi = e[key + '_interval']
             a.errorbar([r[key]], [e[key]], yerr=[[e[key] - lo], [hi - e[key]]],
                        fmt='o', color='tab:blue' if r['with_time'] else
                        'tab:gray', ms=5, capsize=3)
-            a.plot([r[key]], [r['exact'][key]], 'rx', ms=7)
+            if r['exact'].get(key) is not None:
+                a.plot([r[key]], [r['exact'][key]], 'rx', ms=7)
     for a, key, band, unit in ((ax[0], 'tau_y', 0.05, 'Pa'),
                                (ax[1], 'eta_p', 0.15, 'Pa s')):
         lim = [min(r[key] for r in rows) * 0.8, max(r[key] for r in rows) * 1.2]
@@ -231,10 +264,10 @@ def plot(d):
     ax[0].legend(fontsize=8)
     ax[1].legend(fontsize=8)
     sm = d['summary']
-    fig.suptitle('%s fit round trip, off the grid: tau_y within %.1f %%, eta_p '
-                 'within %.1f %% (%d pairs with a time)' % (
-                     d['scene'], sm['tau_error_max'] * 100,
-                     sm['eta_error_max'] * 100, sm['pairs']), fontsize=10)
+    fig.suptitle('%s fit round trip, off the grid, %d pairs with a time: '
+                 'tau_y within %.1f %%, eta_p within %.1f %% (%d fits failed)'
+                 % (d['scene'], sm['pairs'], sm['tau_error_max'] * 100,
+                    sm['eta_error_max'] * 100, sm['failed']), fontsize=10)
     fig.tight_layout()
     save_figure(fig, 'fit_roundtrip_%s.png' % d['scene'])
 

@@ -1053,31 +1053,45 @@ def fit_section(out, scene, title):
                'tau_y error | --exact: tau_y, eta_p error | --exact wall '
                'time [s] |')
     out.append('|---|---|---|---|---|---|---|---|---|')
+    def estimate(e, key):
+        if e.get('error'):
+            return 'no fit'
+        if e.get(key) is None:
+            return '-'
+        lo, hi = e[key + '_interval']
+        return '%.3g (%.3g-%.3g)' % (e[key], lo, hi)
+
+    def error(e, r, key):
+        return pct(None if e.get(key) is None else e[key] / r[key] - 1, 1)
+    errors = []
     for r in d['rows']:
-        e, x = r['fit'], r['exact']
-        eta_cell = ('-' if e['eta_p'] is None else '%.3g (%.3g-%.3g)' % (
-            e['eta_p'], e['eta_p_interval'][0], e['eta_p_interval'][1]))
-        out.append('| %g, %g | %.0f, %s | %.0f, %s | %.4g (%.4g-%.4g) | %s | '
-                   '%s, %s | %s | %s, %s | %.0f |' % (
+        e, x, k = r['fit'], r['exact'], r['fit_known_eta']
+        for what, v in (('fit', e), ('eta_p known', k), ('--exact', x)):
+            if v.get('error'):
+                errors.append('%g, %g (%s): %s' % (r['tau_y'], r['eta_p'],
+                                                   what, v['error']))
+        out.append('| %g, %g | %.0f, %s | %.0f, %s | %s | %s | %s, %s | %s | '
+                   '%s, %s | %.0f |' % (
                        r['tau_y'], r['eta_p'], 1000 * r['final'],
                        g3(r['time']), 1000 * r['surrogate_final'],
-                       g3(r['surrogate_time']), e['tau_y'],
-                       e['tau_y_interval'][0], e['tau_y_interval'][1],
-                       eta_cell, pct(e['tau_y'] / r['tau_y'] - 1, 1),
-                       pct(None if e['eta_p'] is None else
-                           e['eta_p'] / r['eta_p'] - 1, 1),
-                       pct(r['fit_known_eta']['tau_y'] / r['tau_y'] - 1, 1),
-                       pct(x['tau_y'] / r['tau_y'] - 1, 1),
-                       pct(None if x['eta_p'] is None else
-                           x['eta_p'] / r['eta_p'] - 1, 1),
+                       g3(r['surrogate_time']), estimate(e, 'tau_y'),
+                       estimate(e, 'eta_p'), error(e, r, 'tau_y'),
+                       error(e, r, 'eta_p'), error(k, r, 'tau_y'),
+                       error(x, r, 'tau_y'), error(x, r, 'eta_p'),
                        r['exact_time']))
+    if errors:
+        out.append('\n"no fit": the fit\'s one-line error, for ' +
+                   '; '.join(errors) + '.')
     rc = d['rho_check']
     out.append('\nOn the %d pairs with a time the fit recovers tau_y within '
-               '%s and eta_p within %s (targets 5 %% and 15 %%); with '
-               '--exact within %s and %s. tau_y alone is within %s (%s with '
-               'eta_p known). %d of %d intervals hold the known values. The '
-               'surrogate\'s error against these direct runs, off its grid: '
-               'up to %.1f mm in the final value and %s in the time. A fit '
+               '%s and eta_p within %s where it answers (targets 5 %% and 15 '
+               '%%; %d gave no fit); with --exact within %s and %s (%d no '
+               'fit). tau_y alone is within %s (%d no fit; %s with eta_p '
+               'known, %d no fit). %d of %d intervals hold the known values. '
+               'The grid\'s runs scatter about the surrogate\'s surface by '
+               '%.1f mm (SD); its error against these direct runs, off its '
+               'grid: %.1f mm RMS, up to %.1f mm in the final value and %s in '
+               'the time. A fit '
                'from the surrogate, as the command `isph-bingham fit` in a '
                'fresh Python, prints its estimate and writes its JSON in '
                '%.2f s (median; at most %.2f s; the computation itself at '
@@ -1086,12 +1100,14 @@ def fit_section(out, scene, title):
                '%.0f s), and the same --exact fit again, from the cache, '
                '%.2f s.\n' % (
                    sm['pairs'], pct(sm['tau_error_max'], 1),
-                   pct(sm['eta_error_max'], 1),
+                   pct(sm['eta_error_max'], 1), sm['failed'],
                    pct(sm['exact_tau_error_max'], 1),
-                   pct(sm['exact_eta_error_max'], 1),
-                   pct(sm['tau_only_error_max'], 1),
+                   pct(sm['exact_eta_error_max'], 1), sm['exact_failed'],
+                   pct(sm['tau_only_error_max'], 1), sm['tau_only_failed'],
                    pct(sm['known_eta_tau_error_max'], 1),
-                   sm['intervals_hold'], sm['fits'],
+                   sm['known_eta_failed'],
+                   sm['intervals_hold'], sm['fits'], 1000 * sm['scatter'],
+                   1000 * sm['surrogate_final_error_rms'],
                    1000 * sm['surrogate_final_error_max'],
                    pct(sm['surrogate_time_error_max'], 1),
                    sm['cli_answer_time_median'], sm['cli_answer_time_max'],
