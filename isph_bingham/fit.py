@@ -9,21 +9,23 @@ slump-flow result.
 The answer comes from the scene's *surrogate*: forward runs of the scene at
 its default settings over a grid of (tau_y / rho0, eta_p / rho0), shipped
 as package data (``isph_bingham/data/fit_<scene>.json``, made by
-``benchmarks/fit_surrogate.py``, which records its commit) and interpolated
-linearly in (log tau_y, log eta_p). The flow of a Bingham material under
-gravity depends on tau_y and eta_p only through tau_y / rho0 and
+``benchmarks/fit_surrogate.py``, which records its commit): the final
+value as a smooth surface through them with their scatter about it, the
+time interpolated (:class:`Surrogate`). The flow of a Bingham material
+under gravity depends on tau_y and eta_p only through tau_y / rho0 and
 eta_p / rho0 (divide the momentum equation by rho0), so one grid serves
 every density (docs/theory.md, "Rheology from a measured test").
 
 - A final value alone gives tau_y: a bracketing root find (Brent) of the
   final value against tau_y, a monotone curve, at ``--eta-p`` (default:
   the scene's); the interval spans every tau_y whose final value is within
-  the tolerance plus the forward runs' own band, for every eta_p of the
-  grid's range (the final value depends on eta_p through inertia).
+  the tolerance, twice the runs' scatter and their own band, for every
+  eta_p of the grid's range (the final value depends on eta_p through
+  inertia).
 - A final value and a time give (tau_y, eta_p): least squares (SciPy) of
-  both residuals, each over its tolerance; the intervals span every
-  (tau_y, eta_p) whose final value and time are both within tolerance plus
-  band.
+  both residuals, each over its uncertainty; the intervals span every
+  (tau_y, eta_p) whose final value (as above) and time (within its
+  tolerance) both fit.
 - ``--exact`` refines the answer with one forward run at it (kept in the
   forward-run cache, :mod:`isph_bingham.forward`): the surrogate is shifted
   by its error there and solved again.

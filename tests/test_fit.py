@@ -225,3 +225,28 @@ def test_exact_shifts_onto_the_forward_model(monkeypatch):
     exact = f.solve()
     assert exact['tau_y'] == pytest.approx(160.0, rel=0.02)
     assert exact['eta_p'] == pytest.approx(30.0, rel=0.05)
+
+
+def test_scatter_about_the_surface_is_measured():
+    # the smooth model plus a fixed +-10 mm pattern (no random numbers):
+    # the surface goes through the model, the scatter is the pattern's
+    s = synthetic()
+    runs = s.data['runs']
+    for k, r in enumerate(runs):
+        r['final'] += 0.01 * (1 if k % 2 else -1)
+        r['band'] = None
+    noisy = fit.Surrogate(dict(s.data, runs=runs))
+    assert noisy.scatter == pytest.approx(0.01, rel=0.15)
+    assert float(noisy.final(150.0, 40.0, RHO)) == pytest.approx(
+        model(150.0, 40.0)[0], abs=0.005)
+
+
+@shipped
+def test_shipped_surface_falls_with_tau_y():
+    # the bracketing root find needs a monotone curve at every eta_p
+    s = fit.Surrogate.load('l_flow')
+    tau = np.exp(np.linspace(np.log(s.tau[0]), np.log(s.tau[-1]), 200))
+    for eta in np.exp(np.linspace(np.log(s.eta[0]), np.log(s.eta[-1]), 9)):
+        f = s.final(tau, eta, s.rho_ref)
+        below = f < s.facts['limit']
+        assert np.all(np.diff(f[below]) < 0)
