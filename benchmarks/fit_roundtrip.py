@@ -278,9 +278,12 @@ def plot(d):
     tau = np.exp(np.linspace(np.log(s.tau[0]), np.log(s.tau[-1]), 200))
     cmap = plt.get_cmap('viridis')
     for j, e in enumerate(s.eta):
-        ax[0].plot(s.tau, s.F[:, j] * 1e3, 'o-', ms=3, lw=1,
-                   color=cmap(j / (len(s.eta) - 1.0)),
-                   label='model, eta_p %g Pa s' % e)
+        c = cmap(j / (len(s.eta) - 1.0))
+        ax[0].plot(s.tau, s.F[:, j] * 1e3, 'o', ms=3.5, color=c,
+                   label='runs, eta_p %g Pa s' % e)
+        ax[0].plot(tau, s.final(tau, e, rho) * 1e3, '-', lw=1, color=c)
+    ax[0].plot([], [], 'k-', lw=1, label='surrogate surface (scatter %.0f '
+               'mm SD)' % (1000 * s.scatter))
     ax[0].plot(tau, sc.analytic_value(tau, rho, s.facts) * 1e3, 'r--',
                label='analytical arrested state')
     ax[0].axhline(s.facts['limit'] * 1e3, color='k', lw=0.6, ls=':')
