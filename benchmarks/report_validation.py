@@ -1129,6 +1129,26 @@ def fit_section(out, scene, title):
                'to %.2f times the run\'s own (right; the grid\'s runs at '
                'the end wall left out).\n' % (
                    'S13' if scene == 'l_flow' else 'S14', lo, hi))
+    sc_d = read_result('lflow_scatter') if scene == 'l_flow' else None
+    if sc_d:
+        out.append('Reproducibility (`python benchmarks/lflow_scatter.py`): '
+                   'the default L-flow at tau_y = %g to %g Pa (a %.1f %% span, '
+                   'below any measurement\'s resolution), eta_p = %g Pa s, '
+                   'ends at %s mm: a standard deviation of %.1f mm (the '
+                   'surface\'s scatter over the grid: %.1f mm), and passes '
+                   '500 mm at %s s. Against the surface\'s slope there, %.2f '
+                   'mm/Pa, a final value alone places tau_y within a standard '
+                   'deviation of %.0f Pa. ' % (
+                       sc_d['rows'][0]['tau_y'], sc_d['rows'][-1]['tau_y'],
+                       100 * sc_d['tau_span'], sc_d['rows'][0]['eta_p'],
+                       ', '.join('%.0f' % (1000 * r['final'])
+                                 for r in sc_d['rows']),
+                       1000 * sc_d['final_sd'],
+                       1000 * sc_d['surface_scatter'],
+                       ', '.join(g3(r['time']) for r in sc_d['rows']),
+                       -1000 * sc_d['surface_slope'],
+                       sc_d['tau_sd_from_final']) +
+                   prov(sc_d, 'python benchmarks/lflow_scatter.py') + '\n')
     out.append('![fit round trip](figures/fit_roundtrip_%s.png)\n' % scene)
     out.append('![model against analytical](figures/fit_analytic_%s.png)\n'
                % scene)
