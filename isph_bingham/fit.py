@@ -27,8 +27,10 @@ every density (docs/theory.md, "Rheology from a measured test").
   (tau_y, eta_p) whose final value (as above) and time (within its
   tolerance) both fit.
 - ``--exact`` refines the answer with one forward run at it (kept in the
-  forward-run cache, :mod:`isph_bingham.forward`): the surrogate is shifted
-  by its error there and solved again.
+  forward-run cache, :mod:`isph_bingham.forward`): the run joins the
+  surface's runs (it moves the surface as far as one more run with the
+  runs' scatter can), the time is scaled by the run's own time over the
+  surrogate's there, and the fit is solved again.
 
 Writes the estimate as JSON (``--output``, SI units: tau_y, eta_p,
 tau_y_interval, eta_p_interval, ...) and a PNG of the measured point on
@@ -162,6 +164,16 @@ class Surrogate:
                 if r['time'] is not None:
                     self.T[i, j] = r['time']
                 self.rest[i, j] = bool(r.get('stopped'))
+        #: runs off the grid (--exact's), at the reference density:
+        #: (log tau_y, log eta_p, final, band)
+        self.extra = []
+        self.coef, self.scatter = self._surface()
+
+    def add_run(self, tau, eta, rho0, final, band):
+        """Take a forward run at (tau, eta, rho0) into the surface, as one
+        more run with its own band (the runs' scatter is found again)."""
+        s = self.rho_ref / rho0
+        self.extra.append((np.log(tau * s), np.log(eta * s), final, band))
         self.coef, self.scatter = self._surface()
 
     def _surface(self):
@@ -172,8 +184,13 @@ class Surrogate:
         a reduced chi-square of 1 (found by bisection, alternately with
         the weighted fit)."""
         U, V = np.meshgrid(np.log(self.tau), np.log(self.eta), indexing='ij')
-        free = self.F < self.facts['limit'] - 0.01
-        A, y, b = self._design(U[free], V[free]), self.F[free], self.B[free]
+        u, v, y, b = U.ravel(), V.ravel(), self.F.ravel(), self.B.ravel()
+        if self.extra:
+            eu, ev, ey, eb = map(np.array, zip(*self.extra))
+            u, v = np.r_[u, eu], np.r_[v, ev]
+            y, b = np.r_[y, ey], np.r_[b, eb]
+        free = y < self.facts['limit'] - 0.01
+        A, y, b = self._design(u[free], v[free]), y[free], b[free]
         dof = max(len(y) - A.shape[1], 1)
         sd = float(np.std(y))
         for _ in range(20):
@@ -252,7 +269,7 @@ class Surrogate:
 
 
 class Fit:
-    """One fit: the measurement, the surrogate, the shift of ``--exact``."""
+    """One fit: the measurement, the surrogate, what ``--exact`` adds."""
 
     #: points per axis of the lattice the intervals are read on
     LATTICE = 241
@@ -264,19 +281,25 @@ class Fit:
         (self.tlo, self.thi), (self.elo, self.ehi) = surrogate.range(rho0)
         self.eta_p = float(eta_p if eta_p is not None
                            else surrogate.facts['eta_p'])
-        self.shift_final, self.shift_time = 0.0, 1.0
-        #: how far the final value may be from the surface: the
-        #: measurement's tolerance and twice the runs' scatter about it [m]
-        self.reach = tol + 2 * surrogate.scatter
-        #: the final value's standard uncertainty in the least squares
-        self.sd_final = float(np.hypot(tol, surrogate.scatter))
+        self.shift_time = 1.0
         #: the band of --exact's forward run [m]
         self.run_band = 0.0
         self.check()
 
-    # the model with the shift that --exact measured --------------------
+    @property
+    def reach(self):
+        """How far the final value may be from the surface [m]: the
+        measurement's tolerance and twice the runs' scatter about it."""
+        return self.tol + 2 * self.s.scatter
+
+    @property
+    def sd_final(self):
+        """The final value's standard uncertainty in the least squares."""
+        return float(np.hypot(self.tol, self.s.scatter))
+
+    # the model, with the time's shift that --exact measured ------------
     def final(self, tau, eta):
-        return self.s.final(tau, eta, self.rho0) + self.shift_final
+        return self.s.final(tau, eta, self.rho0)
 
     def time(self, tau, eta):
         return self.s.time(tau, eta, self.rho0) * self.shift_time
@@ -425,17 +448,18 @@ def model_point(results, scene):
 
 
 def refine(fit, est, cache):
-    """--exact: one forward run at the surrogate's estimate; shift the
-    surrogate by its error there and solve again. Returns the run's
-    (params, final, band, time)."""
+    """--exact: one forward run at the surrogate's estimate, taken into
+    the surface; the time scaled by the run's over the surrogate's there.
+    Returns the run's parameters, final value, band and time."""
     from . import forward
     sc = fit.s.scene
     eta = est['eta_p'] if est['eta_p'] is not None else fit.eta_p
     params = dict(tau_y=est['tau_y'], eta_p=eta, rho0=fit.rho0)
     res = forward.run(sc.name, params, cache)
     final, band, t = model_point(res, sc)
-    fit.shift_final = final - float(fit.s.final(est['tau_y'], eta, fit.rho0))
-    fit.run_band = max(band[1] - final, final - band[0])
+    half = max(band[1] - final, final - band[0])
+    fit.s.add_run(est['tau_y'], eta, fit.rho0, final, half)
+    fit.run_band = half
     if fit.t is not None and t is not None:
         fit.shift_time = t / float(fit.s.time(est['tau_y'], eta, fit.rho0))
     return dict(params=params, final=final, band=band, time=t,
@@ -517,7 +541,8 @@ def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
     if exact:
         run = refine(f, est, cache)
         est = f.solve()
-        out.update(method='surrogate shifted by a forward run (--exact)',
+        out.update(method='surrogate with a forward run at its estimate '
+                   '(--exact)',
                    forward_run=run)
     out.update(est)
     out['model_at_rest'] = s.at_rest(est['tau_y'], est['eta_p'] or f.eta_p,

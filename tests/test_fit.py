@@ -205,12 +205,13 @@ def test_cli_writes_json_and_png(tmp_path):
     assert (tmp_path / 'f.png').stat().st_size > 10000
 
 
-def test_exact_shifts_onto_the_forward_model(monkeypatch):
-    # the "forward model" is the surrogate's model 15 mm longer: the plain
-    # fit is biased, one forward run at its estimate removes the bias
+def test_exact_takes_its_run_into_the_surface(monkeypatch):
+    # the "forward model" ends 15 mm longer and takes 20 % longer than the
+    # surrogate's runs: its one run pulls the surface towards it, as one
+    # run among the grid's (not all the way), and rescales the time onto it
     def true(tau, eta):
         f, t = model(tau, eta)
-        return f + 0.015, t
+        return f + 0.015, 1.2 * t
 
     def run(scene, params, cache=None, env=None):
         f, t = true(params['tau_y'], params['eta_p'])
@@ -219,12 +220,15 @@ def test_exact_shifts_onto_the_forward_model(monkeypatch):
     monkeypatch.setattr(forward, 'run', run)
     value, t = true(160.0, 30.0)
     f = fit.Fit(synthetic(), value, 0.002, RHO, t, 0.05)
-    plain = f.solve()
-    assert abs(plain['tau_y'] / 160.0 - 1) > 0.05
-    fit.refine(f, plain, None)
-    exact = f.solve()
-    assert exact['tau_y'] == pytest.approx(160.0, rel=0.02)
-    assert exact['eta_p'] == pytest.approx(30.0, rel=0.05)
+    est = f.solve()
+    p = (est['tau_y'], est['eta_p'])
+    before = float(f.final(*p))
+    out = fit.refine(f, est, None)
+    after = float(f.final(*p))
+    assert abs(after - out['final']) < 0.95 * abs(before - out['final'])
+    assert abs(after - out['final']) > 0.5 * abs(before - out['final'])
+    assert float(f.time(*p)) == pytest.approx(out['time'], rel=1e-9)
+    assert f.s.scatter > 0
 
 
 def test_scatter_about_the_surface_is_measured():
