@@ -16,10 +16,21 @@ their results.
 ``fit`` estimates tau_y (and eta_p, given a time) from a measured test
 (isph_bingham.fit; ``fit l_flow -h`` lists its options).
 """
+import argparse
 import sys
 
 from . import examples
 from .examples import example_names
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with its errors as one line (and exit status 2), like
+    every other error of the command line."""
+
+    def error(self, message):
+        print('error: %s (%s -h lists the options)' % (message, self.prog),
+              file=sys.stderr)
+        sys.exit(2)
 
 
 def _summary(module):
@@ -82,9 +93,8 @@ def viewer_views():
 
 
 def _view(cmd, rest):
-    import argparse
     import os
-    ap = argparse.ArgumentParser(prog='isph-bingham ' + cmd)
+    ap = OneLineParser(prog='isph-bingham ' + cmd)
     ap.add_argument('output_dir')
     if cmd == 'view':
         ap.add_argument('--scalar', default='p',

@@ -37,7 +37,6 @@ tau_y_interval, eta_p_interval, ...) and a PNG of the measured point on
 the model's curves beside it (``--plot``, default: the JSON's name with
 .png).
 """
-import argparse
 import json
 import os
 import sys
@@ -218,9 +217,9 @@ class Surrogate:
     def load(cls, scene):
         path = data_path(scene)
         if not os.path.exists(path):
-            raise InputError('no surrogate for %s (%s is missing; '
-                             'benchmarks/fit_surrogate.py makes it)'
-                             % (scene, path))
+            raise InputError('no surrogate for %s yet (%s is missing; in '
+                             'a checkout, python benchmarks/fit_surrogate.py '
+                             '--scene %s makes it)' % (scene, path, scene))
         try:
             with open(path) as f:
                 return cls(json.load(f))
@@ -557,8 +556,9 @@ def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
 
 
 def parser(scene):
+    from .cli import OneLineParser
     sc = SCENES[scene]
-    ap = argparse.ArgumentParser(prog='isph-bingham fit ' + scene)
+    ap = OneLineParser(prog='isph-bingham fit ' + scene)
     ap.add_argument(sc.value_flag, type=float, required=True,
                     dest='value', help='measured %s [m]' % sc.value_label)
     ap.add_argument(sc.time_flag, type=float, default=None, dest='time',

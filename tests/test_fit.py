@@ -183,6 +183,8 @@ shipped = pytest.mark.skipif(not os.path.exists(fit.data_path('l_flow')),
     (['--l-flow-value', '0.6', '--time-to-500', '900'],
      'impossible for eta_p in'),
     (['--l-flow-value', '0.6', '--rho0', '-5'], 'must be positive'),
+    ([], 'required: --l-flow-value'),
+    (['--l-flow-value', 'abc'], 'invalid float value'),
 ])
 def test_cli_bad_input_one_line(tmp_path, args, message):
     p = cli(*args, cwd=str(tmp_path))
