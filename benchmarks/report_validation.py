@@ -1018,8 +1018,8 @@ def fit_section(out, scene, title):
                'and eta_p off a surrogate: `python benchmarks/'
                'fit_surrogate.py --scene %s` ran the default scene at each '
                'node of the grid below (rho0 = %g kg/m^3), and the fit '
-               'interpolates it (docs/theory.md, "Rheology from a measured '
-               'test"). Each cell: the final %s [mm] and the %s [s]; * '
+               'reads a smooth surface through it (docs/theory.md, '
+               '"Rheology from a measured test"). Each cell: the final %s [mm] and the %s [s]; * '
                'marks a run still moving at --tf (its value is the arrested '
                'estimate or, creeping, its last), "wall" one at the end '
                'wall.\n' % (scene, scene, sur['rho0'], sc.value_label,
@@ -1149,6 +1149,18 @@ def fit_section(out, scene, title):
                        -1000 * sc_d['surface_slope'],
                        sc_d['tau_sd_from_final']) +
                    prov(sc_d, 'python benchmarks/lflow_scatter.py') + '\n')
+    met = (sm['tau_error_max'] is not None and sm['tau_error_max'] <= 0.05
+           and sm['eta_error_max'] <= 0.15 and not sm['failed'])
+    out.append('**Round-trip targets (tau_y within 5 %%, eta_p within 15 %% '
+               'on every pair with a time): %s.**%s\n' % (
+                   'met' if met else 'not met',
+                   '' if met or not sc_d else
+                   ' The fit inverts its surrogate faithfully where the '
+                   'model is smooth (the synthetic surrogates of '
+                   '`tests/test_fit.py`); what it cannot undo is the forward '
+                   'model\'s own scatter in the final value, above, which '
+                   'the round trip\'s known runs carry into the value fed '
+                   'to the fit.'))
     out.append('![fit round trip](figures/fit_roundtrip_%s.png)\n' % scene)
     out.append('![model against analytical](figures/fit_analytic_%s.png)\n'
                % scene)
