@@ -5,9 +5,12 @@ and of the time to 500 mm, against the slope of the final value with
 tau_y. This scatter, not the surrogate, bounds what a final value can say
 about tau_y.
 
-    python benchmarks/lflow_scatter.py [--jobs 2]
+    python benchmarks/lflow_scatter.py [--jobs 2] [--dx DX] [--tf TF]
 
-Writes benchmarks/results/lflow_scatter.json.
+Writes benchmarks/results/lflow_scatter.json (at the defaults) or
+lflow_scatter_dxDX_tfTF.json (--dx, --tf: the same at another resolution
+or run length: does the scatter fall with dx, or with a longer run that
+lets creeping fronts come to rest?).
 """
 import argparse
 import os
@@ -28,9 +31,12 @@ TAU, ETA, RHO, STEPS = 150.0, 50.0, 2300.0, 5
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--dx', type=float, default=None)
+    ap.add_argument('--tf', type=float, default=None)
     a = ap.parse_args()
     sc = fit.SCENES['l_flow']
-    points = [dict(tau_y=TAU * (1 + 0.002 * k), eta_p=ETA, rho0=RHO)
+    extra = {k: v for k, v in (('dx', a.dx), ('tf', a.tf)) if v is not None}
+    points = [dict(tau_y=TAU * (1 + 0.002 * k), eta_p=ETA, rho0=RHO, **extra)
               for k in range(STEPS)]
     res = forward.run_many('l_flow', points,
                            forward.Cache(forward.default_path()), jobs=a.jobs)
@@ -47,8 +53,10 @@ def main():
     slope = float((s.final(TAU * 1.05, ETA, RHO) -
                    s.final(TAU / 1.05, ETA, RHO)) /
                   (TAU * 1.05 - TAU / 1.05))
-    write_result('lflow_scatter', dict(
-        rows=rows, final_sd=float(np.std(f, ddof=1)),
+    name = 'lflow_scatter' + ''.join('_%s%g' % kv for kv in
+                                     sorted(extra.items()))
+    write_result(name, dict(
+        rows=rows, settings=extra, final_sd=float(np.std(f, ddof=1)),
         final_range=float(f.max() - f.min()),
         time_sd=float(np.std(t, ddof=1)), time_mean=float(np.mean(t)),
         tau_span=0.002 * (STEPS - 1), surface_slope=slope,
