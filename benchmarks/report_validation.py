@@ -1131,24 +1131,45 @@ def fit_section(out, scene, title):
                    'S13' if scene == 'l_flow' else 'S14', lo, hi))
     sc_d = read_result('lflow_scatter') if scene == 'l_flow' else None
     if sc_d:
+        variants = [sc_d] + [read_result(n) for n in
+                             ('lflow_scatter_tf60', 'lflow_scatter_dx0.00625')]
+        variants = [v for v in variants if v]
         out.append('Reproducibility (`python benchmarks/lflow_scatter.py`): '
                    'the default L-flow at tau_y = %g to %g Pa (a %.1f %% span, '
-                   'below any measurement\'s resolution), eta_p = %g Pa s, '
-                   'ends at %s mm: a standard deviation of %.1f mm (the '
-                   'surface\'s scatter over the grid: %.1f mm), and passes '
-                   '500 mm at %s s. Against the surface\'s slope there, %.2f '
-                   'mm/Pa, a final value alone places tau_y within a standard '
-                   'deviation of %.0f Pa. ' % (
+                   'below any measurement\'s resolution), eta_p = %g Pa s. '
+                   'Against the surface\'s slope there, %.2f mm/Pa, the final '
+                   'value\'s standard deviation places tau_y within the last '
+                   'column\'s standard deviation. The surface\'s scatter over '
+                   'the grid is %.1f mm.\n' % (
                        sc_d['rows'][0]['tau_y'], sc_d['rows'][-1]['tau_y'],
                        100 * sc_d['tau_span'], sc_d['rows'][0]['eta_p'],
-                       ', '.join('%.0f' % (1000 * r['final'])
-                                 for r in sc_d['rows']),
-                       1000 * sc_d['final_sd'],
-                       1000 * sc_d['surface_scatter'],
-                       ', '.join(g3(r['time']) for r in sc_d['rows']),
                        -1000 * sc_d['surface_slope'],
-                       sc_d['tau_sd_from_final']) +
-                   prov(sc_d, 'python benchmarks/lflow_scatter.py') + '\n')
+                       1000 * sc_d['surface_scatter']))
+        out.append('| settings | at rest | final values [mm] | SD [mm] | '
+                   'times to 500 mm [s] | SD [s] | tau_y SD from a final '
+                   'value [Pa] |')
+        out.append('|---|---|---|---|---|---|---|')
+        for v in variants:
+            st = v.get('settings') or {}
+            label = ('the defaults (dx 8.33 mm, --tf 30)' if not st else
+                     ', '.join('--%s %g' % kv for kv in sorted(st.items())))
+            out.append('| %s | %d of %d | %s | %.1f | %s | %.3f | %.0f |' % (
+                label, sum(bool(r['stopped']) for r in v['rows']),
+                len(v['rows']),
+                ', '.join('%.0f' % (1000 * r['final']) for r in v['rows']),
+                1000 * v['final_sd'],
+                ', '.join(g3(r['time']) for r in v['rows']), v['time_sd'],
+                v['tau_sd_from_final']))
+        out.append('')
+        out.append('A front still creeping at --tf gets an extrapolated rest '
+                   'position (the band of its arrested estimate is wide); a '
+                   'run long enough for every front to rest leaves the '
+                   'scatter of the resting fronts, whose leading particle '
+                   'stops a dx or two apart. The passage time is read early '
+                   'and does not depend on the run\'s length.\n')
+        for v in variants:
+            out.append(prov(v, 'python benchmarks/lflow_scatter.py'))
+            out.append('')
     met = (sm['tau_error_max'] is not None and sm['tau_error_max'] <= 0.05
            and sm['eta_error_max'] <= 0.15 and not sm['failed'])
     out.append('**Round-trip targets (tau_y within 5 %%, eta_p within 15 %% '
@@ -1160,7 +1181,9 @@ def fit_section(out, scene, title):
                    '`tests/test_fit.py`); what it cannot undo is the forward '
                    'model\'s own scatter in the final value, above, which '
                    'the round trip\'s known runs carry into the value fed '
-                   'to the fit.'))
+                   'to the fit: the surrogate\'s runs, like the round '
+                   'trip\'s, end at --tf 30, where creeping fronts get '
+                   'extrapolated rest positions.'))
     out.append('![fit round trip](figures/fit_roundtrip_%s.png)\n' % scene)
     out.append('![model against analytical](figures/fit_analytic_%s.png)\n'
                % scene)
