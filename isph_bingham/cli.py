@@ -39,6 +39,17 @@ def _summary(module):
 
 
 def main(argv=None):
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        # the reader of stdout went away (`isph-bingham list | head`):
+        # nothing left to say, and no traceback about it
+        import os
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+
+
+def _main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     usage = ('usage: isph-bingham list | run NAME [options] | vtk DIR | '
              'view DIR | fit SCENE [options] (run NAME -h lists the '
