@@ -39,7 +39,7 @@ SHORT_TF = 10.05
 
 def cases(tf, paper):
     app = scene('l_flow')
-    # the default beta at the paper's material (rheology.scale_rate, S10)
+    # the default beta at the paper's material (rheology.scale_rate, S15)
     beta = app.scheme.beta
     tf = app.solver_defaults['tf'] if tf is None else tf
     ceiling = app.solver_defaults['dt']

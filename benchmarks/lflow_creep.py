@@ -45,7 +45,7 @@ def main():
     ap.add_argument('--dx', type=float, default=0.0125)
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_lflow_creep_')
-    # the default beta (rheology.scale_rate, S10), ten times smaller
+    # the default beta (rheology.scale_rate, S15), ten times smaller
     beta = scene('l_flow').scheme.beta
     cases = []
     for label, extra in (('default regularisation', []),

@@ -525,7 +525,7 @@ def l_flow_converged(out):
         return
     out.append('The default run (`isph-bingham run l_flow`: implicit viscous '
                'step, the regularisation from the fill height (docs/'
-               'theory.md, S10), dt adaptive up to a ceiling) at the paper\'s '
+               'theory.md, S15), dt adaptive up to a ceiling) at the paper\'s '
                'material, against dx, the critical strain rate gamma_c and '
                'the dt ceiling, and the paper\'s settings (`--paper`). '
                'L-flow values in mm; "diff" is relative to the reference '
