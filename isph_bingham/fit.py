@@ -114,6 +114,13 @@ SCENES = {
 }
 
 
+def half_band(final, band):
+    """The half-width [m] of a run's arrested-estimate band about its
+    final value (0 without a band)."""
+    lo, hi = band if band else (final, final)
+    return max(hi - final, final - lo)
+
+
 def data_path(scene):
     return os.path.join(HERE, 'data', 'fit_%s.json' % scene)
 
@@ -158,8 +165,7 @@ class Surrogate:
             for j, b in enumerate(self.eta):
                 r = grid[(a, b)]
                 self.F[i, j] = r['final']
-                lo, hi = r['band'] if r['band'] else (r['final'], r['final'])
-                self.B[i, j] = max(hi - r['final'], r['final'] - lo)
+                self.B[i, j] = half_band(r['final'], r['band'])
                 if r['time'] is not None:
                     self.T[i, j] = r['time']
                 self.rest[i, j] = bool(r.get('stopped'))
@@ -171,9 +177,15 @@ class Surrogate:
     def add_run(self, tau, eta, rho0, final, band):
         """Take a forward run at (tau, eta, rho0) into the surface, as one
         more run with its own band (the runs' scatter is found again)."""
-        s = self.rho_ref / rho0
-        self.extra.append((np.log(tau * s), np.log(eta * s), final, band))
+        self.extra.append(self._uv(tau, eta, rho0) + (final, band))
         self.coef, self.scatter = self._surface()
+
+    def _uv(self, tau, eta, rho0):
+        """(log tau_y, log eta_p) at the reference density: the one place
+        where another density is mapped onto the grid's."""
+        s = self.rho_ref / rho0
+        return (np.log(np.asarray(tau, float) * s),
+                np.log(np.asarray(eta, float) * s))
 
     def _surface(self):
         """The quadratic surface of the final value and the runs' scatter
@@ -234,9 +246,7 @@ class Surrogate:
                 (self.eta[0] * s, self.eta[-1] * s))
 
     def _interp(self, table, tau, eta, rho0):
-        s = self.rho_ref / rho0
-        u = np.log(np.asarray(tau, float) * s)
-        v = np.log(np.asarray(eta, float) * s)
+        u, v = self._uv(tau, eta, rho0)
         lu, lv = np.log(self.tau), np.log(self.eta)
         i = np.clip(np.searchsorted(lu, u) - 1, 0, len(lu) - 2)
         j = np.clip(np.searchsorted(lv, v) - 1, 0, len(lv) - 2)
@@ -246,10 +256,8 @@ class Surrogate:
                 + (1 - a) * b * table[i, j + 1] + a * b * table[i + 1, j + 1])
 
     def final(self, tau, eta, rho0):
-        s = self.rho_ref / rho0
-        u = np.log(np.asarray(tau, float) * s)
-        v = np.log(np.asarray(eta, float) * s)
-        return np.minimum(self._design(u, v) @ self.coef, self.facts['limit'])
+        return np.minimum(self._design(*self._uv(tau, eta, rho0)) @ self.coef,
+                          self.facts['limit'])
 
     def at_rest(self, tau, eta, rho0):
         """Whether the runs at the four nodes around (tau, eta) all came
@@ -456,7 +464,7 @@ def refine(fit, est, cache):
     params = dict(tau_y=est['tau_y'], eta_p=eta, rho0=fit.rho0)
     res = forward.run(sc.name, params, cache)
     final, band, t = model_point(res, sc)
-    half = max(band[1] - final, final - band[0])
+    half = half_band(final, band)
     fit.s.add_run(est['tau_y'], eta, fit.rho0, final, half)
     fit.run_band = half
     if fit.t is not None and t is not None:
