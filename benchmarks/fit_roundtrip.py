@@ -89,8 +89,11 @@ def run(scene, jobs):
     rho = s.rho_ref
     scale = RHO_CHECK['rho0'] / rho
     node = RHO_CHECK['node']
-    points = ([dict(tau_y=a, eta_p=b, rho0=rho) for a, b in PAIRS + TAU_ONLY]
-              + [dict(tau_y=node[0] * scale, eta_p=node[1] * scale,
+    # the surrogate's run options (its --tf): the same model as its runs
+    opt = s.run_options
+    points = ([dict(opt, tau_y=a, eta_p=b, rho0=rho)
+               for a, b in PAIRS + TAU_ONLY]
+              + [dict(opt, tau_y=node[0] * scale, eta_p=node[1] * scale,
                       rho0=RHO_CHECK['rho0'])])
     cache = forward.Cache(forward.default_path())
     measured = forward.run_many(scene, points, cache, jobs=jobs)

@@ -3,7 +3,7 @@ settings over a grid of (tau_y, eta_p) at its density, written as package
 data (isph_bingham/data/fit_<scene>.json) with the commit, command and
 machine that made it.
 
-    python benchmarks/fit_surrogate.py [--scene l_flow] [--jobs 2]
+    python benchmarks/fit_surrogate.py [--scene l_flow] [--jobs 2] [--tf 60]
 
 The runs go through the forward-run cache (isph_bingham.forward), so an
 interrupted build resumes where it stopped. The L-flow grid: tau_y from
@@ -35,12 +35,13 @@ GRIDS = {
 }
 
 
-def build(scene, jobs, cache):
+def build(scene, jobs, cache, tf=None):
     from isph_bingham.examples import configured
     sc = fit.SCENES[scene]
     rho0 = float(configured(scene).scheme.rho0)
     grid = GRIDS[scene]
-    points = [dict(tau_y=a, eta_p=b, rho0=rho0)
+    options = {} if tf is None else dict(tf=float(tf))
+    points = [dict(options, tau_y=a, eta_p=b, rho0=rho0)
               for a in grid['tau_y'] for b in grid['eta_p']]
     results = forward.run_many(scene, points, cache, jobs=jobs)
     runs = []
@@ -50,7 +51,8 @@ def build(scene, jobs, cache):
                          band=band, time=t, stopped=r.get('stopped'),
                          t_final=r.get('t_final'), command=r['command'],
                          run_time=r.get('run_time')))
-    return dict(scene=scene, rho0=rho0, facts=sc.facts(results[0]), tau_y=grid['tau_y'],
+    return dict(scene=scene, rho0=rho0, facts=sc.facts(results[0]),
+                run_options=options, tau_y=grid['tau_y'],
                 eta_p=grid['eta_p'], observables=dict(
                     final=sc.final, band=sc.band, time=sc.time),
                 runs=runs)
@@ -60,11 +62,14 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--scene', default='l_flow', choices=sorted(GRIDS))
     ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--tf', type=float, default=None,
+                    help='end time of every forward run [s] (default: the '
+                         'scene\'s); recorded, and --exact runs with it')
     ap.add_argument('--cache', default=None,
                     help='forward-run cache (default: the user\'s)')
     a = ap.parse_args()
     cache = forward.Cache(a.cache or forward.default_path())
-    data = build(a.scene, a.jobs, cache)
+    data = build(a.scene, a.jobs, cache, a.tf)
     data['provenance'] = provenance()
     path = fit.data_path(a.scene)
     with open(path + '.tmp', 'w') as f:

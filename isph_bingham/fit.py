@@ -47,7 +47,12 @@ import numpy as np
 from .errors import InputError
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-G = 9.81
+
+
+def gravity(facts):
+    """|g| [m/s^2] of the scene the surrogate was made for (surrogates
+    made before it was recorded ran at the scenes' 9.81)."""
+    return float(facts.get('g', 9.81))
 
 
 class FitScene:
@@ -73,7 +78,9 @@ class FitScene:
         2D area and the hopper width, or the 3D volume)."""
         from .examples import configured
         app = configured(self.name)
-        f = dict(eta_p=float(app.scheme.eta_p), rho0=float(app.scheme.rho0))
+        s = app.scheme
+        f = dict(eta_p=float(s.eta_p), rho0=float(s.rho0),
+                 g=float(np.sqrt(s.gx ** 2 + s.gy ** 2 + s.gz ** 2)))
         if self.name == 'l_flow':
             f.update(limit=float(app.lc), area=float(app.wh * app.hf),
                      offset=float(app.wh))
@@ -89,16 +96,18 @@ class FitScene:
         from . import exact
         if self.name == 'l_flow':
             return exact.lubrication_yield_stress(
-                facts['area'], value + facts['offset'], rho0, G)
-        return exact.slump_yield_stress(facts['volume'], value, rho0, G)
+                facts['area'], value + facts['offset'], rho0, gravity(facts))
+        return exact.slump_yield_stress(facts['volume'], value, rho0,
+                                        gravity(facts))
 
     def analytic_value(self, tau_y, rho0, facts):
         """The analytical arrested value [m] at tau_y."""
         from . import exact
         if self.name == 'l_flow':
-            return exact.lubrication_runout(facts['area'], tau_y, rho0,
-                                            G) - facts['offset']
-        return exact.slump_spread(facts['volume'], tau_y, rho0, G)
+            return exact.lubrication_runout(
+                facts['area'], tau_y, rho0, gravity(facts)) - facts['offset']
+        return exact.slump_spread(facts['volume'], tau_y, rho0,
+                                  gravity(facts))
 
 
 SCENES = {
@@ -152,6 +161,9 @@ class Surrogate:
         self.scene = SCENES[data['scene']]
         self.facts = data['facts']
         self.rho_ref = float(data['rho0'])
+        #: the forward runs' options beyond the material ({'tf': 60.0}):
+        #: --exact's run is made with the same
+        self.run_options = dict(data.get('run_options', {}))
         self.tau = np.asarray(data['tau_y'], float)
         self.eta = np.asarray(data['eta_p'], float)
         nt, ne = len(self.tau), len(self.eta)
@@ -461,7 +473,8 @@ def refine(fit, est, cache):
     from . import forward
     sc = fit.s.scene
     eta = est['eta_p'] if est['eta_p'] is not None else fit.eta_p
-    params = dict(tau_y=est['tau_y'], eta_p=eta, rho0=fit.rho0)
+    params = dict(fit.s.run_options, tau_y=est['tau_y'], eta_p=eta,
+                  rho0=fit.rho0)
     res = forward.run(sc.name, params, cache)
     final, band, t = model_point(res, sc)
     half = half_band(final, band)
