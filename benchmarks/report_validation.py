@@ -119,6 +119,7 @@ OPERATOR_TEXT = {
                     'variable viscosity',
     'implicit_no_transpose': 'implicit rows alone (S8), same case',
     'explicit_stress': 'explicit stress divergence (S3)-(S4), same case',
+    'coupled_stress': 'coupled full stress, the matrix of (S8c), same case',
 }
 
 

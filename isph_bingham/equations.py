@@ -321,6 +321,18 @@ class ViscousTranspose(Equation):
         d_aw[d_idx] += s_m[s_idx] * acc[2]
 
 
+def row_coefficient(viscous=0, eta_i=0.0, eta_j=0.0, rho_i=0.0, m_j=0.0,
+                    rho_j=0.0, xdw=0.0, r2=0.0, hij=0.0):
+    """c_ij of :class:`StridedRows` (0 beyond the kernel support); the
+    defaults only type the arguments for the compiled code."""
+    w = 2.0
+    if viscous == 1:
+        # 2 x the harmonic mean of the viscosities: the stress, not the
+        # viscosity, is continuous where eta jumps at a yield surface
+        w = 4.0 * eta_i * eta_j / ((eta_i + eta_j) * rho_i)
+    return w * m_j / rho_j * fabs(xdw) / (r2 + 1e-4 * hij * hij)
+
+
 class StridedRows(Equation):
     r"""Base of the equations that write matrix rows into the strided
     properties ``ppe_col``/``ppe_val`` (``stride`` entries per row),
@@ -342,6 +354,9 @@ class StridedRows(Equation):
         self.viscous = viscous
         super().__init__(dest, sources)
 
+    def _get_helpers_(self):
+        return [row_coefficient]
+
     def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag):
         d_ppe_nnz[d_idx] = 0
         d_ppe_diag[d_idx] = 0.0
@@ -352,16 +367,9 @@ class StridedRows(Equation):
         k = declare('int')
         if R2IJ > 1e-24:
             xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
-            w = 2.0
-            if self.viscous == 1:
-                # 2 x the harmonic mean of the viscosities: the stress, not
-                # the viscosity, is continuous where eta jumps at a yield
-                # surface
-                ei = d_eta_eff[d_idx]
-                ej = s_eta_eff[s_idx]
-                w = 4.0 * ei * ej / ((ei + ej) * d_rho[d_idx])
-            c = w * s_m[s_idx] / s_rho[s_idx] * fabs(xdw) / (
-                R2IJ + 1e-4 * HIJ * HIJ)
+            c = row_coefficient(self.viscous, d_eta_eff[d_idx],
+                                s_eta_eff[s_idx], d_rho[d_idx], s_m[s_idx],
+                                s_rho[s_idx], xdw, R2IJ, HIJ)
             # c = 0 beyond the kernel support (neighbours.py lists pairs
             # out to a skin): no entry, as if the pair were not listed
             if c != 0.0:
@@ -394,6 +402,50 @@ class ViscousRows(StridedRows):
 
     def __init__(self, dest, sources, stride=64):
         super().__init__(dest, sources, stride, viscous=1)
+
+
+class StressRows(ViscousRows):
+    r"""**Rows of the coupled full-stress viscous operator** (S8c)
+
+    The rows of :class:`ViscousRows` and, per entry, the kernel-gradient
+    coefficient :math:`\mathbf{g}_{ij} = V_j\nabla_i W_{ij}` of the
+    velocity gradient (S3), :math:`L_i = \sum_j (\mathbf{u}_j -
+    \mathbf{u}_i)\otimes\mathbf{g}_{ij}`, in ``ppe_grad`` (3 per slot);
+    :class:`viscous.ViscousSystem` builds from them the transpose part
+    div(eta (grad u)^T) / rho as the adjoint of that gradient, so that the
+    velocity components are solved for together. ``eta_t``, the viscosity
+    of the transpose part, is the smallest of eta_i and the pair means
+    2 eta_i eta_j / (eta_i + eta_j) over the neighbours: that keeps the
+    operator positive where eta jumps (docs/theory.md, S8c).
+    """
+
+    def initialize(self, d_idx, d_ppe_nnz, d_ppe_diag, d_eta_t, d_eta_eff):
+        d_ppe_nnz[d_idx] = 0
+        d_ppe_diag[d_idx] = 0.0
+        d_eta_t[d_idx] = d_eta_eff[d_idx]
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_eta_eff, s_eta_eff,
+             s_pid, s_ppe_off, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
+             d_ppe_grad, d_eta_t, XIJ, DWIJ, R2IJ, HIJ):
+        k, a = declare('int', 2)
+        if R2IJ > 1e-24:
+            xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
+            ei = d_eta_eff[d_idx]
+            ej = s_eta_eff[s_idx]
+            c = row_coefficient(1, ei, ej, d_rho[d_idx], s_m[s_idx],
+                                s_rho[s_idx], xdw, R2IJ, HIJ)
+            if c != 0.0:
+                d_eta_t[d_idx] = min(d_eta_t[d_idx], 2.0 * ei * ej / (ei + ej))
+                d_ppe_diag[d_idx] += c
+                k = d_ppe_nnz[d_idx]
+                if k < self.stride:
+                    d_ppe_col[d_idx * self.stride + k] = \
+                        s_ppe_off[0] + s_pid[s_idx]
+                    d_ppe_val[d_idx * self.stride + k] = c
+                    for a in range(3):
+                        d_ppe_grad[3 * (d_idx * self.stride + k) + a] = \
+                            s_m[s_idx] / s_rho[s_idx] * DWIJ[a]
+                d_ppe_nnz[d_idx] = k + 1
 
 
 # ---------------------------------------------------------------------------

@@ -40,11 +40,15 @@ PARAMETERS = {
                      '(semi-implicit, no viscous dt limit), none (inviscid)',
                      ('explicit', 'implicit', 'none')),
     'viscous_operator': (str, 'auto', '-',
-                         'form of the explicit viscous term: stress (the '
-                         'paper: strain rate, eta_eff, divergence of the '
-                         'stress, two passes), laplacian (Morris et al., one '
-                         'pass, constant viscosity only), auto (laplacian '
-                         'when tau_y = 0)', ('auto', 'stress', 'laplacian')),
+                         'form of the viscous term. Explicit step: stress '
+                         '(the paper: strain rate, eta_eff, divergence of '
+                         'the stress, two passes), laplacian (Morris et al., '
+                         'one pass, constant viscosity only), auto (laplacian '
+                         'when tau_y = 0). Implicit step: laplacian '
+                         '(div(eta grad u), each component alone), stress '
+                         '(div(2 eta D), the components coupled in one '
+                         'solve), auto (laplacian)',
+                         ('auto', 'stress', 'laplacian')),
     'viscous_transpose': (bool, False, '-',
                           'with --viscous-step implicit, add the transpose '
                           'part of div(2 eta D), (grad u)^T grad eta, from '
@@ -185,10 +189,15 @@ class ISPHBinghamScheme(Scheme):
             if name == 'dx' and self.dx == 0.0:
                 continue   # set by the example before particles are made
             _check(name, getattr(self, name))
-        if self.viscous_operator == 'laplacian' and self.tau_y > 0:
+        if self.viscous_step == 'explicit' and \
+                self.viscous_operator == 'laplacian' and self.tau_y > 0:
             raise InputError('--viscous-operator laplacian holds for a '
                              'constant viscosity only (--tau-y 0); with '
                              'tau_y = %g Pa use stress or auto' % self.tau_y)
+        if self.coupled and self.viscous_transpose:
+            raise InputError('--viscous-transpose adds the transpose part '
+                             'that --viscous-operator stress already solves '
+                             'for; use one of them')
         from .linear_solvers import SOLVERS
         if self.ppe_solver not in SOLVERS:
             raise InputError('--ppe-solver %r is not one of %s' % (
@@ -211,6 +220,13 @@ class ISPHBinghamScheme(Scheme):
         return self.viscous_step == 'explicit' and (
             self.viscous_operator == 'laplacian' or
             (self.viscous_operator == 'auto' and self.tau_y == 0.0))
+
+    @property
+    def coupled(self):
+        """True when the implicit step solves div(2 eta D) with the
+        velocity components coupled (eq. (S8c), :class:`eq.StressRows`)."""
+        return self.viscous_step == 'implicit' and \
+            self.viscous_operator == 'stress'
 
     def regularisation(self):
         """What stands in for the rigid plug of an ideal Bingham material:
@@ -280,7 +296,7 @@ class ISPHBinghamScheme(Scheme):
             viscous = ViscousSystem(solver=self.ppe_solver,
                                     stride=self.stride(),
                                     pressure_load=self.viscous_pressure,
-                                    threads=threads)
+                                    threads=threads, coupled=self.coupled)
         return StepSettings(
             ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,
                           maxiter=self.ppe_maxiter, stride=self.stride(),
@@ -373,9 +389,10 @@ class ISPHBinghamScheme(Scheme):
                              for f in self.fluids]
                 viscous.append(Group(name='body_force', equations=body))
         if self.viscous_step == 'implicit':
+            rows = eq.StressRows if self.coupled else eq.ViscousRows
             viscous.append(Group(name='viscous_rows', equations=[
-                eq.ViscousRows(dest=f, sources=everything,
-                               stride=self.stride()) for f in self.fluids]))
+                rows(dest=f, sources=everything, stride=self.stride())
+                for f in self.fluids]))
 
         ppe_members = self.fluids + self.boundaries
         rows = []
@@ -455,6 +472,8 @@ class ISPHBinghamScheme(Scheme):
                 props += ['au', 'av', 'aw', {'name': 'gcm', 'stride': 9},
                           {'name': 'gc', 'stride': 3},
                           {'name': 'ap', 'stride': 3}]
+                if self.coupled:
+                    props += [{'name': 'ppe_grad', 'stride': 3 * S}, 'eta_t']
                 props += ppe_props
             elif pa.name in self.boundaries:
                 props += ppe_props

@@ -40,7 +40,8 @@ RHO = 1000.0
 ETA = 2.0
 OPERATORS = ('velocity_gradient', 'ppe_laplacian', 'pressure_gradient',
              'corrected_gradient', 'stress_divergence', 'laplacian_viscous',
-             'full_viscous', 'implicit_no_transpose', 'explicit_stress')
+             'full_viscous', 'implicit_no_transpose', 'explicit_stress',
+             'coupled_stress')
 
 
 def fitted_order(dx, err):
@@ -125,7 +126,9 @@ def _viscous_evaluators(pa, scheme):
         eq.BodyForce('fluid', None),
         eq.ViscousRows('fluid', src, stride=scheme.stride()),
         eq.ViscousTranspose('fluid', src, dim=2)])])
-    return grad, div, rows
+    stress = ev([Group(name='m_stress_rows', equations=[
+        eq.StressRows('fluid', src, stride=scheme.stride())])])
+    return grad, div, rows, stress
 
 
 def apply_rows(pa, stride, f):
@@ -137,11 +140,54 @@ def apply_rows(pa, stride, f):
     return off - pa.ppe_diag * f
 
 
+def coupled_acceleration(pa, stride):
+    """(ax, ay) of the implicit step's coupled operator (S8c), the matrix
+    a run solves with (viscous.stress_operator), applied to u, v of
+    ``pa``."""
+    from .ppe import gather_rows
+    from .viscous import stress_operator
+    rows, cols, vals, _, counts = gather_rows([pa], stride)
+    K, b = stress_operator([pa], counts, stride, rows, cols, vals,
+                           np.zeros((0, 3)), 2)
+    a = (b - K @ np.column_stack([pa.u, pa.v]).ravel()).reshape(-1, 2)
+    return a[:, 0], a[:, 1]
+
+
+def coupled_energy_matrix(n, eta, hdx=1.2, lower_pair_mean=True):
+    """M K of the coupled operator (S8c) on the ``n x n`` block, dense,
+    with the viscosity ``eta(x, y)`` and a rigid rotation as the velocity
+    (it has no strain: its energy must be zero). ``lower_pair_mean=False``
+    gives the transpose part eta_eff instead of eta_t."""
+    from pysph.base.kernels import CubicSpline
+    from pysph.sph.equation import Group
+    from pysph.tools.sph_evaluator import SPHEvaluator
+    from . import equations as eq
+    from .ppe import gather_rows
+    from .viscous import stress_operator
+    scheme, pa, _ = _block(n, hdx)
+    S = scheme.stride()
+    pa.add_property('ppe_grad', stride=3 * S)
+    pa.add_property('eta_t')
+    pa.eta_eff[:] = eta(pa.x, pa.y)
+    SPHEvaluator([pa], [Group(name='e_stress_rows', equations=[
+        eq.StressRows('fluid', ['fluid'], stride=S)])], dim=2,
+        kernel=CubicSpline(dim=2)).evaluate(0.0, 1e-3)
+    if not lower_pair_mean:
+        pa.eta_t[:] = pa.eta_eff
+    rows, cols, vals, _, counts = gather_rows([pa], S)
+    K, _ = stress_operator([pa], counts, S, rows, cols, vals,
+                           np.zeros((0, 3)), 2)
+    MK = (np.repeat(pa.m, 2)[:, None] * K.toarray())
+    return 0.5 * (MK + MK.T), np.column_stack([-pa.y, pa.x]).ravel()
+
+
 def variable_viscosity_errors(n, hdx=1.2):
     """{operator: relative error} of the manufactured variable-viscosity
     case on an ``n x n`` lattice."""
     scheme, pa, inner = _block(n, hdx)
-    grad, div, rows = _viscous_evaluators(pa, scheme)
+    pa.add_property('ppe_grad', stride=3 * scheme.stride())
+    pa.add_property('eta_t')
+    grad, div, rows, stress = _viscous_evaluators(pa, scheme)
     fu, fv, feta, fax, fay = manufactured()
     x, y = pa.x, pa.y
     pa.u[:], pa.v[:], pa.w[:] = fu(x, y), fv(x, y), 0.0
@@ -163,6 +209,8 @@ def variable_viscosity_errors(n, hdx=1.2):
     lu, lv = apply_rows(pa, S, pa.u), apply_rows(pa, S, pa.v)
     out['implicit_no_transpose'] = rel(lu, lv)
     out['full_viscous'] = rel(lu + pa.au, lv + pa.av)
+    stress.evaluate(0.0, 1e-3)
+    out['coupled_stress'] = rel(*coupled_acceleration(pa, S))
     return out
 
 

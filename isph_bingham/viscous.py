@@ -25,8 +25,10 @@ class ViscousSystem:
     """Assemble and solve the implicit viscous update of the fluids."""
 
     def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64,
-                 pressure_load=True, threads=1):
+                 pressure_load=True, threads=1, coupled=False):
         self.pressure_load = bool(pressure_load)
+        # coupled: the rows of eq.StressRows, one solve for all components
+        self.coupled = bool(coupled)
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
         self.stride = int(stride)
         self.history = []
@@ -40,13 +42,8 @@ class ViscousSystem:
 
     def solve(self, fluids, solids, dt, dim):
         rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
-        nf = len(diag)
         ghost = np.concatenate(
             [velocities(s) for s in solids] or [np.zeros((0, 3))])
-        inner = cols < nf
-        A = sp.csr_matrix((-dt * vals[inner], (rows[inner], cols[inner])),
-                          shape=(nf, nf))
-        A = A + sp.diags(1.0 + dt * diag, format='csr')
         un = np.concatenate([velocities(f) for f in fluids])
         acc = np.concatenate([np.column_stack([f.au[:n], f.av[:n], f.aw[:n]])
                               for f, n in zip(fluids, counts)])
@@ -57,19 +54,13 @@ class ViscousSystem:
                                  for f, n in zip(fluids, counts)])
             acc = acc + ap
         rhs = un + dt * acc
-        outer = ~inner
-        if outer.any():
-            contrib = dt * vals[outer, None] * ghost[cols[outer] - nf]
-            np.add.at(rhs, rows[outer], contrib)
-        new = np.empty_like(un)
-        its = 0
-        solved = self.solver.solve_columns(
-            A, [rhs[:, c] for c in range(dim)], [un[:, c] for c in range(dim)],
-            self.pool)
-        for c, (x, info) in enumerate(solved):
-            new[:, c] = x
-            its += info.iterations
-        new[:, dim:] = rhs[:, dim:]
+        new = rhs.copy()          # components beyond dim keep the load
+        if self.coupled:
+            its = self._solve_coupled(fluids, counts, rows, cols, vals,
+                                      ghost, dt, dim, un, rhs, new)
+        else:
+            its = self._solve_components(rows, cols, vals, diag, ghost, dt,
+                                         dim, un, rhs, new)
         if self.pressure_load:
             new -= dt * ap
         self.history.append(its)
@@ -78,6 +69,43 @@ class ViscousSystem:
             a = (new[start:start + n] - un[start:start + n]) / dt
             f.au[:n], f.av[:n], f.aw[:n] = a[:, 0], a[:, 1], a[:, 2]
             start += n
+
+    def _solve_components(self, rows, cols, vals, diag, ghost, dt, dim, un,
+                          rhs, new):
+        """(I + dt C) w = rhs for each component with one matrix (S8)."""
+        nf = len(diag)
+        inner = cols < nf
+        A = sp.csr_matrix((-dt * vals[inner], (rows[inner], cols[inner])),
+                          shape=(nf, nf))
+        A = A + sp.diags(1.0 + dt * diag, format='csr')
+        outer = ~inner
+        if outer.any():
+            contrib = dt * vals[outer, None] * ghost[cols[outer] - nf]
+            np.add.at(rhs, rows[outer], contrib)
+        its = 0
+        solved = self.solver.solve_columns(
+            A, [rhs[:, c] for c in range(dim)], [un[:, c] for c in range(dim)],
+            self.pool)
+        for c, (x, info) in enumerate(solved):
+            new[:, c] = x
+            its += info.iterations
+        return its
+
+    def _solve_coupled(self, fluids, counts, rows, cols, vals, ghost, dt,
+                       dim, un, rhs, new):
+        """One solve for all components: (M + dt M K) w = M (rhs + dt b)
+        with K, b of :func:`stress_operator` and M the particle masses,
+        which makes the matrix symmetric (S8c)."""
+        m = np.concatenate([f.m[:n] for f, n in zip(fluids, counts)])
+        K, b = stress_operator(fluids, counts, self.stride, rows, cols, vals,
+                               ghost, dim)
+        M = sp.diags(np.repeat(m, dim), format='csr')
+        A = M + dt * (M @ K)
+        A = (0.5 * (A + A.T)).tocsr()        # symmetric to round-off
+        x, info = self.solver.solve(
+            A, M @ (rhs[:, :dim].ravel() + dt * b), un[:, :dim].ravel())
+        new[:, :dim] = x.reshape(-1, dim)
+        return info.iterations
 
     def summary(self):
         """Iterations of the implicit viscous solves ({} before any)."""
@@ -88,3 +116,60 @@ class ViscousSystem:
                     threads=self.threads,
                     iterations_mean=float(it.mean()),
                     iterations_max=int(it.max()))
+
+
+def stress_operator(fluids, counts, stride, rows, cols, vals, ghost, dim):
+    """The coupled viscous operator of eq. (S8c) on the fluids' velocities
+    w (interleaved: w[d i + a] is component a of particle i):
+    div(2 eta D(w)) / rho = -K w + b, b from the solids' ghost velocities.
+
+    K is Morris' rows (S8, ``rows, cols, vals`` from :func:`gather_rows`)
+    for each component plus the transpose part div(eta (grad w)^T) / rho,
+    built as the adjoint of the velocity gradient (S3) over the fluid,
+    (G w)_i = sum_j (w_j - w_i) (x) g_ij with the ``g_ij = V_j grad_i W_ij``
+    of :class:`equations.StressRows`: the symmetric divergence of
+    S_i = eta_i (G w)_i^T, sum_j V_j (S_i + S_j) . g_ij / rho_i, is
+    -(1 / m_i) (G^T diag(V eta) T G w)_i with T the transpose. eta is
+    ``eta_t`` of :class:`equations.StressRows`, and zero for a particle
+    with a solid neighbour: at a no-slip wall the transpose part,
+    (grad u)^T grad eta, vanishes (docs/theory.md, S8c), while a gradient
+    through the walls' ghost velocities does not."""
+    nf = int(sum(counts))
+    d = dim
+    nnz = np.concatenate([f.ppe_nnz[:n] for f, n in zip(fluids, counts)])
+    g = np.concatenate([f.ppe_grad[:3 * n * stride].reshape(n, stride, 3)
+                        for f, n in zip(fluids, counts)])
+    g = g[np.arange(stride)[None, :] < nnz[:, None]][:, :d]
+    V, eta, m = (np.concatenate([p[:n] for p, n in zip(arr, counts)])
+                 for arr in ([f.m / f.rho for f in fluids],
+                             [f.eta_t for f in fluids],
+                             [f.m for f in fluids]))
+    inner = cols < nf
+    outer = ~inner
+    # Morris' rows, one copy per component
+    diag = np.bincount(rows, weights=vals, minlength=nf)
+    Lm = sp.csr_matrix((-vals[inner], (rows[inner], cols[inner])),
+                       shape=(nf, nf)) + sp.diags(diag)
+    K = sp.kron(Lm, sp.identity(d), format='csr')
+    b = np.zeros((nf, d))
+    np.add.at(b, rows[outer], vals[outer, None] * ghost[cols[outer] - nf, :d])
+    eta = eta.copy()
+    eta[rows[outer]] = 0.0
+    # the velocity gradient G over fluid pairs: row (i, a, c) = d^2 i + d a + c
+    r, q, g = rows[inner], cols[inner], g[inner]
+    ra, rc = np.meshgrid(np.arange(d), np.arange(d), indexing='ij')
+    ra, rc = ra.ravel(), rc.ravel()
+    R = (d * d * r[:, None] + d * ra + rc).ravel()
+    gv = g[:, rc].ravel()                              # g_ij,c
+    G = sp.csr_matrix((np.concatenate([gv, -gv]),
+                       (np.concatenate([R, R]),
+                        np.concatenate([(d * q[:, None] + ra).ravel(),
+                                        (d * r[:, None] + ra).ravel()]))),
+                      shape=(d * d * nf, d * nf))
+    # diag(V eta) T with T: (i, a, c) -> (i, c, a)
+    perm = (d * d * np.arange(nf)[:, None] + d * rc + ra).ravel()
+    Wt = sp.csr_matrix((np.repeat(V * eta, d * d),
+                        (np.arange(d * d * nf), perm)),
+                       shape=(d * d * nf, d * d * nf))
+    K = K + sp.diags(1.0 / np.repeat(m, d)) @ (G.T @ (Wt @ G))
+    return K.tocsr(), b.ravel()

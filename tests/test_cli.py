@@ -78,6 +78,10 @@ def test_list_names_every_example():
      '--outer-correctors = 0 is outside the allowed range [1, inf)'),
     (['--viscous-operator', 'laplacian', '--tau-y', '10'],
      '--viscous-operator laplacian holds for a constant viscosity only'),
+    (['--viscous-step', 'implicit', '--viscous-operator', 'stress',
+      '--viscous-transpose'],
+     '--viscous-transpose adds the transpose part that --viscous-operator '
+     'stress already solves for'),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, message, tmp_path):
     p = run_example('water_at_rest', tmp_path, *args, check=False)

@@ -79,3 +79,35 @@ def test_explicit_stress_operator_converges_on_the_manufactured_solution(conv):
     err = conv['errors']['explicit_stress']
     assert err[0] > err[1] > err[2], err
     assert err[2] < 0.04, err
+
+
+def test_coupled_stress_operator_converges_on_the_manufactured_solution(conv):
+    """The matrix that --viscous-operator stress solves with (S8c) applied
+    to the manufactured flow: it converges at first order (eta_t, the
+    smallest pair mean of the viscosity, is eta - O(h |grad eta|)), and
+    far below the rows alone, which miss the transpose part."""
+    err = conv['errors']['coupled_stress']
+    bare = conv['errors']['implicit_no_transpose']
+    assert err[0] > err[1] > err[2], err
+    assert err[2] < 0.04, err
+    assert err[2] < 0.25 * bare[2], (err, bare)
+    assert 0.8 < conv['order']['coupled_stress'] < 1.3, conv['order']
+
+
+@pytest.mark.parametrize('jump', [10.0, 1e5])
+def test_coupled_stress_operator_stays_positive_where_eta_jumps(jump):
+    """A yield surface's jump in eta across a block with free edges: the
+    coupled operator's energy matrix has no negative eigenvalue, and a
+    rigid rotation costs next to nothing. With the transpose part weighted
+    by the particle's own eta_eff instead of eta_t the same matrix is
+    indefinite (checked here too), which is why eta_t exists."""
+    from isph_bingham.verify import coupled_energy_matrix
+
+    def eta(x, y):
+        return np.where(x + 0.3 * y > 0.55, jump, 1.0)
+    A, rot = coupled_energy_matrix(12, eta)
+    w = np.linalg.eigvalsh(A)
+    assert w.min() > -1e-12 * w.max(), w.min() / w.max()
+    assert rot @ A @ rot < 2e-3 * w.max() * (rot @ rot)
+    B, _ = coupled_energy_matrix(12, eta, lower_pair_mean=False)
+    assert np.linalg.eigvalsh(B).min() < -1e-4 * w.max()
