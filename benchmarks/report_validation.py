@@ -157,6 +157,49 @@ def operators(out):
     out.append(prov(oc, 'python benchmarks/operator_convergence.py') + '\n')
 
 
+def poiseuille_operators(out):
+    d = read_result('poiseuille_operators')
+    out.append('## Viscous operators on the Poiseuille channel\n')
+    if not d:
+        out.append('(no result: run `python benchmarks/'
+                   'poiseuille_operators.py`)\n')
+        return
+    out.append('The Bingham Poiseuille channel (above) with each viscous '
+               'operator of the implicit step at three resolutions: '
+               '`laplacian`, div(eta grad u) per component (S8, the '
+               'default), and `stress`, div(2 eta D) with the components '
+               'coupled (S8c); and Sakai\'s explicit stress operator at '
+               'beta = 0.5, at its own stable dt. L2 profile error against '
+               'the exact bi-viscosity profile over the centre-line speed; '
+               'run time of the whole run (serial). The flow is '
+               'unidirectional, so the transpose part that `stress` adds '
+               'vanishes in the continuum: `stress` must give the rows\' '
+               'answer.\n')
+    out.append('| operator | beta | H/dx | steps | profile error | u_centre '
+               '/ exact | viscous CG iterations (mean) | run time [s] |')
+    out.append('|---|---|---|---|---|---|---|---|')
+    for x in d['rows']:
+        v = x.get('viscous') or {}
+        out.append('| %s | %g | %g | %d | %s | %.4f | %s | %s |' % (
+            x['operator'], x['beta'], x['H_over_dx'], x['steps'],
+            pct(x['error']), x['u_centre'] / x['u_centre_exact'],
+            g3(v.get('iterations_mean')), g3(x['run_time'])))
+    out.append('\nFitted order of the profile error in dx: %s.\n' % ', '.join(
+        '%s %.2f' % (k.replace('_beta', ' at beta '), o)
+        for k, o in sorted(d['orders'].items())))
+    rel = [(a['run_time'] / b['run_time'])
+           for a in d['rows'] if a['operator'] == 'stress'
+           for b in d['rows'] if b['operator'] == 'laplacian' and
+           (b['beta'], b['dx']) == (a['beta'], a['dx'])]
+    if rel:
+        out.append('The coupled solve costs %.1f to %.1f times the run time '
+                   'of the per-component one (median %.1f); the matrix is '
+                   'assembled in SciPy at every step.\n'
+                   % (min(rel), max(rel), float(np.median(rel))))
+    out.append('![Poiseuille operators](figures/poiseuille_operators.png)\n')
+    out.append(prov(d, 'python benchmarks/poiseuille_operators.py') + '\n')
+
+
 def bingham_cases(prefix, title, out):
     """(validation_bingham.json, [(label, case)] of the cases whose label
     starts with ``prefix`` and that record their parameters); writes the
@@ -627,6 +670,24 @@ def small_dt(out):
                'RMS of each particle\'s velocity minus the mean over its '
                'neighbours within 2h, over the mean of that smoothed speed, '
                'at 3 s.\n')
+    small_dt_tables(d, out)
+    out.append('![small dt](figures/small_dt.png)\n')
+    out.append(prov(d, 'python benchmarks/small_dt.py') + '\n')
+    d = read_result('small_dt_stress')
+    if not d:
+        return
+    out.append('### The same with the coupled full stress\n')
+    out.append('`python benchmarks/small_dt.py --operator stress`: every run '
+               'with `--viscous-operator stress` (S8c), at the dt listed.\n')
+    small_dt_tables(d, out)
+    out.append('![small dt, full stress](figures/small_dt_stress.png)\n')
+    out.append(prov(d, 'python benchmarks/small_dt.py --operator stress') +
+               '\n')
+
+
+def small_dt_tables(d, out):
+    """The L-flow and collapse tables of a small_dt result, and what they
+    show."""
     out.append('| dt ceiling [s] | %s | velocity noise / speed | steps | '
                'time loop [s] |' % ' | '.join(
                    'L-flow at %g s [mm]' % t for t in d['times']))
@@ -659,8 +720,6 @@ def small_dt(out):
                    1000 * z[0], 1000 * z[-1], 1000 * steps[-1],
                    'runs at every dt' if not failed else 'fails at dt = ' +
                    ', '.join('%g s' % x for x in failed)))
-    out.append('![small dt](figures/small_dt.png)\n')
-    out.append(prov(d, 'python benchmarks/small_dt.py') + '\n')
 
 
 def outer(out):
@@ -1280,7 +1339,8 @@ def build():
            'Every number here comes from a JSON file written by a script in '
            'benchmarks/; each section names the command and the commit '
            'that made it. All runs are serial.', '']
-    for part in (tank, rest_state, dam_break, operators, poiseuille, collapse,
+    for part in (tank, rest_state, dam_break, operators, poiseuille,
+                 poiseuille_operators, collapse,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, small_dt, outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,

@@ -14,6 +14,13 @@ answer converge as dt shrinks, and does the step stay stable?
   fails.
 
 Writes benchmarks/results/small_dt.json and docs/figures/small_dt.png.
+
+    python benchmarks/small_dt.py --operator stress [--lflow-dt ...]
+        [--collapse-dt ...]
+
+runs the same with `--viscous-operator stress` (the coupled full stress,
+S8c) added to every run, at the dt given, into small_dt_stress.json and
+small_dt_stress.png.
 """
 import argparse
 import glob
@@ -48,15 +55,26 @@ def noise(out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--operator', default='laplacian',
+                    choices=('laplacian', 'stress'),
+                    help='the implicit step\'s --viscous-operator')
+    ap.add_argument('--lflow-dt', type=float, nargs='+', default=LFLOW_DT)
+    ap.add_argument('--collapse-dt', type=float, nargs='+',
+                    default=COLLAPSE_DT)
     a = ap.parse_args()
+    extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
+                                                   a.operator]
+    name = 'small_dt' + ('' if a.operator == 'laplacian' else
+                         '_' + a.operator)
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
-              '--no-vtk', '--pfreq', '1000000'] for dt in LFLOW_DT]
-    cargs = [['--timestep', repr(dt), '--no-vtk', '--pfreq', '1000000']
-             for dt in COLLAPSE_DT]
+              '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
+    cargs = [['--timestep', repr(dt), '--no-vtk', '--pfreq', '1000000'] +
+             extra for dt in a.collapse_dt]
     lflow = []
     for k, (dt, args, (r, p)) in enumerate(zip(
-            LFLOW_DT, largs, run_many('l_flow', largs, tmp + '/l', a.jobs))):
+            a.lflow_dt, largs, run_many('l_flow', largs, tmp + '/l',
+                                        a.jobs))):
         rms, mean = noise(os.path.join(tmp + '/l', 'c%d' % k))
         at = l_flow_at(r, TIMES)
         lflow.append(dict(dt=dt, command=scene_command('l_flow', args),
@@ -66,7 +84,7 @@ def main():
                           steps=r['monitor']['steps'],
                           run_time=r['monitor']['run_time']))
     collapse = []
-    for dt, args, (r, p) in zip(COLLAPSE_DT, cargs, run_many(
+    for dt, args, (r, p) in zip(a.collapse_dt, cargs, run_many(
             'bingham_collapse', cargs, tmp + '/c', a.jobs, check=False)):
         row = dict(dt=dt, command=scene_command('bingham_collapse', args),
                    returncode=p.returncode)
@@ -77,8 +95,9 @@ def main():
             row.update(error=failure(p))
         collapse.append(row)
     command = ' '.join(['python benchmarks/small_dt.py'] + sys.argv[1:])
-    write_result('small_dt', dict(l_flow=lflow, collapse=collapse,
-                                  times=list(TIMES)), command=command)
+    write_result(name, dict(l_flow=lflow, collapse=collapse,
+                            times=list(TIMES), operator=a.operator),
+                 command=command)
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -96,9 +115,9 @@ def main():
     ax[1].set_ylabel('velocity noise / smoothed speed at 3 s')
     ax[1].grid(alpha=0.3)
     fig.suptitle('Default L-flow (tau_y 150 Pa, eta_p 50 Pa s) against the '
-                 'time step', fontsize=10)
+                 'time step, implicit operator %s' % a.operator, fontsize=10)
     fig.tight_layout()
-    save_figure(fig, 'small_dt.png')
+    save_figure(fig, name + '.png')
 
 
 if __name__ == '__main__':
