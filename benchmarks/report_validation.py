@@ -187,6 +187,18 @@ def poiseuille_operators(out):
     out.append('\nFitted order of the profile error in dx: %s.\n' % ', '.join(
         '%s %.2f' % (k.replace('_beta', ' at beta '), o)
         for k, o in sorted(d['orders'].items())))
+    diff = [abs(a['error'] - b['error'])
+            for a in d['rows'] if a['operator'] == 'stress'
+            for b in d['rows'] if b['operator'] == 'laplacian' and
+            (b['beta'], b['dx']) == (a['beta'], a['dx'])]
+    if diff:
+        out.append('The two implicit operators give the same profile to '
+                   'within %.3f percentage points at every beta and dx, as '
+                   'they must here. Neither converges to zero: at beta 0.5 '
+                   'the error is the lattice plateau of the Laplacian rows '
+                   '(above), and at the smaller beta the yield surface, '
+                   'a jump of eta_0 / eta_p over a dx, adds an error that '
+                   'falls with dx.\n' % (100 * max(diff)))
     rel = [(a['run_time'] / b['run_time'])
            for a in d['rows'] if a['operator'] == 'stress'
            for b in d['rows'] if b['operator'] == 'laplacian' and
@@ -1074,16 +1086,19 @@ def fit_section(out, scene, title):
         sur = json.load(f)
     sm = d['summary']
     runs = {(r['tau_y'], r['eta_p']): r for r in sur['runs']}
+    opts = ' '.join('--%s %g' % kv for kv in
+                    sorted(sur.get('run_options', {}).items()))
     out.append('`isph-bingham fit %s` (docs/user_guide.md) reads tau_y '
                'and eta_p off a surrogate: `python benchmarks/'
-               'fit_surrogate.py --scene %s` ran the default scene at each '
-               'node of the grid below (rho0 = %g kg/m^3), and the fit '
+               'fit_surrogate.py --scene %s%s` ran the default scene%s at '
+               'each node of the grid below (rho0 = %g kg/m^3), and the fit '
                'reads a smooth surface through it (docs/theory.md, '
                '"Rheology from a measured test"). Each cell: the final %s [mm] and the %s [s]; * '
                'marks a run still moving at --tf (its value is the arrested '
                'estimate or, creeping, its last), "wall" one at the end '
-               'wall.\n' % (scene, scene, sur['rho0'], sc.value_label,
-                            sc.time_label))
+               'wall.\n' % (scene, scene, ' ' + opts if opts else '',
+                            ' with ' + opts if opts else '', sur['rho0'],
+                            sc.value_label, sc.time_label))
     out.append('| tau_y [Pa] \\ eta_p [Pa s] | %s |' % ' | '.join(
         '%g' % e for e in sur['eta_p']))
     out.append('|---|%s' % ('---|' * len(sur['eta_p'])))
@@ -1241,9 +1256,12 @@ def fit_section(out, scene, title):
                    '`tests/test_fit.py`); what it cannot undo is the forward '
                    'model\'s own scatter in the final value, above, which '
                    'the round trip\'s known runs carry into the value fed '
-                   'to the fit: the surrogate\'s runs, like the round '
-                   'trip\'s, end at --tf 30, where creeping fronts get '
-                   'extrapolated rest positions.'))
+                   'to the fit: the surrogate\'s runs and the round '
+                   'trip\'s end at the same --tf (%s), and %d of the grid\'s '
+                   '%d runs were at rest by then.' % (
+                       opts or 'the scene\'s', sum(bool(r['stopped'])
+                                                   for r in sur['runs']),
+                       len(sur['runs']))))
     out.append('![fit round trip](figures/fit_roundtrip_%s.png)\n' % scene)
     out.append('![model against analytical](figures/fit_analytic_%s.png)\n'
                % scene)
