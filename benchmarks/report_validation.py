@@ -691,7 +691,19 @@ def small_dt(out):
     out.append('### The same with the coupled full stress\n')
     out.append('`python benchmarks/small_dt.py --operator stress`: every run '
                'with `--viscous-operator stress` (S8c), at the dt listed.\n')
+    base = {r['dt']: r for r in read_result('small_dt')['l_flow']}
+    last = str(d['times'][-1])
+    pairs = [(r['dt'], r['l_flow_at'][last], base[r['dt']]['l_flow_at'][last])
+             for r in d['l_flow'] if r['dt'] in base]
     small_dt_tables(d, out)
+    if pairs:
+        out.append('Against the default operator at the same dt, at %s s: '
+                   '%s. The full stress moves the front by about as much as '
+                   'a fourfold change of dt does, and leaves the dt '
+                   'dependence in place.\n' % (last, '; '.join(
+                       '%g s: %.0f against %.0f mm (%+.0f mm)'
+                       % (dt, 1000 * a, 1000 * b, 1000 * (a - b))
+                       for dt, a, b in pairs)))
     out.append('![small dt, full stress](figures/small_dt_stress.png)\n')
     out.append(prov(d, 'python benchmarks/small_dt.py --operator stress') +
                '\n')
