@@ -2,6 +2,8 @@
 # One entry point that does its own set-up on a fresh machine.
 #   bash run.sh main   install, then run the L-flow test with its pictures
 #   bash run.sh test   install, then run the default test suite
+#   bash run.sh setup-openfoam   optional: OpenFOAM (Debian's package), for
+#                      the reference runs of benchmarks/openfoam_lflow.py
 set -euo pipefail
 cd "$(dirname "$0")"
 PY=${PYTHON:-python3}
@@ -33,8 +35,16 @@ case "${1:-}" in
         fi
         exit "$rc"
         ;;
+    setup-openfoam)
+        # interFoam and its utilities from Debian (root, as on these
+        # machines); nothing of the product needs them
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openfoam
+        WM_PROJECT_DIR=/usr/share/openfoam interFoam -help > /dev/null
+        echo "interFoam $(dpkg-query -W -f '${Version}' openfoam) installed"
+        ;;
     *)
-        echo 'usage: bash run.sh main|test [options]' >&2
+        echo 'usage: bash run.sh main|test|setup-openfoam [options]' >&2
         exit 2
         ;;
 esac

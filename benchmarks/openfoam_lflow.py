@@ -1,0 +1,387 @@
+"""The L-flow in OpenFOAM's interFoam: an independent mesh-based reference.
+
+    bash run.sh setup-openfoam        # once: Debian's openfoam package
+    python benchmarks/openfoam_lflow.py [--dx 0.005 0.0025] [--tf 10]
+                                       [--nu0-factor 1000] [--jobs 2]
+
+The case is written here from the L-flow scene's own defaults (box,
+fill and material: `isph-bingham run l_flow`), with no SPH code in the
+loop: a 2D volume-of-fluid run (interFoam, laminar, Herschel-Bulkley with
+n = 1, i.e. nu = min(nu0, tau_y / (rho gammaDot) + eta_p / rho), air above
+with rho 1 and nu 1.48e-5, no surface tension). Mesh: three blocks of
+square cells of side dx (the hopper's foot, the hopper above the channel,
+the channel), lined up with the hopper wall and the channel's ceiling.
+Walls: no-slip, `fixedFluxPressure`, zero-gradient alpha (90 degree
+contact angle). The top of the hopper and the channel's ceiling are open
+(`totalPressure` 0): interFoam's air is incompressible, and with a closed
+ceiling the air in the channel could not leave, the concrete filling the
+whole gate at t = 0 (the SPH run has no air and a no-slip ceiling, which
+the material does not reach after the first instants: its depth in the
+channel stays below the ceiling, and the run checks that the concrete's
+area is kept). The regularisation cap nu0 is --nu0-factor times
+eta_p / rho (the shared collapse reference's choice; its README there
+shows what nu0 moves). Time: Euler, adaptive with maxCo = maxAlphaCo =
+0.5 up to --max-dt; PIMPLE with the momentum predictor (without it a
+viscous slump is far too slow), one outer and three pressure correctors.
+
+The L-flow value is measured as the SPH scene measures it, from the gate:
+along the floor row of cells, the first cell (walking from the back wall)
+whose alpha.water is below 0.5, the front placed linearly between that
+cell's centre and the last one above 0.5. Writes
+benchmarks/results/openfoam_lflow.json: for each run its dx, nu0, the
+series (every --write s), the concrete's area, the wall time, and the
+OpenFOAM version.
+"""
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from common import scene, write_result
+
+HEADER = """FoamFile
+{
+    version 2.0;
+    format ascii;
+    class %s;
+    object %s;
+}
+"""
+
+
+def material():
+    """Box and material of the L-flow scene's defaults."""
+    app = scene('l_flow')
+    o = app.options
+    return dict(wh=o.hopper_width, hh=o.hopper_height, hf=o.fill_height,
+                hc=o.channel_height, lc=o.channel_length,
+                rho=app.scheme.rho0, tau_y=app.scheme.tau_y,
+                eta_p=app.scheme.eta_p, g=app.g)
+
+
+def cells(length, dx):
+    n = int(round(length / dx))
+    if abs(n * dx - length) > 1e-9:
+        raise SystemExit('error: dx = %g m does not divide %g m' % (dx, length))
+    return n
+
+
+def block_mesh(m, dx):
+    """blockMeshDict: hopper foot A, hopper B above it, channel C."""
+    wh, hc, hh, L = m['wh'], m['hc'], m['hh'], m['wh'] + m['lc']
+    pts = [(0, 0), (wh, 0), (L, 0), (0, hc), (wh, hc), (L, hc), (0, hh),
+           (wh, hh)]
+    dz = dx
+    verts = ' '.join('(%r %r 0)' % p for p in pts) + ' ' + \
+        ' '.join('(%r %r %r)' % (p[0], p[1], dz) for p in pts)
+    nw, nc, nh, nl = cells(wh, dx), cells(hc, dx), cells(hh - hc, dx), \
+        cells(m['lc'], dx)
+
+    def hexa(a, b, c, d, nx, ny):
+        return 'hex (%d %d %d %d %d %d %d %d) (%d %d 1) simpleGrading (1 1 1)' % (
+            a, b, c, d, a + 8, b + 8, c + 8, d + 8, nx, ny)
+
+    def face(a, b):            # the side face through points a, b
+        return '(%d %d %d %d)' % (a, a + 8, b + 8, b)
+    walls = [face(0, 3), face(3, 6),          # back wall
+             face(1, 0), face(2, 1),          # floor
+             face(4, 7), face(5, 2)]          # hopper's front wall, end wall
+    atmosphere = [face(7, 6), face(5, 4)]     # hopper top, channel ceiling
+    empty = ['(0 3 4 1)', '(8 9 12 11)', '(3 6 7 4)', '(11 12 15 14)',
+             '(1 4 5 2)', '(9 10 13 12)']
+    return (HEADER % ('dictionary', 'blockMeshDict') + """
+convertToMeters 1;
+vertices (%s);
+blocks (%s %s %s);
+edges ();
+boundary
+(
+    walls { type wall; faces (%s); }
+    atmosphere { type patch; faces (%s); }
+    frontAndBack { type empty; faces (%s); }
+);
+mergePatchPairs ();
+""" % (verts, hexa(0, 1, 4, 3, nw, nc), hexa(3, 4, 7, 6, nw, nh),
+       hexa(1, 2, 5, 4, nl, nc), ' '.join(walls), ' '.join(atmosphere),
+       ' '.join(empty)))
+
+
+def fields():
+    """0/U, 0/p_rgh, 0/alpha.water."""
+    def field(cls, name, dim, internal, wall, atm):
+        return HEADER % (cls, name) + """
+dimensions %s;
+internalField uniform %s;
+boundaryField
+{
+    walls { %s }
+    atmosphere { %s }
+    frontAndBack { type empty; }
+}
+""" % (dim, internal, wall, atm)
+    return {
+        'U': field('volVectorField', 'U', '[0 1 -1 0 0 0 0]', '(0 0 0)',
+                   'type noSlip;', 'type pressureInletOutletVelocity; '
+                   'value uniform (0 0 0);'),
+        'p_rgh': field('volScalarField', 'p_rgh', '[1 -1 -2 0 0 0 0]', '0',
+                       'type fixedFluxPressure; value uniform 0;',
+                       'type totalPressure; p0 uniform 0; value uniform 0;'),
+        'alpha.water': field('volScalarField', 'alpha.water',
+                             '[0 0 0 0 0 0 0]', '0', 'type zeroGradient;',
+                             'type inletOutlet; inletValue uniform 0; '
+                             'value uniform 0;'),
+    }
+
+
+def constant(m, nu0_factor):
+    k = m['eta_p'] / m['rho']
+    return {
+        'g': HEADER % ('uniformDimensionedVectorField', 'g') +
+        'dimensions [0 1 -2 0 0 0 0];\nvalue (0 %r 0);\n' % (-m['g']),
+        'turbulenceProperties': HEADER % ('dictionary', 'turbulenceProperties')
+        + 'simulationType laminar;\n',
+        'transportProperties': HEADER % ('dictionary', 'transportProperties')
+        + """
+phases (water air);
+water
+{
+    transportModel HerschelBulkley;
+    HerschelBulkleyCoeffs
+    {
+        k [0 2 -1 0 0 0 0] %r;
+        n [0 0 0 0 0 0 0] 1;
+        tau0 [0 2 -2 0 0 0 0] %r;
+        nu0 [0 2 -1 0 0 0 0] %r;
+    }
+    rho %r;
+}
+air
+{
+    transportModel Newtonian;
+    nu 1.48e-05;
+    rho 1;
+}
+sigma 0;
+""" % (k, m['tau_y'] / m['rho'], nu0_factor * k, m['rho'])}
+
+
+def system(m, tf, write, max_dt):
+    return {
+        'controlDict': HEADER % ('dictionary', 'controlDict') + """
+application interFoam;
+startFrom startTime;
+startTime 0;
+stopAt endTime;
+endTime %r;
+deltaT 1e-4;
+writeControl adjustable;
+writeInterval %r;
+purgeWrite 0;
+writeFormat ascii;
+writePrecision 7;
+writeCompression off;
+timeFormat general;
+timePrecision 6;
+runTimeModifiable no;
+adjustTimeStep yes;
+maxCo 0.5;
+maxAlphaCo 0.5;
+maxDeltaT %r;
+""" % (tf, write, max_dt),
+        'fvSchemes': HEADER % ('dictionary', 'fvSchemes') + """
+ddtSchemes { default Euler; }
+gradSchemes { default Gauss linear; }
+divSchemes
+{
+    div(rhoPhi,U) Gauss linearUpwind grad(U);
+    div(phi,alpha) Gauss vanLeer;
+    div(phirb,alpha) Gauss linear;
+    div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear;
+}
+laplacianSchemes { default Gauss linear corrected; }
+interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+""",
+        'fvSolution': HEADER % ('dictionary', 'fvSolution') + """
+solvers
+{
+    "alpha.water.*"
+    {
+        nAlphaCorr 2; nAlphaSubCycles 1; cAlpha 1; MULESCorr yes;
+        nLimiterIter 5; solver smoothSolver; smoother symGaussSeidel;
+        tolerance 1e-8; relTol 0;
+    }
+    "pcorr.*" { solver GAMG; smoother DIC; tolerance 1e-6; relTol 0; }
+    p_rgh { solver GAMG; smoother DIC; tolerance 1e-7; relTol 0.01; }
+    p_rghFinal { $p_rgh; relTol 0; }
+    "(U|UFinal)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-9;
+                   relTol 0; }
+}
+PIMPLE
+{
+    momentumPredictor yes; nOuterCorrectors 1; nCorrectors 3;
+    nNonOrthogonalCorrectors 0;
+}
+relaxationFactors { equations { ".*" 1; } }
+""",
+        'setFieldsDict': HEADER % ('dictionary', 'setFieldsDict') + """
+defaultFieldValues ( volScalarFieldValue alpha.water 0 );
+regions
+(
+    boxToCell { box (0 0 -1) (%r %r 1);
+                fieldValues ( volScalarFieldValue alpha.water 1 ); }
+);
+""" % (m['wh'], m['hf']),
+    }
+
+
+def write_case(path, m, dx, tf, nu0_factor, write, max_dt):
+    files = {'system/blockMeshDict': block_mesh(m, dx)}
+    files.update({'0/' + k: v for k, v in fields().items()})
+    files.update({'constant/' + k: v
+                  for k, v in constant(m, nu0_factor).items()})
+    files.update({'system/' + k: v
+                  for k, v in system(m, tf, write, max_dt).items()})
+    for name, text in files.items():
+        os.makedirs(os.path.join(path, os.path.dirname(name)), exist_ok=True)
+        with open(os.path.join(path, name), 'w') as f:
+            f.write(text)
+
+
+def foam(path, *cmd):
+    """Run an OpenFOAM utility in the case ``path``; its log kept there."""
+    env = dict(os.environ, WM_PROJECT_DIR=os.environ.get(
+        'WM_PROJECT_DIR', '/usr/share/openfoam'))
+    log = os.path.join(path, 'log.' + cmd[0])
+    with open(log, 'w') as f:
+        p = subprocess.run(list(cmd), cwd=path, stdout=f,
+                           stderr=subprocess.STDOUT, env=env)
+    if p.returncode != 0:
+        with open(log) as f:
+            tail = f.read().strip().splitlines()[-5:]
+        raise RuntimeError('%s failed in %s: %s' % (cmd[0], path,
+                                                    ' | '.join(tail)))
+
+
+def read_field(fname):
+    """The internalField of an ascii OpenFOAM field file, as an array
+    ((n,) scalars or (n, 3) vectors)."""
+    with open(fname) as f:
+        text = f.read()
+    m = re.search(r'internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(',
+                  text)
+    if m is None:
+        m = re.search(r'internalField\s+uniform\s+([^;]+);', text)
+        raise ValueError('%s: uniform internalField %s' % (fname, m.group(1)))
+    n = int(m.group(2))
+    body = text[m.end():]
+    body = body[:body.index('\n)')]
+    if m.group(1) == 'vector':
+        vals = np.array(body.replace('(', ' ').replace(')', ' ').split(),
+                        float).reshape(n, 3)
+    else:
+        vals = np.array(body.split(), float)
+    if len(vals) != n:
+        raise ValueError('%s: %d values, expected %d' % (fname, len(vals), n))
+    return vals
+
+
+def floor_front(x, alpha, x0=0.0):
+    """The front along one row of cells (centres ``x``, sorted), walking
+    from the back wall to the first cell below alpha = 0.5, placed
+    linearly between it and the cell before."""
+    order = np.argsort(x)
+    x, a = x[order], alpha[order]
+    below = np.where(a < 0.5)[0]
+    if not len(below):
+        return float(x[-1])
+    k = below[0]
+    if k == 0:
+        return float(x0)
+    return float(x[k - 1] + (a[k - 1] - 0.5) / (a[k - 1] - a[k]) *
+                 (x[k] - x[k - 1]))
+
+
+def extract(path, m, dx):
+    """(t, L-flow value [m], concrete area [m^2]) at every written time."""
+    C = read_field(os.path.join(path, '0', 'C'))
+    floor = np.abs(C[:, 1] - 0.5 * dx) < 1e-6
+    times = sorted((d for d in os.listdir(path)
+                    if re.fullmatch(r'[0-9.eE+-]+', d) and
+                    os.path.exists(os.path.join(path, d, 'alpha.water'))),
+                   key=float)
+    out = []
+    for d in times:
+        a = read_field(os.path.join(path, d, 'alpha.water')) if float(d) > 0 \
+            else None
+        if a is None:
+            a = np.where((C[:, 0] < m['wh']) & (C[:, 1] < m['hf']), 1.0, 0.0)
+        front = floor_front(C[floor, 0], a[floor])
+        out.append((float(d), front - m['wh'], float(a.sum() * dx * dx)))
+    return out
+
+
+def version():
+    try:
+        return subprocess.run(['dpkg-query', '-W', '-f', '${Version}',
+                               'openfoam'], capture_output=True,
+                              text=True).stdout.strip() or None
+    except OSError:
+        return None
+
+
+def run_case(args):
+    dx, nu0_factor, tf, write, max_dt, root = args
+    m = material()
+    path = os.path.join(root, 'lflow_dx%g_nu0-%gk' % (dx * 1e3, nu0_factor))
+    shutil.rmtree(path, ignore_errors=True)
+    write_case(path, m, dx, tf, nu0_factor, write, max_dt)
+    foam(path, 'blockMesh')
+    foam(path, 'setFields')
+    foam(path, 'postProcess', '-func', 'writeCellCentres', '-time', '0')
+    start = time.time()
+    foam(path, 'interFoam')
+    wall = time.time() - start
+    rows = extract(path, m, dx)
+    t, lf, area = (list(c) for c in zip(*rows))
+    return dict(dx=dx, nu0=nu0_factor * m['eta_p'] / m['rho'],
+                nu0_factor=nu0_factor, max_dt=max_dt, t=t, l_flow=lf,
+                area=area, area_initial=m['wh'] * m['hf'], wall_s=wall,
+                case=os.path.basename(path))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--dx', type=float, nargs='+', default=[0.005, 0.0025])
+    ap.add_argument('--nu0-factor', type=float, nargs='+', default=[1000.0])
+    ap.add_argument('--tf', type=float, default=10.0)
+    ap.add_argument('--write', type=float, default=0.1)
+    ap.add_argument('--max-dt', type=float, default=2e-3)
+    ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--keep', default=None,
+                    help='write the cases here and keep them')
+    a = ap.parse_args()
+    if shutil.which('interFoam') is None:
+        sys.exit('error: interFoam not found; install it with '
+                 '`bash run.sh setup-openfoam`')
+    root = a.keep or tempfile.mkdtemp(prefix='isph_openfoam_')
+    jobs = [(dx, f, a.tf, a.write, a.max_dt, root)
+            for dx in a.dx for f in a.nu0_factor]
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(a.jobs) as pool:
+        runs = list(pool.map(run_case, jobs))
+    m = material()
+    write_result('openfoam_lflow', dict(
+        runs=runs, material=m, openfoam=version(), solver='interFoam',
+        tf=a.tf))
+    if a.keep is None:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+if __name__ == '__main__':
+    main()
