@@ -27,7 +27,10 @@ class StepSettings:
     force limit 0.25 sqrt(h / |g|) [s] (inf without one); ``dt_visc``: explicit
     viscous limit [s] (inf when implicit); ``dt_max``: the largest time
     step [s]; ``skin``: keep the neighbour lists with this skin (0: no);
-    ``outer``: passes of the viscous solve and the projection per step.
+    ``outer``: passes of the viscous solve and the projection per step;
+    ``picard``: at most this many viscous solves per pass, eta_eff taken
+    again from each solve's velocities, until a solve changes them by
+    less than ``picard_tol`` of the largest speed.
     """
     ppe: object
     viscous: object
@@ -42,6 +45,8 @@ class StepSettings:
     dt_max: float
     skin: float
     outer: int = 1
+    picard: int = 1
+    picard_tol: float = 1e-3
 
 
 class ProjectionSolver(Solver):
@@ -183,9 +188,33 @@ class ProjectionIntegrator(Integrator):
         if st.viscous is None:
             return
         arrays = self._arrays()
+        fluids = [arrays[n] for n in st.fluids]
+        solids = [arrays[n] for n in st.solids]
         with profile_ctx('viscous_solve'):
-            st.viscous.solve([arrays[n] for n in st.fluids],
-                             [arrays[n] for n in st.solids], dt, st.dim)
+            w = st.viscous.solve(fluids, solids, dt, st.dim)
+        passes = 1
+        while passes < st.picard:
+            # eta_eff (and the walls' ghost velocities) from the velocities
+            # just solved for, then the same solve again from u
+            saved = [{k: f.get(k).copy() for k in ('u', 'v', 'w')}
+                     for f in fluids]
+            start = 0
+            for f in fluids:
+                n = f.get_number_of_particles(real=True)
+                f.u[:n], f.v[:n], f.w[:n] = w[start:start + n].T
+                start += n
+            self.compute_accelerations(0, update_nnps=False)
+            for f, old in zip(fluids, saved):
+                for k, v in old.items():
+                    f.get(k)[:] = v
+            with profile_ctx('viscous_solve'):
+                new = st.viscous.solve(fluids, solids, dt, st.dim)
+            passes += 1
+            change = np.abs(new - w).max()
+            w = new
+            if change <= st.picard_tol * max(np.abs(w).max(), 1e-300):
+                break
+        st.viscous.passes.append(passes)
 
     def outer_passes(self):
         return self.settings.outer

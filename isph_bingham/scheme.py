@@ -69,6 +69,17 @@ PARAMETERS = {
                          'pressure acceleration (a Picard iteration of the '
                          'coupled step; experimental, its effect is in '
                          'docs/validation.md)', (1, None, False)),
+    'viscosity_iterations': (int, 1, '-',
+                             'with --viscous-step implicit, at most this many '
+                             'viscous solves per step, eta_eff taken again '
+                             'each time from the velocities of the solve '
+                             'before (a Picard iteration of the viscosity; '
+                             '1: eta_eff lagged from the step\'s start)',
+                             (1, None, False)),
+    'viscosity_tol': (float, 1e-3, '-',
+                      'the Picard iteration of the viscosity stops once a '
+                      'solve changes the velocities by less than this '
+                      'fraction of the largest speed', (0, None, False)),
     'wall_velocity': (str, 'mirror', '-',
                       'no-slip ghost velocity of the solid particles: mirror '
                       '(Adami et al. 2012, the Shepard-averaged fluid '
@@ -309,7 +320,9 @@ class ISPHBinghamScheme(Scheme):
             dt_visc=self.viscous_dt_limit(), dt_max=float(dt_max),
             dt_force=self.body_force_dt_limit(),
             skin=self.nnps_skin if keep_neighbours else 0.0,
-            outer=self.outer_correctors if viscous is not None else 1)
+            outer=self.outer_correctors if viscous is not None else 1,
+            picard=self.viscosity_iterations if viscous is not None else 1,
+            picard_tol=self.viscosity_tol)
 
     def resolved_parameters(self):
         """Every scheme parameter as the run uses it, and the derived

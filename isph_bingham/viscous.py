@@ -32,6 +32,8 @@ class ViscousSystem:
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
         self.stride = int(stride)
         self.history = []
+        # viscous solves per step (the Picard iteration of the viscosity)
+        self.passes = []
         # the velocity components share the matrix: one set-up, and with
         # threads > 1 (an --openmp run) the components solved side by side
         self.pool = None
@@ -41,6 +43,10 @@ class ViscousSystem:
             self.pool = ThreadPoolExecutor(threads)
 
     def solve(self, fluids, solids, dt, dim):
+        """Solve for the fluids' new velocities and leave the viscous
+        acceleration in ``au, av, aw``; returns the solution w, (n, 3),
+        the velocities at the end of the step as far as this solve knows
+        them (with the last pressure acceleration's part)."""
         rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
         ghost = np.concatenate(
             [velocities(s) for s in solids] or [np.zeros((0, 3))])
@@ -61,6 +67,7 @@ class ViscousSystem:
         else:
             its = self._solve_components(rows, cols, vals, diag, ghost, dt,
                                          dim, un, rhs, new)
+        solution = new.copy()
         if self.pressure_load:
             new -= dt * ap
         self.history.append(its)
@@ -69,6 +76,7 @@ class ViscousSystem:
             a = (new[start:start + n] - un[start:start + n]) / dt
             f.au[:n], f.av[:n], f.aw[:n] = a[:, 0], a[:, 1], a[:, 2]
             start += n
+        return solution
 
     def _solve_components(self, rows, cols, vals, diag, ghost, dt, dim, un,
                           rhs, new):
@@ -112,10 +120,15 @@ class ViscousSystem:
         if not self.history:
             return {}
         it = np.array(self.history)
-        return dict(solver=self.solver.name, solves=len(it),
-                    threads=self.threads,
-                    iterations_mean=float(it.mean()),
-                    iterations_max=int(it.max()))
+        out = dict(solver=self.solver.name, solves=len(it),
+                   threads=self.threads,
+                   iterations_mean=float(it.mean()),
+                   iterations_max=int(it.max()))
+        if self.passes:
+            passes = np.array(self.passes)
+            out.update(passes_mean=float(passes.mean()),
+                       passes_max=int(passes.max()))
+        return out
 
 
 def stress_operator(fluids, counts, stride, rows, cols, vals, ghost, dim):

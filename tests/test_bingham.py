@@ -114,6 +114,29 @@ def test_outer_correctors_repeat_the_step_from_the_same_state(tmp_path):
     assert abs(rb['l_flow_last'] - ra['l_flow_last']) < 0.1 * ra['l_flow_last']
 
 
+def test_picard_viscosity_removes_the_lag_of_a_large_step(tmp_path):
+    # start-up of the stiff-plug channel (beta 0.01) over 0.3 s: with
+    # eta_eff lagged from the step's start, dt = 10 ms leaves the centre
+    # line 10 % behind the small-dt run (measured 0.0438 against 0.0488
+    # m/s), the plug's viscosity held one step too long; iterated, 1.2 %
+    # (0.0482). With the iteration disabled (one pass) the first
+    # assertion fails.
+    speeds, passes = {}, {}
+    for name, dt, k in (('lagged', 0.01, 1), ('picard', 0.01, 30),
+                        ('small_dt', 0.001, 30)):
+        out = tmp_path / name
+        run_example('bingham_poiseuille', out, '--beta', 0.01, '--tf', 0.3,
+                    '--timestep', dt, '--viscosity-iterations', k,
+                    '--viscosity-tol', 1e-5, '--no-vtk')
+        r = results(out)
+        speeds[name] = r['u_centre']
+        passes[name] = r['viscous']['passes_mean']
+    ref = speeds['small_dt']
+    assert abs(speeds['picard'] - ref) < 0.03 * ref, speeds
+    assert abs(speeds['lagged'] - ref) > 0.05 * ref, speeds
+    assert passes['lagged'] == 1 and passes['picard'] > 2, passes
+
+
 def test_adaptive_step_keeps_below_the_body_force_limit(tmp_path):
     # a ceiling far above every limit: at rest the CFL limit is infinite,
     # and the first steps are set by 0.25 sqrt(h / g) alone
