@@ -21,6 +21,13 @@ Writes benchmarks/results/small_dt.json and docs/figures/small_dt.png.
 runs the same with `--viscous-operator stress` (the coupled full stress,
 S8c) added to every run, at the dt given, into small_dt_stress.json and
 small_dt_stress.png.
+
+    python benchmarks/small_dt.py --picard K [--lflow-dt ...]
+        [--collapse-dt ...]
+
+runs the same with `--viscosity-iterations K` (eta_eff iterated within
+the step, docs/theory.md) into small_dt_picard.json and
+small_dt_picard.png.
 """
 import argparse
 import glob
@@ -61,11 +68,16 @@ def main():
     ap.add_argument('--lflow-dt', type=float, nargs='+', default=LFLOW_DT)
     ap.add_argument('--collapse-dt', type=float, nargs='+',
                     default=COLLAPSE_DT)
+    ap.add_argument('--picard', type=int, default=1,
+                    help='--viscosity-iterations of every run')
     a = ap.parse_args()
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
     name = 'small_dt' + ('' if a.operator == 'laplacian' else
                          '_' + a.operator)
+    if a.picard > 1:
+        extra += ['--viscosity-iterations', str(a.picard)]
+        name += '_picard'
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
@@ -82,7 +94,8 @@ def main():
                           noise_rms=rms, smoothed_speed=mean,
                           noise_ratio=rms / mean if mean > 0 else None,
                           steps=r['monitor']['steps'],
-                          run_time=r['monitor']['run_time']))
+                          run_time=r['monitor']['run_time'],
+                          viscous_passes=r['viscous'].get('passes_mean')))
     collapse = []
     for dt, args, (r, p) in zip(a.collapse_dt, cargs, run_many(
             'bingham_collapse', cargs, tmp + '/c', a.jobs, check=False)):
@@ -96,7 +109,8 @@ def main():
         collapse.append(row)
     command = ' '.join(['python benchmarks/small_dt.py'] + sys.argv[1:])
     write_result(name, dict(l_flow=lflow, collapse=collapse,
-                            times=list(TIMES), operator=a.operator),
+                            times=list(TIMES), operator=a.operator,
+                            viscosity_iterations=a.picard),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -115,7 +129,8 @@ def main():
     ax[1].set_ylabel('velocity noise / smoothed speed at 3 s')
     ax[1].grid(alpha=0.3)
     fig.suptitle('Default L-flow (tau_y 150 Pa, eta_p 50 Pa s) against the '
-                 'time step, implicit operator %s' % a.operator, fontsize=10)
+                 'time step, implicit operator %s, %d viscosity pass(es)'
+                 % (a.operator, a.picard), fontsize=10)
     fig.tight_layout()
     save_figure(fig, name + '.png')
 
