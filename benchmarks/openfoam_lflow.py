@@ -12,13 +12,14 @@ with rho 1 and nu 1.48e-5, no surface tension). Mesh: three blocks of
 square cells of side dx (the hopper's foot, the hopper above the channel,
 the channel), lined up with the hopper wall and the channel's ceiling.
 Walls: no-slip, `fixedFluxPressure`, zero-gradient alpha (90 degree
-contact angle). The top of the hopper and the channel's ceiling are open
-(`totalPressure` 0): interFoam's air is incompressible, and with a closed
-ceiling the air in the channel could not leave, the concrete filling the
-whole gate at t = 0 (the SPH run has no air and a no-slip ceiling, which
-the material does not reach after the first instants: its depth in the
-channel stays below the ceiling, and the run checks that the concrete's
-area is kept). The regularisation cap nu0 is --nu0-factor times
+contact angle); the ceiling is a wall over the first half of the
+channel, as in the SPH box. The top of the hopper and the second half of
+the ceiling are open (`totalPressure` 0): interFoam's air is
+incompressible, and in a closed channel it could not leave, the concrete
+filling the whole gate at t = 0. An open ceiling near the gate would let
+the material under the hopper's head out through it; the open half is
+where the material stays below the ceiling, and the run records the
+concrete's area to show it is kept. The regularisation cap nu0 is --nu0-factor times
 eta_p / rho (the shared collapse reference's choice; its README there
 shows what nu0 moves). Time: Euler, adaptive with maxCo = maxAlphaCo =
 0.5 up to --max-dt; PIMPLE with the momentum predictor (without it a
@@ -43,6 +44,11 @@ import time
 
 import numpy as np
 from common import scene, write_result
+
+#: the channel's ceiling is a wall from the gate to this fraction of the
+#: channel's length and open beyond it, where the material never reaches
+#: the ceiling: the air the concrete displaces leaves there
+VENT = 0.5
 
 HEADER = """FoamFile
 {
@@ -74,30 +80,38 @@ def cells(length, dx):
 def block_mesh(m, dx):
     """blockMeshDict: hopper foot A, hopper B above it, channel C."""
     wh, hc, hh, L = m['wh'], m['hc'], m['hh'], m['wh'] + m['lc']
+    xv = wh + VENT * m['lc']
+    # 0-2: floor, 3-5: ceiling, 6-7: hopper top, 8-9: floor and ceiling
+    # at the vent's start
     pts = [(0, 0), (wh, 0), (L, 0), (0, hc), (wh, hc), (L, hc), (0, hh),
-           (wh, hh)]
-    dz = dx
+           (wh, hh), (xv, 0), (xv, hc)]
+    n = len(pts)
     verts = ' '.join('(%r %r 0)' % p for p in pts) + ' ' + \
-        ' '.join('(%r %r %r)' % (p[0], p[1], dz) for p in pts)
-    nw, nc, nh, nl = cells(wh, dx), cells(hc, dx), cells(hh - hc, dx), \
-        cells(m['lc'], dx)
+        ' '.join('(%r %r %r)' % (p[0], p[1], dx) for p in pts)
+    nw, nc, nh = cells(wh, dx), cells(hc, dx), cells(hh - hc, dx)
+    n1, n2 = cells(xv - wh, dx), cells(L - xv, dx)
 
     def hexa(a, b, c, d, nx, ny):
         return 'hex (%d %d %d %d %d %d %d %d) (%d %d 1) simpleGrading (1 1 1)' % (
-            a, b, c, d, a + 8, b + 8, c + 8, d + 8, nx, ny)
+            a, b, c, d, a + n, b + n, c + n, d + n, nx, ny)
 
     def face(a, b):            # the side face through points a, b
-        return '(%d %d %d %d)' % (a, a + 8, b + 8, b)
-    walls = [face(0, 3), face(3, 6),          # back wall
-             face(1, 0), face(2, 1),          # floor
-             face(4, 7), face(5, 2)]          # hopper's front wall, end wall
-    atmosphere = [face(7, 6), face(5, 4)]     # hopper top, channel ceiling
-    empty = ['(0 3 4 1)', '(8 9 12 11)', '(3 6 7 4)', '(11 12 15 14)',
-             '(1 4 5 2)', '(9 10 13 12)']
+        return '(%d %d %d %d)' % (a, a + n, b + n, b)
+
+    def flat(a, b, c, d):      # a block's faces at z = 0 and z = dx
+        return '(%d %d %d %d) (%d %d %d %d)' % (a, d, c, b, a + n, b + n,
+                                                c + n, d + n)
+    blocks = [((0, 1, 4, 3), nw, nc), ((3, 4, 7, 6), nw, nh),
+              ((1, 8, 9, 4), n1, nc), ((8, 2, 5, 9), n2, nc)]
+    walls = [face(0, 3), face(3, 6),                  # back wall
+             face(1, 0), face(8, 1), face(2, 8),      # floor
+             face(4, 7), face(5, 2),                  # hopper front, end
+             face(9, 4)]                              # closed ceiling
+    atmosphere = [face(7, 6), face(5, 9)]     # hopper top, the vent
     return (HEADER % ('dictionary', 'blockMeshDict') + """
 convertToMeters 1;
 vertices (%s);
-blocks (%s %s %s);
+blocks (%s);
 edges ();
 boundary
 (
@@ -106,9 +120,9 @@ boundary
     frontAndBack { type empty; faces (%s); }
 );
 mergePatchPairs ();
-""" % (verts, hexa(0, 1, 4, 3, nw, nc), hexa(3, 4, 7, 6, nw, nh),
-       hexa(1, 2, 5, 4, nl, nc), ' '.join(walls), ' '.join(atmosphere),
-       ' '.join(empty)))
+""" % (verts, ' '.join(hexa(*v, nx, ny) for v, nx, ny in blocks),
+       ' '.join(walls), ' '.join(atmosphere),
+       ' '.join(flat(*v) for v, _, _ in blocks)))
 
 
 def fields():
