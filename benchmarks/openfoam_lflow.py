@@ -1,8 +1,12 @@
 """The L-flow in OpenFOAM's interFoam: an independent mesh-based reference.
 
     bash run.sh setup-openfoam        # once: Debian's openfoam package
-    python benchmarks/openfoam_lflow.py [--dx 0.005 0.0025] [--tf 10]
-                                       [--nu0-factor 1000] [--jobs 2]
+    python benchmarks/openfoam_lflow.py [--case DX NU0_FACTOR MAX_DT ...]
+                                       [--tf 10] [--jobs 2]
+
+By default four runs: dx = 5 and 2.5 mm at nu0 = 1000 eta_p / rho and
+maxDeltaT = 2 ms, then at dx = 5 mm nu0 ten times larger (the
+regularisation) and maxDeltaT four times smaller (the time step).
 
 The case is written here from the L-flow scene's own defaults (box,
 fill and material: `isph-bingham run l_flow`), with no SPH code in the
@@ -25,10 +29,13 @@ shows what nu0 moves). Time: Euler, adaptive with maxCo = maxAlphaCo =
 0.5 up to --max-dt; PIMPLE with the momentum predictor (without it a
 viscous slump is far too slow), one outer and three pressure correctors.
 
-The L-flow value is measured as the SPH scene measures it, from the gate:
-along the floor row of cells, the first cell (walking from the back wall)
-whose alpha.water is below 0.5, the front placed linearly between that
-cell's centre and the last one above 0.5. Writes
+The L-flow value is measured from the gate, on the columns of cells: the
+front is where the concrete in a column, sum(alpha) dy, first falls below
+half a cell (dx / 2) walking from the gate, placed linearly between that
+column's centre and the one before. (The floor row alone will not do:
+behind the front it keeps a mixed alpha of 0.5-0.7, air held in the
+no-slip cell, and at dx = 2.5 mm it falls below 0.5 in places far behind
+the front.) Writes
 benchmarks/results/openfoam_lflow.json: for each run its dx, nu0, the
 series (every --write s), the concrete's area, the wall time, and the
 OpenFOAM version.
@@ -40,10 +47,13 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 from common import scene, write_result
+
+#: (dx [m], nu0 / (eta_p / rho), maxDeltaT [s]) of the default runs
+CASES = ((0.005, 1000.0, 2e-3), (0.0025, 1000.0, 2e-3),
+         (0.005, 10000.0, 2e-3), (0.005, 1000.0, 5e-4))
 
 #: the channel's ceiling is a wall from the gate to this fraction of the
 #: channel's length and open beyond it, where the material never reaches
@@ -305,39 +315,47 @@ def read_field(fname):
     return vals
 
 
-def floor_front(x, alpha, x0=0.0):
-    """The front along one row of cells (centres ``x``, sorted), walking
-    from the back wall to the first cell below alpha = 0.5, placed
-    linearly between it and the cell before."""
-    order = np.argsort(x)
-    x, a = x[order], alpha[order]
-    below = np.where(a < 0.5)[0]
+def column_front(C, alpha, dx, x0):
+    """The front of the concrete beyond ``x0`` [m]: walking along the
+    columns of cells from x0, the first whose concrete depth sum(alpha) dy
+    is below dx / 2, placed linearly between it and the column before."""
+    ix = np.floor(C[:, 0] / dx + 1e-6).astype(int)
+    depth = np.bincount(ix, alpha) * dx
+    xc = (np.arange(len(depth)) + 0.5) * dx
+    k0 = int(round(x0 / dx))
+    below = np.where(depth[k0:] < 0.5 * dx)[0]
     if not len(below):
-        return float(x[-1])
-    k = below[0]
-    if k == 0:
+        return float(xc[-1] + 0.5 * dx)
+    k = k0 + below[0]
+    if k == k0:
         return float(x0)
-    return float(x[k - 1] + (a[k - 1] - 0.5) / (a[k - 1] - a[k]) *
-                 (x[k] - x[k - 1]))
+    d0, d1 = depth[k - 1], depth[k]
+    return float(xc[k - 1] + (d0 - 0.5 * dx) / (d0 - d1) * dx)
 
 
 def extract(path, m, dx):
     """(t, L-flow value [m], concrete area [m^2]) at every written time."""
     C = read_field(os.path.join(path, '0', 'C'))
-    floor = np.abs(C[:, 1] - 0.5 * dx) < 1e-6
     times = sorted((d for d in os.listdir(path)
                     if re.fullmatch(r'[0-9.eE+-]+', d) and
                     os.path.exists(os.path.join(path, d, 'alpha.water'))),
                    key=float)
     out = []
     for d in times:
-        a = read_field(os.path.join(path, d, 'alpha.water')) if float(d) > 0 \
-            else None
-        if a is None:
+        if float(d) > 0:
+            a = read_field(os.path.join(path, d, 'alpha.water'))
+        else:            # setFields' box, uniform until the first write
             a = np.where((C[:, 0] < m['wh']) & (C[:, 1] < m['hf']), 1.0, 0.0)
-        front = floor_front(C[floor, 0], a[floor])
-        out.append((float(d), front - m['wh'], float(a.sum() * dx * dx)))
+        out.append((float(d), column_front(C, a, dx, m['wh']) - m['wh'],
+                    float(a.sum() * dx * dx)))
     return out
+
+
+def wall_time(path):
+    """The solver's last ClockTime [s] in log.interFoam."""
+    with open(os.path.join(path, 'log.interFoam')) as f:
+        clock = re.findall(r'ClockTime = (\d+(?:\.\d*)?) s', f.read())
+    return float(clock[-1]) if clock else None
 
 
 def version():
@@ -350,42 +368,48 @@ def version():
 
 
 def run_case(args):
-    dx, nu0_factor, tf, write, max_dt, root = args
+    dx, nu0_factor, tf, write, max_dt, root, reuse = args
     m = material()
-    path = os.path.join(root, 'lflow_dx%g_nu0-%gk' % (dx * 1e3, nu0_factor))
-    shutil.rmtree(path, ignore_errors=True)
-    write_case(path, m, dx, tf, nu0_factor, write, max_dt)
-    foam(path, 'blockMesh')
-    foam(path, 'setFields')
-    foam(path, 'postProcess', '-func', 'writeCellCentres', '-time', '0')
-    start = time.time()
-    foam(path, 'interFoam')
-    wall = time.time() - start
+    path = os.path.join(root, 'lflow_dx%g_nu0-%gk_dt%g' % (
+        dx * 1e3, nu0_factor, max_dt * 1e3))
+    if not reuse:
+        shutil.rmtree(path, ignore_errors=True)
+        write_case(path, m, dx, tf, nu0_factor, write, max_dt)
+        foam(path, 'blockMesh')
+        foam(path, 'setFields')
+        foam(path, 'postProcess', '-func', 'writeCellCentres', '-time', '0')
+        foam(path, 'interFoam')
     rows = extract(path, m, dx)
     t, lf, area = (list(c) for c in zip(*rows))
     return dict(dx=dx, nu0=nu0_factor * m['eta_p'] / m['rho'],
                 nu0_factor=nu0_factor, max_dt=max_dt, t=t, l_flow=lf,
-                area=area, area_initial=m['wh'] * m['hf'], wall_s=wall,
-                case=os.path.basename(path))
+                area=area, area_initial=m['wh'] * m['hf'],
+                wall_s=wall_time(path), case=os.path.basename(path))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--dx', type=float, nargs='+', default=[0.005, 0.0025])
-    ap.add_argument('--nu0-factor', type=float, nargs='+', default=[1000.0])
+    ap.add_argument('--case', type=float, nargs=3, action='append',
+                    metavar=('DX', 'NU0_FACTOR', 'MAX_DT'),
+                    help='one run: cell size [m], nu0 over eta_p / rho, '
+                    'maxDeltaT [s] (repeat for more)')
     ap.add_argument('--tf', type=float, default=10.0)
     ap.add_argument('--write', type=float, default=0.1)
-    ap.add_argument('--max-dt', type=float, default=2e-3)
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--keep', default=None,
                     help='write the cases here and keep them')
+    ap.add_argument('--reuse', action='store_true',
+                    help='read the finished cases in --keep again instead '
+                    'of running them')
     a = ap.parse_args()
-    if shutil.which('interFoam') is None:
+    if a.reuse and not a.keep:
+        sys.exit('error: --reuse reads the cases of --keep DIR')
+    if shutil.which('interFoam') is None and not a.reuse:
         sys.exit('error: interFoam not found; install it with '
                  '`bash run.sh setup-openfoam`')
     root = a.keep or tempfile.mkdtemp(prefix='isph_openfoam_')
-    jobs = [(dx, f, a.tf, a.write, a.max_dt, root)
-            for dx in a.dx for f in a.nu0_factor]
+    cases = a.case or CASES
+    jobs = [(dx, f, a.tf, a.write, dt, root, a.reuse) for dx, f, dt in cases]
     from concurrent.futures import ThreadPoolExecutor
     with ThreadPoolExecutor(a.jobs) as pool:
         runs = list(pool.map(run_case, jobs))
