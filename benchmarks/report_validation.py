@@ -685,28 +685,55 @@ def small_dt(out):
     small_dt_tables(d, out)
     out.append('![small dt](figures/small_dt.png)\n')
     out.append(prov(d, 'python benchmarks/small_dt.py') + '\n')
-    d = read_result('small_dt_stress')
-    if not d:
-        return
-    out.append('### The same with the coupled full stress\n')
-    out.append('`python benchmarks/small_dt.py --operator stress`: every run '
-               'with `--viscous-operator stress` (S8c), at the dt listed.\n')
-    base = {r['dt']: r for r in read_result('small_dt')['l_flow']}
+    base = {r['dt']: r for r in d['l_flow']}
+    for name, title, flag, what, conclusion in SMALL_DT_VARIANTS:
+        v = read_result(name)
+        if v:
+            small_dt_variant(out, v, base, name, title, flag, what,
+                             conclusion)
+
+
+#: the small_dt runs repeated with one option added: (result, title, the
+#: benchmark's flag, what it adds to every run, what the comparison shows)
+SMALL_DT_VARIANTS = (
+    ('small_dt_stress', 'The same with the coupled full stress',
+     '--operator stress', '`--viscous-operator stress` (S8c)',
+     'The full stress moves the front by about as much as a fourfold '
+     'change of dt does, and leaves the dt dependence in place.'),
+    ('small_dt_picard', 'The same with the viscosity iterated within the '
+     'step', '--picard %(viscosity_iterations)d',
+     '`--viscosity-iterations %(viscosity_iterations)d` (eta_eff taken '
+     'again from each viscous solve\'s velocities, docs/theory.md)',
+     'Iterating the viscosity moves the front by a few mm and leaves the '
+     'dt dependence in place: the lag of eta_eff is not its cause.'),
+)
+
+
+def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
+    """A small_dt result with one option added, against the default runs
+    at the same dt."""
+    flag, what = flag % d, what % d
+    out.append('### %s\n' % title)
+    out.append('`python benchmarks/small_dt.py %s`: every run with %s, at '
+               'the dt listed.\n' % (flag, what))
     last = str(d['times'][-1])
     pairs = [(r['dt'], r['l_flow_at'][last], base[r['dt']]['l_flow_at'][last])
              for r in d['l_flow'] if r['dt'] in base]
     small_dt_tables(d, out)
+    passes = [r.get('viscous_passes') for r in d['l_flow']]
+    if any(p and p > 1 for p in passes):
+        out.append('Viscous solves per step: %s.\n' % ', '.join(
+            '%.1f at dt %g s' % (p, r['dt'])
+            for p, r in zip(passes, d['l_flow'])))
     if pairs:
-        out.append('Against the default operator at the same dt, at %s s: '
-                   '%s. The full stress moves the front by about as much as '
-                   'a fourfold change of dt does, and leaves the dt '
-                   'dependence in place.\n' % (last, '; '.join(
+        out.append('Against the default runs at the same dt, at %s s: %s.%s\n'
+                   % (last, '; '.join(
                        '%g s: %.0f against %.0f mm (%+.0f mm)'
                        % (dt, 1000 * a, 1000 * b, 1000 * (a - b))
-                       for dt, a, b in pairs)))
-    out.append('![small dt, full stress](figures/small_dt_stress.png)\n')
-    out.append(prov(d, 'python benchmarks/small_dt.py --operator stress') +
-               '\n')
+                       for dt, a, b in pairs),
+                      ' ' + conclusion if conclusion else ''))
+    out.append('![%s](figures/%s.png)\n' % (title, name))
+    out.append(prov(d, 'python benchmarks/small_dt.py ' + flag) + '\n')
 
 
 def small_dt_tables(d, out):
@@ -744,6 +771,83 @@ def small_dt_tables(d, out):
                    1000 * z[0], 1000 * z[-1], 1000 * steps[-1],
                    'runs at every dt' if not failed else 'fails at dt = ' +
                    ', '.join('%g s' % x for x in failed)))
+
+
+def openfoam_lflow(out):
+    d = section(out, 'openfoam_lflow', 'L-flow against OpenFOAM\'s interFoam',
+                'openfoam_lflow.py')
+    if not d:
+        return
+    m = d['material']
+    out.append('`python benchmarks/openfoam_lflow.py` (OpenFOAM %s, installed '
+               'by `bash run.sh setup-openfoam`): the L-flow box and material '
+               'of the scene\'s defaults (tau_y %g Pa, eta_p %g Pa s, rho %g '
+               'kg/m^3) in %s, a 2D volume-of-fluid run with air above, '
+               'Herschel-Bulkley n = 1 capped at nu0, square cells of side '
+               'dx, no-slip walls, the channel\'s ceiling a wall over its '
+               'first half and open beyond (the air leaves there). The '
+               'front is read along the floor row of cells, where alpha '
+               'falls below 0.5, from the gate, in mm. The area column is '
+               'the smallest concrete area over the run, over the initial '
+               'one.\n' % (d['openfoam'], m['tau_y'], m['eta_p'], m['rho'],
+                            d['solver']))
+    times = (1.0, 2.0, 3.0, 5.0, 10.0)
+    times = [t for t in times if t <= d['tf'] + 1e-9]
+    head = ' | '.join('t = %g s' % t for t in times)
+    out.append('| run | dx [mm] | nu0 / (eta_p / rho) | %s | area kept | '
+               'wall time [s] |' % head)
+    out.append('|---|---|---|%s---|---|' % ('---|' * len(times)))
+    runs = sorted(d['runs'], key=lambda r: -r['dx'])
+    for r in runs:
+        at = [np.interp(t, r['t'], r['l_flow']) for t in times]
+        out.append('| interFoam | %g | %g | %s | %.4f | %.0f |' % (
+            1000 * r['dx'], r['nu0_factor'],
+            ' | '.join('%.0f' % (1000 * z) for z in at),
+            min(r['area']) / r['area_initial'], r['wall_s']))
+    ours = our_lflow_by_dt()
+    for dt in sorted(ours, reverse=True):
+        out.append('| ours, dt ceiling %g s | default | - | %s | - | - |' % (
+            dt, ' | '.join(
+                '%.0f' % (1000 * ours[dt][str(t)]) if str(t) in ours[dt]
+                else '-' for t in times)))
+    out.append('')
+    fine = min(runs, key=lambda r: (r['dx'], r['nu0_factor']))
+    same = [r for r in runs if r['nu0_factor'] == fine['nu0_factor']]
+    if len(same) > 1:
+        coarse = same[0]
+        out.append('interFoam between dx = %g and %g mm: %s.' % (
+            1000 * coarse['dx'], 1000 * fine['dx'], ', '.join(
+                '%+.1f %% at %g s' % (100 * (np.interp(t, fine['t'],
+                                                       fine['l_flow']) /
+                                             np.interp(t, coarse['t'],
+                                                       coarse['l_flow']) - 1),
+                                      t) for t in times)))
+    for t in times:
+        ref = np.interp(t, fine['t'], fine['l_flow'])
+        row = [(dt, v[str(t)]) for dt, v in sorted(ours.items())
+               if str(t) in v]
+        if row:
+            out.append('At %g s, ours against interFoam at dx = %g mm: %s.'
+                       % (t, 1000 * fine['dx'], ', '.join(
+                           '%+.1f %% (dt %g s)' % (100 * (z / ref - 1), dt)
+                           for dt, z in row)))
+    out.append('')
+    out.append(prov(d, 'python benchmarks/openfoam_lflow.py') + ' Ours: ' +
+               prov(read_result('small_dt'), 'python benchmarks/small_dt.py')
+               + ' ' + prov(read_result('lflow_dt_relax'),
+                            'python benchmarks/lflow_dt_relax.py') + '\n')
+
+
+def our_lflow_by_dt():
+    """{dt ceiling: {str(t): L-flow value}} of the default L-flow
+    (small_dt to 3 s, lflow_dt_relax's per-step rows to 10 s)."""
+    out = {}
+    for r in (read_result('small_dt') or {}).get('l_flow', []):
+        out.setdefault(round(r['dt'], 7), {}).update(r['l_flow_at'])
+    for r in (read_result('lflow_dt_relax') or {}).get('rows', []):
+        if r['relaxation'].startswith('per step'):
+            out.setdefault(round(r['dt_max'], 7), {}).update(r['l_flow_at'])
+    return out
 
 
 def outer(out):
@@ -1372,7 +1476,8 @@ def build():
     for part in (tank, rest_state, dam_break, operators, poiseuille,
                  poiseuille_operators, collapse,
                  collapse_references, l_flow,
-                 l_flow_converged, dt_relax, small_dt, outer, tau_sweep, materials,
+                 l_flow_converged, dt_relax, small_dt, openfoam_lflow, outer,
+                 tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, faults):
         part(out)
