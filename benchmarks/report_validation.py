@@ -706,6 +706,9 @@ SMALL_DT_VARIANTS = (
      'again from each viscous solve\'s velocities, docs/theory.md)',
      'Iterating the viscosity moves the front by a few mm and leaves the '
      'dt dependence in place: the lag of eta_eff is not its cause.'),
+    ('small_dt_tau0', 'The Newtonian control: no yield stress',
+     '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
+     'same box)', None),
 )
 
 
@@ -725,7 +728,17 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
         out.append('Viscous solves per step: %s.\n' % ', '.join(
             '%.1f at dt %g s' % (p, r['dt'])
             for p, r in zip(passes, d['l_flow'])))
-    if pairs:
+    if d.get('tau_y') is not None:
+        # another material: compare the spread over dt, not the values
+        z = [r['l_flow_at'][last] for r in d['l_flow']]
+        zb = [base[r['dt']]['l_flow_at'][last] for r in d['l_flow']
+              if r['dt'] in base]
+        out.append('From dt = %g to %g s the value at %s s changes by %+.1f '
+                   '%% here, and by %+.1f %% with the default material over '
+                   'the same steps.\n' % (
+                       d['l_flow'][0]['dt'], d['l_flow'][-1]['dt'], last,
+                       100 * (z[-1] / z[0] - 1), 100 * (zb[-1] / zb[0] - 1)))
+    elif pairs:
         out.append('Against the default runs at the same dt, at %s s: %s.%s\n'
                    % (last, '; '.join(
                        '%g s: %.0f against %.0f mm (%+.0f mm)'
@@ -748,9 +761,10 @@ def small_dt_tables(d, out):
             r['dt'], ' | '.join('%.0f' % (1000 * r['l_flow_at'][str(t)])
                                 for t in d['times']),
             r['noise_ratio'], r['steps'], r['run_time']))
-    out.append('\n| collapse dt ceiling [s] | runout [m] | error against '
-               'lubrication | run |')
-    out.append('|---|---|---|---|')
+    if d['collapse']:
+        out.append('\n| collapse dt ceiling [s] | runout [m] | error against '
+                   'lubrication | run |')
+        out.append('|---|---|---|---|')
     for r in d['collapse']:
         if r['returncode'] == 0:
             out.append('| %g | %.3f | %s | to t = %.3g s |' % (
@@ -762,15 +776,16 @@ def small_dt_tables(d, out):
     z = [r['l_flow_at'][last] for r in d['l_flow']]      # dt falling
     steps = [a - b for a, b in zip(z[:-1], z[1:])]
     failed = [r['dt'] for r in d['collapse'] if r['returncode'] != 0]
+    collapse = '' if not d['collapse'] else ' The collapse %s.' % (
+        'runs at every dt' if not failed else 'fails at dt = ' +
+        ', '.join('%g s' % x for x in failed))
     out.append('\nAt %s s the L-flow value %s as dt falls from %g to %g s '
                '(%.0f to %.0f mm; the last halving-or-more moves it by %.0f '
-               'mm). The collapse %s.\n' % (
+               'mm).%s\n' % (
                    last, 'falls at every step' if all(x > 0 for x in steps)
                    else 'does not change monotonically',
                    d['l_flow'][0]['dt'], d['l_flow'][-1]['dt'],
-                   1000 * z[0], 1000 * z[-1], 1000 * steps[-1],
-                   'runs at every dt' if not failed else 'fails at dt = ' +
-                   ', '.join('%g s' % x for x in failed)))
+                   1000 * z[0], 1000 * z[-1], 1000 * steps[-1], collapse))
 
 
 def openfoam_lflow(out):

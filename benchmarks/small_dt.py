@@ -4,7 +4,7 @@ answer converge as dt shrinks, and does the step stay stable?
     python benchmarks/small_dt.py [--jobs 2]
 
 - `isph-bingham run l_flow --timestep DT --tf 3 --no-until-stop --no-vtk`
-  at DT = 2, 1, 0.5, 0.25 and 0.1 ms (the ceiling of the adaptive step;
+  at DT = 2.1, 2, 1.9, 1, 0.5, 0.25 and 0.1 ms (the ceiling of the adaptive step;
   the CFL limit is above it here): the L-flow value at 1, 2 and 3 s and
   the velocity noise at 3 s, the RMS of each particle's velocity minus
   the mean over its neighbours within 2h, over the mean of that smoothed
@@ -27,7 +27,12 @@ small_dt_stress.png.
 
 runs the same with `--viscosity-iterations K` (eta_eff iterated within
 the step, docs/theory.md) into small_dt_picard.json and
-small_dt_picard.png.
+small_dt_picard.png, and
+
+    python benchmarks/small_dt.py --tau-y 0 [--lflow-dt ...]
+
+the L-flow runs alone with that yield stress (0: a Newtonian fluid of
+viscosity eta_p, the control) into small_dt_tau0.json.
 """
 import argparse
 import glob
@@ -36,10 +41,12 @@ import sys
 import tempfile
 
 import numpy as np
-from common import (failure, l_flow_at, run_many, save_figure, scene_command,
-                    write_result)
+from common import (failure, l_flow_at, run_many, save_figure, scene,
+                    scene_command, write_result)
 
-LFLOW_DT = (2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4)
+#: 2.1 and 1.9 ms beside 2 ms: how far neighbouring steps scatter, against
+#: the trend over the decades below
+LFLOW_DT = (2.1e-3, 2e-3, 1.9e-3, 1e-3, 5e-4, 2.5e-4, 1e-4)
 COLLAPSE_DT = (1e-3, 2.5e-4, 1.25e-4)
 TIMES = (1.0, 2.0, 3.0)
 
@@ -70,6 +77,9 @@ def main():
                     default=COLLAPSE_DT)
     ap.add_argument('--picard', type=int, default=1,
                     help='--viscosity-iterations of every run')
+    ap.add_argument('--tau-y', type=float, default=None,
+                    help='--tau-y of every L-flow run (0: the Newtonian '
+                    'control; no collapse runs then)')
     a = ap.parse_args()
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
@@ -78,6 +88,10 @@ def main():
     if a.picard > 1:
         extra += ['--viscosity-iterations', str(a.picard)]
         name += '_picard'
+    if a.tau_y is not None:
+        extra += ['--tau-y', repr(a.tau_y)]
+        name += '_tau%g' % a.tau_y
+        a.collapse_dt = []
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
@@ -110,7 +124,7 @@ def main():
     command = ' '.join(['python benchmarks/small_dt.py'] + sys.argv[1:])
     write_result(name, dict(l_flow=lflow, collapse=collapse,
                             times=list(TIMES), operator=a.operator,
-                            viscosity_iterations=a.picard),
+                            viscosity_iterations=a.picard, tau_y=a.tau_y),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -128,9 +142,11 @@ def main():
     ax[1].set_xlabel('dt ceiling [s]')
     ax[1].set_ylabel('velocity noise / smoothed speed at 3 s')
     ax[1].grid(alpha=0.3)
-    fig.suptitle('Default L-flow (tau_y 150 Pa, eta_p 50 Pa s) against the '
-                 'time step, implicit operator %s, %d viscosity pass(es)'
-                 % (a.operator, a.picard), fontsize=10)
+    lf = scene('l_flow').scheme
+    fig.suptitle('L-flow (tau_y %g Pa, eta_p %g Pa s) against the time step, '
+                 'implicit operator %s, %d viscosity pass(es)'
+                 % (lf.tau_y if a.tau_y is None else a.tau_y, lf.eta_p,
+                    a.operator, a.picard), fontsize=10)
     fig.tight_layout()
     save_figure(fig, name + '.png')
 
