@@ -800,43 +800,59 @@ def openfoam_lflow(out):
                'kg/m^3) in %s, a 2D volume-of-fluid run with air above, '
                'Herschel-Bulkley n = 1 capped at nu0, square cells of side '
                'dx, no-slip walls, the channel\'s ceiling a wall over its '
-               'first half and open beyond (the air leaves there). The '
-               'front is read along the floor row of cells, where alpha '
-               'falls below 0.5, from the gate, in mm. The area column is '
+               'first half and open beyond (the air leaves there), an '
+               'adaptive step (maxCo 0.5) up to maxDeltaT. The front is '
+               'where the concrete in a column of cells first falls below '
+               'half a cell walking from the gate, in mm. The area column is '
                'the smallest concrete area over the run, over the initial '
-               'one.\n' % (d['openfoam'], m['tau_y'], m['eta_p'], m['rho'],
-                            d['solver']))
+               'one. Ours: the default L-flow at each dt ceiling.\n'
+               % (d['openfoam'], m['tau_y'], m['eta_p'], m['rho'],
+                  d['solver']))
     times = (1.0, 2.0, 3.0, 5.0, 10.0)
     times = [t for t in times if t <= d['tf'] + 1e-9]
     head = ' | '.join('t = %g s' % t for t in times)
-    out.append('| run | dx [mm] | nu0 / (eta_p / rho) | %s | area kept | '
-               'wall time [s] |' % head)
-    out.append('|---|---|---|%s---|---|' % ('---|' * len(times)))
-    runs = sorted(d['runs'], key=lambda r: -r['dx'])
+    out.append('| run | dx [mm] | nu0 / (eta_p / rho) | dt [s] | %s | '
+               'area kept | wall time [s] |' % head)
+    out.append('|---|---|---|---|%s---|---|' % ('---|' * len(times)))
+    runs = d['runs']
     for r in runs:
         at = [np.interp(t, r['t'], r['l_flow']) for t in times]
-        out.append('| interFoam | %g | %g | %s | %.4f | %.0f |' % (
-            1000 * r['dx'], r['nu0_factor'],
+        out.append('| interFoam | %g | %g | up to %g | %s | %.4f | %.0f |' % (
+            1000 * r['dx'], r['nu0_factor'], r['max_dt'],
             ' | '.join('%.0f' % (1000 * z) for z in at),
             min(r['area']) / r['area_initial'], r['wall_s']))
     ours = our_lflow_by_dt()
     for dt in sorted(ours, reverse=True):
-        out.append('| ours, dt ceiling %g s | default | - | %s | - | - |' % (
+        out.append('| ours | default | - | up to %g | %s | - | - |' % (
             dt, ' | '.join(
                 '%.0f' % (1000 * ours[dt][str(t)]) if str(t) in ours[dt]
                 else '-' for t in times)))
     out.append('')
-    fine = min(runs, key=lambda r: (r['dx'], r['nu0_factor']))
-    same = [r for r in runs if r['nu0_factor'] == fine['nu0_factor']]
-    if len(same) > 1:
-        coarse = same[0]
-        out.append('interFoam between dx = %g and %g mm: %s.' % (
-            1000 * coarse['dx'], 1000 * fine['dx'], ', '.join(
-                '%+.1f %% at %g s' % (100 * (np.interp(t, fine['t'],
-                                                       fine['l_flow']) /
-                                             np.interp(t, coarse['t'],
-                                                       coarse['l_flow']) - 1),
+    # each interFoam run against the first, changing one setting
+    base = runs[0]
+    for r in runs[1:]:
+        changed = [(k, label) for k, label in (
+            ('dx', 'dx'), ('nu0_factor', 'nu0'), ('max_dt', 'maxDeltaT'))
+            if r[k] != base[k]]
+        out.append('interFoam with %s: %s.' % (', '.join(
+            '%s %g instead of %g' % (label, r[k], base[k])
+            for k, label in changed), ', '.join(
+                '%+.1f %% at %g s' % (100 * (np.interp(t, r['t'], r['l_flow'])
+                                             / np.interp(t, base['t'],
+                                                         base['l_flow']) - 1),
                                       t) for t in times)))
+    default = ours.get(0.002, {})
+    spans = []
+    for t in times:
+        zs = [np.interp(t, r['t'], r['l_flow']) for r in runs]
+        z = default.get(str(t))
+        where = '' if z is None else ', ours at the 2 ms ceiling %.0f (%s)' % (
+            1000 * z, 'inside' if min(zs) <= z <= max(zs) else
+            'below' if z < min(zs) else 'above')
+        spans.append('%g s: %.0f-%.0f%s' % (t, 1000 * min(zs),
+                                            1000 * max(zs), where))
+    out.append('The interFoam runs span, in mm, at %s.' % '; '.join(spans))
+    fine = min(runs, key=lambda r: (r['dx'], -r['max_dt'], r['nu0_factor']))
     for t in times:
         ref = np.interp(t, fine['t'], fine['l_flow'])
         row = [(dt, v[str(t)]) for dt, v in sorted(ours.items())
