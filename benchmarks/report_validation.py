@@ -705,7 +705,10 @@ SMALL_DT_VARIANTS = (
      '`--viscosity-iterations %(viscosity_iterations)d` (eta_eff taken '
      'again from each viscous solve\'s velocities, docs/theory.md)',
      'Iterating the viscosity moves the front by a few mm and leaves the '
-     'dt dependence in place: the lag of eta_eff is not its cause.'),
+     'dt dependence in place. Near the yield stress the iteration '
+     'contracts slowly (docs/theory.md): where the mean number of solves '
+     'is close to the cap, most steps ended at the cap, not at the '
+     'tolerance, so this bounds what a partial iteration does.'),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
