@@ -7,6 +7,8 @@
 By default four runs: dx = 5 and 2.5 mm at nu0 = 1000 eta_p / rho and
 maxDeltaT = 2 ms, then at dx = 5 mm nu0 ten times larger (the
 regularisation) and maxDeltaT four times smaller (the time step).
+`--tau-y 0` runs the cases with no yield stress (the Newtonian control,
+nu = eta_p / rho) into openfoam_lflow_tau0.json.
 
 The case is written here from the L-flow scene's own defaults (box,
 fill and material: `isph-bingham run l_flow`), with no SPH code in the
@@ -70,13 +72,15 @@ HEADER = """FoamFile
 """
 
 
-def material():
-    """Box and material of the L-flow scene's defaults."""
+def material(tau_y=None):
+    """Box and material of the L-flow scene's defaults (``tau_y``: another
+    yield stress [Pa], 0 for the Newtonian control)."""
     app = scene('l_flow')
     o = app.options
     return dict(wh=o.hopper_width, hh=o.hopper_height, hf=o.fill_height,
                 hc=o.channel_height, lc=o.channel_length,
-                rho=app.scheme.rho0, tau_y=app.scheme.tau_y,
+                rho=app.scheme.rho0,
+                tau_y=app.scheme.tau_y if tau_y is None else tau_y,
                 eta_p=app.scheme.eta_p, g=app.g)
 
 
@@ -368,10 +372,11 @@ def version():
 
 
 def run_case(args):
-    dx, nu0_factor, tf, write, max_dt, root, reuse = args
-    m = material()
-    path = os.path.join(root, 'lflow_dx%g_nu0-%gk_dt%g' % (
-        dx * 1e3, nu0_factor, max_dt * 1e3))
+    dx, nu0_factor, tf, write, max_dt, root, reuse, tau_y = args
+    m = material(tau_y)
+    path = os.path.join(root, 'lflow_dx%g_nu0-%gk_dt%g%s' % (
+        dx * 1e3, nu0_factor, max_dt * 1e3,
+        '' if tau_y is None else '_tau%g' % tau_y))
     if not reuse:
         shutil.rmtree(path, ignore_errors=True)
         write_case(path, m, dx, tf, nu0_factor, write, max_dt)
@@ -393,6 +398,9 @@ def main():
                     metavar=('DX', 'NU0_FACTOR', 'MAX_DT'),
                     help='one run: cell size [m], nu0 over eta_p / rho, '
                     'maxDeltaT [s] (repeat for more)')
+    ap.add_argument('--tau-y', type=float, default=None,
+                    help='another yield stress [Pa] for every case (0: the '
+                    'Newtonian control), into openfoam_lflow_tauT.json')
     ap.add_argument('--tf', type=float, default=10.0)
     ap.add_argument('--write', type=float, default=0.1)
     ap.add_argument('--jobs', type=int, default=2)
@@ -409,12 +417,14 @@ def main():
                  '`bash run.sh setup-openfoam`')
     root = a.keep or tempfile.mkdtemp(prefix='isph_openfoam_')
     cases = a.case or CASES
-    jobs = [(dx, f, a.tf, a.write, dt, root, a.reuse) for dx, f, dt in cases]
+    jobs = [(dx, f, a.tf, a.write, dt, root, a.reuse, a.tau_y)
+            for dx, f, dt in cases]
     from concurrent.futures import ThreadPoolExecutor
     with ThreadPoolExecutor(a.jobs) as pool:
         runs = list(pool.map(run_case, jobs))
-    m = material()
-    write_result('openfoam_lflow', dict(
+    m = material(a.tau_y)
+    name = 'openfoam_lflow' + ('' if a.tau_y is None else '_tau%g' % a.tau_y)
+    write_result(name, dict(
         runs=runs, material=m, openfoam=version(), solver='interFoam',
         tf=a.tf))
     if a.keep is None:
