@@ -811,39 +811,10 @@ def openfoam_lflow(out):
                'one. Ours: the default L-flow at each dt ceiling.\n'
                % (d['openfoam'], m['tau_y'], m['eta_p'], m['rho'],
                   d['solver']))
-    times = (1.0, 2.0, 3.0, 5.0, 10.0)
-    times = [t for t in times if t <= d['tf'] + 1e-9]
-    head = ' | '.join('t = %g s' % t for t in times)
-    out.append('| run | dx [mm] | nu0 / (eta_p / rho) | dt [s] | %s | '
-               'area kept | wall time [s] |' % head)
-    out.append('|---|---|---|---|%s---|---|' % ('---|' * len(times)))
+    times = [t for t in (1.0, 2.0, 3.0, 5.0, 10.0) if t <= d['tf'] + 1e-9]
     runs = d['runs']
-    for r in runs:
-        at = [np.interp(t, r['t'], r['l_flow']) for t in times]
-        out.append('| interFoam | %g | %g | up to %g | %s | %.4f | %.0f |' % (
-            1000 * r['dx'], r['nu0_factor'], r['max_dt'],
-            ' | '.join('%.0f' % (1000 * z) for z in at),
-            min(r['area']) / r['area_initial'], r['wall_s']))
     ours = our_lflow_by_dt()
-    for dt in sorted(ours, reverse=True):
-        out.append('| ours | default | - | up to %g | %s | - | - |' % (
-            dt, ' | '.join(
-                '%.0f' % (1000 * ours[dt][str(t)]) if str(t) in ours[dt]
-                else '-' for t in times)))
-    out.append('')
-    # each interFoam run against the first, changing one setting
-    base = runs[0]
-    for r in runs[1:]:
-        changed = [(k, label) for k, label in (
-            ('dx', 'dx'), ('nu0_factor', 'nu0'), ('max_dt', 'maxDeltaT'))
-            if r[k] != base[k]]
-        out.append('interFoam with %s: %s.' % (', '.join(
-            '%s %g instead of %g' % (label, r[k], base[k])
-            for k, label in changed), ', '.join(
-                '%+.1f %% at %g s' % (100 * (np.interp(t, r['t'], r['l_flow'])
-                                             / np.interp(t, base['t'],
-                                                         base['l_flow']) - 1),
-                                      t) for t in times)))
+    openfoam_table(out, runs, ours, times)
     default = ours.get(0.002, {})
     spans = []
     for t in times:
@@ -870,6 +841,58 @@ def openfoam_lflow(out):
                prov(read_result('small_dt'), 'python benchmarks/small_dt.py')
                + ' ' + prov(read_result('lflow_dt_relax'),
                             'python benchmarks/lflow_dt_relax.py') + '\n')
+    control(out)
+
+
+def control(out):
+    """The Newtonian control in both codes, if it was run."""
+    d = read_result('openfoam_lflow_tau0')
+    o = read_result('small_dt_tau0')
+    if not d or not o:
+        return
+    out.append('### The Newtonian control in both codes\n')
+    out.append('`python benchmarks/openfoam_lflow.py --tau-y 0` and '
+               '`python benchmarks/small_dt.py --tau-y 0`: the same box with '
+               'no yield stress (a Newtonian fluid of viscosity eta_p).\n')
+    times = [t for t in (1.0, 2.0, 3.0, 5.0, 10.0) if t <= d['tf'] + 1e-9]
+    ours = {round(r['dt'], 7): r['l_flow_at'] for r in o['l_flow']}
+    openfoam_table(out, d['runs'], ours, times)
+    out.append('')
+    out.append(prov(d, 'python benchmarks/openfoam_lflow.py --tau-y 0') +
+               '\n')
+
+
+def openfoam_table(out, runs, ours, times):
+    """The interFoam runs and ours ({dt: {str(t): value}}) at ``times``,
+    and each interFoam run against the first, changing one setting."""
+    head = ' | '.join('t = %g s' % t for t in times)
+    out.append('| run | dx [mm] | nu0 / (eta_p / rho) | dt [s] | %s | '
+               'area kept | wall time [s] |' % head)
+    out.append('|---|---|---|---|%s---|---|' % ('---|' * len(times)))
+    for r in runs:
+        at = [np.interp(t, r['t'], r['l_flow']) for t in times]
+        out.append('| interFoam | %g | %g | up to %g | %s | %.4f | %.0f |' % (
+            1000 * r['dx'], r['nu0_factor'], r['max_dt'],
+            ' | '.join('%.0f' % (1000 * z) for z in at),
+            min(r['area']) / r['area_initial'], r['wall_s']))
+    for dt in sorted(ours, reverse=True):
+        out.append('| ours | default | - | up to %g | %s | - | - |' % (
+            dt, ' | '.join(
+                '%.0f' % (1000 * ours[dt][str(t)]) if str(t) in ours[dt]
+                else '-' for t in times)))
+    out.append('')
+    base = runs[0]
+    for r in runs[1:]:
+        changed = [(k, label) for k, label in (
+            ('dx', 'dx'), ('nu0_factor', 'nu0'), ('max_dt', 'maxDeltaT'))
+            if r[k] != base[k]]
+        out.append('interFoam with %s: %s.' % (', '.join(
+            '%s %g instead of %g' % (label, r[k], base[k])
+            for k, label in changed), ', '.join(
+                '%+.1f %% at %g s' % (100 * (np.interp(t, r['t'], r['l_flow'])
+                                             / np.interp(t, base['t'],
+                                                         base['l_flow']) - 1),
+                                      t) for t in times)))
 
 
 def our_lflow_by_dt():
