@@ -857,6 +857,30 @@ def control(out):
     times = [t for t in (1.0, 2.0, 3.0, 5.0, 10.0) if t <= d['tf'] + 1e-9]
     ours = {round(r['dt'], 7): r['l_flow_at'] for r in o['l_flow']}
     openfoam_table(out, d['runs'], ours, times)
+    # the same fourfold cut of the largest step in both codes, with and
+    # without the yield stress, at the last time of the control
+    t = times[-1]
+
+    def cut(runs, a, b):
+        z = {r['max_dt']: np.interp(t, r['t'], r['l_flow']) for r in runs
+             if r['dx'] == runs[0]['dx'] and
+             r['nu0_factor'] == runs[0]['nu0_factor']}
+        return z[b] / z[a] - 1 if a in z and b in z else None
+    bingham = read_result('openfoam_lflow')
+    base = {round(r['dt'], 7): r['l_flow_at'] for r in
+            read_result('small_dt')['l_flow']}
+    changes = [cut(d['runs'], 2e-3, 5e-4),
+               cut(bingham['runs'], 2e-3, 5e-4) if bingham else None]
+    ours_changes = [ours[5e-4][str(t)] / ours[2e-3][str(t)] - 1
+                    if 5e-4 in ours and 2e-3 in ours else None,
+                    base[5e-4][str(t)] / base[2e-3][str(t)] - 1
+                    if 5e-4 in base and 2e-3 in base else None]
+    if None not in changes + ours_changes:
+        out.append('\nFrom a 2 ms to a 0.5 ms largest step, at %g s: interFoam '
+                   '%+.1f %% without the yield stress and %+.1f %% with it; '
+                   'ours %+.1f %% and %+.1f %%.' % (
+                       t, 100 * changes[0], 100 * changes[1],
+                       100 * ours_changes[0], 100 * ours_changes[1]))
     out.append('')
     out.append(prov(d, 'python benchmarks/openfoam_lflow.py --tau-y 0') +
                '\n')
