@@ -304,8 +304,7 @@ def read_field(fname):
     m = re.search(r'internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(',
                   text)
     if m is None:
-        m = re.search(r'internalField\s+uniform\s+([^;]+);', text)
-        raise ValueError('%s: uniform internalField %s' % (fname, m.group(1)))
+        raise ValueError('%s: no nonuniform ascii internalField' % fname)
     n = int(m.group(2))
     body = text[m.end():]
     body = body[:body.index('\n)')]

@@ -124,11 +124,9 @@ OPERATOR_TEXT = {
 
 
 def operators(out):
-    oc = read_result('operator_convergence')
-    out.append('## Operators on smooth fields\n')
+    oc = section(out, 'operator_convergence', 'Operators on smooth fields',
+                 'operator_convergence.py')
     if not oc:
-        out.append('(no result: run `python benchmarks/'
-                   'operator_convergence.py`)\n')
         return
     out.append('Each operator, compiled as a run uses it, on a lattice of n '
                'x n particles on the unit square (h = %g dx), against the '
@@ -158,11 +156,10 @@ def operators(out):
 
 
 def poiseuille_operators(out):
-    d = read_result('poiseuille_operators')
-    out.append('## Viscous operators on the Poiseuille channel\n')
+    d = section(out, 'poiseuille_operators',
+                'Viscous operators on the Poiseuille channel',
+                'poiseuille_operators.py')
     if not d:
-        out.append('(no result: run `python benchmarks/'
-                   'poiseuille_operators.py`)\n')
         return
     out.append('The Bingham Poiseuille channel (above) with each viscous '
                'operator of the implicit step at three resolutions: '

@@ -67,16 +67,15 @@ class ViscousSystem:
         else:
             its = self._solve_components(rows, cols, vals, diag, ghost, dt,
                                          dim, un, rhs, new)
-        solution = new.copy()
-        if self.pressure_load:
-            new -= dt * ap
+        # u* leaves the last pressure acceleration's part to the projection
+        ustar = new - dt * ap if self.pressure_load else new
         self.history.append(its)
         start = 0
         for f, n in zip(fluids, counts):
-            a = (new[start:start + n] - un[start:start + n]) / dt
+            a = (ustar[start:start + n] - un[start:start + n]) / dt
             f.au[:n], f.av[:n], f.aw[:n] = a[:, 0], a[:, 1], a[:, 2]
             start += n
-        return solution
+        return new
 
     def _solve_components(self, rows, cols, vals, diag, ghost, dt, dim, un,
                           rhs, new):
