@@ -204,13 +204,19 @@ class ISPHApp(Application):
         # is checked against the CFL limit on the scene's velocity scale
         adaptive = kw.get('adaptive_timestep', True) \
             if o.adaptive_timestep is None else o.adaptive_timestep
-        U = None if adaptive else self.velocity_scale()
+        scale = self.velocity_scale()
+        U = None if adaptive else scale
         if o.time_step is None:
             # the example's default dt follows the limits of the chosen dx
-            # and material; a --timestep the user gives is checked instead
+            # and material; a --timestep the user gives is checked instead.
+            # The adaptive ceiling keeps below h / U too: the CFL limit on
+            # the actual speeds acts only once a speed exists, and a flow
+            # released from rest at a step above h / U makes spurious
+            # speeds at the walls first (the dam break at dx 4.5 mm and
+            # dt 2 ms, docs/theory.md, "The time step")
             kw['dt'] = min(kw.get('dt', np.inf),
                            self.scheme.viscous_dt_limit(),
-                           self.scheme.h / U if U else np.inf)
+                           self.scheme.h / scale if scale else np.inf)
         dt = o.time_step if o.time_step is not None else kw['dt']
         self.scheme.check_time_step(dt, U, check=o.dt_check)
         # the neighbour lists are kept only where they stay valid

@@ -47,3 +47,20 @@ def test_dam_break_front_follows_the_converged_reference(tmp_path):
     assert 0.1 < r['front_rms_vs_martin_moyce'] < 0.4
     # the time step follows the fluid speed, not a sound speed
     assert r['dt_min'] < r['dt_max'] and r['steps'] < 1000
+
+
+def test_a_fine_dam_break_released_from_rest_keeps_its_step(tmp_path):
+    """At dx = 4 mm in a 0.25 x 0.5 m column the scene's 4 ms ceiling is
+    2.6 h / U; the default ceiling is capped at h / U (app.py). With the
+    cap removed (``--timestep 4e-3``, checked by hand) the first steps
+    throw the bottom layer off the floor and the adaptive step falls to
+    1e-6 s within 20 steps."""
+    run_example('water_dam_break', tmp_path, '--dx', 0.004,
+                '--column-width', 0.25, '--column-height', 0.5,
+                '--tank-width', 1.0, '--tank-height', 1.0,
+                '--max-steps', 20, '--disable-output')
+    r = results(tmp_path)
+    h, U = 1.2 * 0.004, (2 * 9.81 * 0.5) ** 0.5
+    assert r['dt_max'] <= h / U * (1 + 1e-9)
+    # no speed beyond cfl h / dt_max appeared, so the step never dropped
+    assert r['dt_min'] > 0.5 * r['dt_max'], (r['dt_min'], r['dt_max'])
