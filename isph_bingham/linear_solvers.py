@@ -100,24 +100,32 @@ class LinearSolver:
     def setup(self, A):
         self.A = A
 
+    def prepare(self, A, labels=None):
+        """Set up for ``A``, whose unknown k is the thing ``labels[k]``
+        (a particle; None: unknown). Solvers that keep work from one matrix
+        to the next (:class:`AMGCG`) use the labels to match unknowns;
+        the rest set up anew."""
+        self.setup(A)
+
     def _solve(self, b, x0):
         raise NotImplementedError
 
-    def solve(self, A, b, x0=None):
+    def solve(self, A, b, x0=None, labels=None):
         """Set up for ``A`` and solve; returns (x, SolveInfo)."""
-        return self.solve_columns(A, [b], [x0])[0]
+        return self.solve_columns(A, [b], [x0], labels=labels)[0]
 
-    def solve_columns(self, A, bs, x0s, pool=None):
+    def solve_columns(self, A, bs, x0s, pool=None, labels=None):
         """Set up for ``A`` once and solve for each right-hand side of
         ``bs`` (initial guesses ``x0s``, None for zero); [(x, SolveInfo)].
         With a ``pool`` (concurrent.futures executor) the solves run in its
         threads: the compiled Krylov loops release the GIL, and each column
-        is solved exactly as alone (the same results to the bit)."""
+        is solved exactly as alone (the same results to the bit).
+        ``labels``: see :meth:`prepare`."""
         bs = [np.asarray(b, dtype=float) for b in bs]
         x0s = [np.zeros_like(b) if x0 is None else np.asarray(x0, dtype=float)
                for b, x0 in zip(bs, x0s)]
         t0 = time.perf_counter()
-        self.setup(A)
+        self.prepare(A, labels)
         setup = time.perf_counter() - t0
         name = getattr(self, 'chosen', self).name    # auto: the one it chose
 
@@ -278,8 +286,30 @@ class AMGCG(LinearSolver):
     takes 5 CG iterations at every size (benchmarks/ppe_scaling.py);
     smoothed aggregation, this class up to commit 313285a, took 10 to 20
     there (the same script at that commit).
+
+    Reuse (``reuse`` > 0, given ``labels``): the coarse grids and the
+    interpolation P of a full set-up are kept for up to ``reuse`` further
+    matrices, while the particles move little from step to step; each new
+    matrix gets only its Galerkin products P^T A P and smoothers. P's
+    rows follow the unknowns by label: an unknown new to the system gets
+    no coarse correction (the smoother alone), and coarse points left with
+    no fine point are dropped. The hierarchy is set up anew after
+    ``reuse`` matrices, when the CG iterations grow past ``growth`` times
+    those after the last full set-up, when more than ``unmatched`` of the
+    unknowns are new, and, with the solve then repeated, when a reused
+    hierarchy does not converge (benchmarks/amg_reuse.py).
     """
     name = 'amg'
+    growth = 1.5
+    unmatched = 0.05
+
+    def __init__(self, tol=1e-6, maxiter=2000, ordered=False, reuse=0):
+        super().__init__(tol, maxiter, ordered)
+        self.reuse = int(reuse)
+        self._kept = None            # (labels per level, P per level)
+        self._age = 0
+        self.setups = 0              # full set-ups done
+        self.reuses = 0              # set-ups from a kept hierarchy
 
     def setup(self, A):
         try:
@@ -287,12 +317,85 @@ class AMGCG(LinearSolver):
         except ImportError:
             raise PPESolverError('amg needs pyamg: pip install pyamg')
         self.A = A
-        self._ml = pyamg.ruge_stuben_solver(sp.csr_matrix(A))
-        self._M = self._ml.aspreconditioner(cycle='V')
+        ml = pyamg.ruge_stuben_solver(sp.csr_matrix(A))
+        self._use(ml)
+        self.setups += 1
+        self._age = 0
+        self._fresh_its = None
+        return ml
+
+    def _use(self, ml):
+        self._ml = ml
+        self._M = ml.aspreconditioner(cycle='V')
+
+    def prepare(self, A, labels=None):
+        self._labels = labels
+        if self.reuse <= 0 or labels is None:
+            self.setup(A)
+            return
+        if self._kept is not None and self._age < self.reuse and \
+                self._from_kept(A, labels):
+            return
+        ml = self.setup(A)
+        lab = [np.asarray(labels)]
+        for lv in ml.levels[:-1]:
+            lab.append(lab[-1][np.flatnonzero(lv.splitting)])
+        self._kept = (lab, [sp.csr_matrix(lv.P) for lv in ml.levels[:-1]])
+
+    def _from_kept(self, A, labels):
+        """Set up from the kept coarse grids and P; False where too many
+        unknowns are new or no coarse level is left."""
+        from pyamg.multilevel import MultilevelSolver
+        from pyamg.relaxation.smoothing import change_smoothers
+        lab, Ps = self._kept
+        labels = np.asarray(labels)
+        where = np.full(max(lab[0].max(initial=-1), labels.max(initial=-1))
+                        + 1, -1)
+        where[lab[0]] = np.arange(len(lab[0]))
+        idx = where[labels]
+        if np.count_nonzero(idx < 0) > self.unmatched * len(idx):
+            return False
+        levels = [MultilevelSolver.Level()]
+        levels[0].A = sp.csr_matrix(A)
+        for P in Ps:
+            # a row of zeros at the end stands for the unknowns P lacks
+            rows = np.where(idx >= 0, idx, P.shape[0])
+            Pn = sp.vstack([P, sp.csr_matrix((1, P.shape[1]))],
+                           format='csr')[rows]
+            keep = np.flatnonzero(Pn.getnnz(axis=0) > 0)
+            if len(keep) == 0:
+                break
+            Pn = Pn[:, keep].tocsr()
+            levels[-1].P, levels[-1].R = Pn, Pn.T.tocsr()
+            levels.append(MultilevelSolver.Level())
+            levels[-1].A = (levels[-2].R @ levels[-2].A @ Pn).tocsr()
+            idx = keep
+        if len(levels) < 2:
+            return False
+        ml = MultilevelSolver(levels)
+        change_smoothers(ml, ('gauss_seidel', {'sweep': 'symmetric'}),
+                         ('gauss_seidel', {'sweep': 'symmetric'}))
+        self.A = A
+        self._use(ml)
+        self._age += 1
+        self.reuses += 1
+        return True
 
     def _solve(self, b, x0):
-        return pcg(self.A, b, x0, lambda r: self._M @ r, self.tol,
-                   self.maxiter)
+        x, its, ok = pcg(self.A, b, x0, lambda r: self._M @ r, self.tol,
+                         self.maxiter)
+        if self._age and (not ok or (self._fresh_its is not None and
+                                     its > self.growth * self._fresh_its)):
+            # a kept hierarchy that no longer serves: set up anew (now if
+            # it failed, at the next matrix otherwise)
+            self._age = self.reuse
+            if not ok:
+                self.prepare(self.A, self._labels)
+                x, its, ok = pcg(self.A, b, x0, lambda r: self._M @ r,
+                                 self.tol, self.maxiter)
+        if self._age == 0 and self._fresh_its is None:
+            self._fresh_its = max(its, 1)
+        return x, its, ok
 
 
 class Direct(LinearSolver):
@@ -321,12 +424,23 @@ class Auto(LinearSolver):
     name = 'auto'
     switch = 50000
 
-    def setup(self, A):
+    def __init__(self, tol=1e-6, maxiter=2000, ordered=False, reuse=0):
+        super().__init__(tol, maxiter, ordered)
+        self.reuse = int(reuse)
+        self.chosen = None
+
+    def prepare(self, A, labels=None):
         cls = AMGCG if A.shape[0] >= self.switch else MDICCG
-        self.chosen = cls(tol=self.tol, maxiter=self.maxiter,
-                          ordered=self.ordered)
-        self.chosen.setup(A)
+        if type(self.chosen) is not cls:     # kept while it stays chosen
+            self.chosen = cls(tol=self.tol, maxiter=self.maxiter,
+                              ordered=self.ordered)
+            if cls is AMGCG:
+                self.chosen.reuse = self.reuse
+        self.chosen.prepare(A, labels)
         self.A = A
+
+    def setup(self, A):
+        self.prepare(A)
 
     def _solve(self, b, x0):
         return self.chosen._solve(b, x0)
@@ -336,12 +450,17 @@ SOLVERS = {cls.name: cls for cls in (ICCG, MICCG, MDICCG, JacobiCG, AMGCG,
                                       Direct, Auto)}
 
 
-def get_solver(name, tol=1e-6, maxiter=2000, ordered=False):
+def get_solver(name, tol=1e-6, maxiter=2000, ordered=False, reuse=0):
     """Solver instance by registry name; unknown names are a ValueError.
-    ``ordered``: the matrices will come in a bandwidth-reducing order."""
+    ``ordered``: the matrices will come in a bandwidth-reducing order;
+    ``reuse``: matrices an AMG hierarchy may serve after its set-up
+    (:class:`AMGCG`; the other solvers set up anew for each)."""
     try:
         cls = SOLVERS[name]
     except KeyError:
         raise ValueError('unknown PPE solver %r; choose one of %s'
                          % (name, ', '.join(sorted(SOLVERS))))
-    return cls(tol=tol, maxiter=maxiter, ordered=ordered)
+    solver = cls(tol=tol, maxiter=maxiter, ordered=ordered)
+    if hasattr(solver, 'reuse'):
+        solver.reuse = int(reuse)
+    return solver

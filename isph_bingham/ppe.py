@@ -97,13 +97,15 @@ class PPESystem:
     """Assemble and solve the PPE of the given particle arrays each step."""
 
     def __init__(self, solver='iccg', tol=1e-6, maxiter=2000, stride=64,
-                 clamp_negative=False, order='rcm'):
+                 clamp_negative=False, order='rcm', reuse=0):
         if order not in ('rcm', 'particles'):
             raise ValueError('PPE order must be rcm or particles, not %r'
                              % (order,))
         self.reorder = order == 'rcm'
+        # the unknowns are labelled by their particle (global row), so that
+        # an AMG hierarchy can follow them from one step to the next
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter,
-                                 ordered=self.reorder)
+                                 ordered=self.reorder, reuse=reuse)
         self.stride = int(stride)
         self.clamp_negative = bool(clamp_negative)
         self.history = []      # one row per solve, see `stats`
@@ -151,7 +153,7 @@ class PPESystem:
         p = np.zeros(len(p_old))
         info = None
         if len(b):
-            x, info = self.solver.solve(A, b, p_old[rows])
+            x, info = self.solver.solve(A, b, p_old[rows], labels=rows)
             p[rows] = x
         if self.clamp_negative:
             np.maximum(p, 0.0, out=p)
@@ -182,12 +184,18 @@ class PPESystem:
             return {}
         s = self.stats()
         it = np.array(s['iterations'])
-        used = getattr(self.solver, 'chosen', self.solver).name
-        return dict(solver=self.solver.name, solver_used_last=used,
-                    solves=len(it), iterations_mean=float(it.mean()),
-                    iterations_max=int(it.max()),
-                    residual_max=float(np.max(s['residual'])),
-                    unknowns_mean=float(np.mean(s['unknowns'])),
-                    dt_min=float(np.min(s['dt'])),
-                    dt_max=float(np.max(s['dt'])),
-                    free_pieces_pinned=int(self.pinned))
+        used = getattr(self.solver, 'chosen', None) or self.solver
+        out = dict(solver=self.solver.name, solver_used_last=used.name,
+                   solves=len(it), iterations_mean=float(it.mean()),
+                   iterations_max=int(it.max()),
+                   residual_max=float(np.max(s['residual'])),
+                   unknowns_mean=float(np.mean(s['unknowns'])),
+                   dt_min=float(np.min(s['dt'])),
+                   dt_max=float(np.max(s['dt'])),
+                   free_pieces_pinned=int(self.pinned),
+                   assembly_time=float(np.sum(s['assembly_time'])),
+                   setup_time=float(np.sum(s['setup_time'])),
+                   solve_time=float(np.sum(s['solve_time'])))
+        if hasattr(used, 'setups'):       # AMG: full and kept set-ups
+            out.update(amg_setups=used.setups, amg_reuses=used.reuses)
+        return out

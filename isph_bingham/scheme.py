@@ -108,6 +108,10 @@ PARAMETERS = {
                        'any dt)', (0, None, False)),
     'ppe_stride': (int, 0, '-', 'PPE row storage per particle (0: auto)',
                    (0, None, False)),
+    'amg_reuse': (int, 0, '-',
+                  'PPE matrices an AMG hierarchy serves after its full '
+                  'set-up, with only its Galerkin products made anew (0: a '
+                  'full set-up for every matrix)', (0, None, False)),
     'surface_correction': (bool, True, '-',
                            'kernel-corrected pressure gradient on free-'
                            'surface particles (symmetric elsewhere)', None),
@@ -312,7 +316,7 @@ class ISPHBinghamScheme(Scheme):
             ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,
                           maxiter=self.ppe_maxiter, stride=self.stride(),
                           clamp_negative=self.clamp_negative,
-                          order=self.ppe_order),
+                          order=self.ppe_order, reuse=self.amg_reuse),
             viscous=viscous, fluids=list(self.fluids),
             ppe_arrays=self.fluids + self.boundaries,
             all_arrays=self.fluids + self.boundaries + self.walls,

@@ -219,3 +219,57 @@ def test_compiled_rcm_order_reduces_the_bandwidth_like_scipys():
     ref = bandwidth(reverse_cuthill_mckee(A, symmetric_mode=True))
     assert bandwidth(o) <= ref < 0.2 * bandwidth(np.arange(n))
     assert len(rcm_order(0, np.zeros(1, np.int32), ix[:0])) == 0
+
+
+def scrambled(A, b, scale=0.0):
+    """A (and b) with its unknowns in another fixed order, the diagonal
+    raised by ``scale`` times itself on a smooth band of rows (a matrix
+    of the next step, particles moved a little); (A', b', q) with unknown
+    k of A' being unknown q[k] of A."""
+    n = A.shape[0]
+    q = np.argsort((np.arange(n) * 0.6180339887) % 1.0)
+    d = 1.0 + scale * np.sin(np.linspace(0.0, np.pi, n)) ** 2
+    A = A + sp.diags((d - 1.0) * A.diagonal())
+    return A[q][:, q].tocsr(), b[q], q
+
+
+def test_amg_reuse_follows_the_unknowns_by_their_labels():
+    """The kept interpolation serves a reordered, changed matrix as well
+    as a full set-up when its unknowns are matched by label; matched by
+    position instead (the labels of the first matrix) it does not."""
+    A, b = real_ppe()
+    n = A.shape[0]
+    ref = get_solver('amg', tol=1e-8)
+    A2, b2, q = scrambled(A, b, scale=0.05)
+    fresh = ref.solve(A2, b2)[1].iterations
+    s = get_solver('amg', tol=1e-8, reuse=5)
+    s.solve(A, b, labels=np.arange(n))
+    x, info = s.solve(A2, b2, labels=q)
+    assert (s.setups, s.reuses) == (1, 1)
+    assert info.residual <= 1e-8 and info.iterations <= fresh + 1
+    wrong = get_solver('amg', tol=1e-8, reuse=5)
+    wrong.solve(A, b, labels=np.arange(n))
+    wrong.growth = np.inf                     # keep the wrong hierarchy
+    its = wrong.solve(A2, b2, labels=np.arange(n))[1].iterations
+    assert wrong.reuses == 1 and its >= 2 * fresh, (its, fresh)
+
+
+def test_amg_reuse_sets_up_anew_when_the_hierarchy_is_old_or_unmatched():
+    A, b = real_ppe()
+    n = A.shape[0]
+    s = get_solver('amg', tol=1e-8, reuse=2)
+    for k in range(4):                      # full, kept, kept, full
+        s.solve(A, b, labels=np.arange(n))
+    assert (s.setups, s.reuses) == (2, 2)
+    # a tenth of the unknowns new (labels never seen): a full set-up
+    lab = np.arange(n)
+    lab[::10] += n
+    s.solve(A, b, labels=lab)
+    assert s.setups == 3
+    # a few unknowns gone: kept, and the rest solved to the tolerance
+    keep = np.arange(n)[np.arange(n) % 50 != 7]
+    x, info = s.solve(A[keep][:, keep].tocsr(), b[keep], labels=lab[keep])
+    assert s.reuses == 3 and info.residual <= 1e-8
+    # no labels: a full set-up each time
+    s.solve(A, b)
+    assert s.setups == 4
