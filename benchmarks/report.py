@@ -231,6 +231,82 @@ def profiles(out):
     out.append('')
 
 
+def amg_reuse(out):
+    d = load('amg_reuse')
+    if not d:
+        return
+    out.append('## AMG: the hierarchy kept across steps\n')
+    out.append('`python benchmarks/amg_reuse.py`: the dam break at dx = %g m '
+               'to t = %g s with `--ppe-solver amg`, once per `--amg-reuse R` '
+               '(R = 0: a full Ruge-Stuben set-up for every PPE matrix; R > '
+               '0: the coarse grids and interpolation of a full set-up serve '
+               'up to R further matrices, only the Galerkin products made '
+               'anew), one run at a time. Seconds are summed over the run; '
+               'ratios are against R = 0 in the same sweep; the front column '
+               'is the largest difference in Z/L from the run with R = 0.\n'
+               % (d['dx'], d['tf']))
+    out.append('| R | steps | set-ups full + kept | AMG set-up [s] | CG solve '
+               '[s] | set-up ratio | set-up + solve ratio | CG iterations '
+               'mean (max) | time loop [s] (ratio) | front: rms vs reference '
+               '/ max diff. vs R = 0 |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %d | %d | %d + %d | %.3g | %.3g | %.2f | %.2f | %.2f '
+                   '(%d) | %.4g (%.2f) | %.4f / %.2g |' % (
+                       r['reuse'], r['steps'], r['full_setups'],
+                       r['kept_setups'], r['setup_time'], r['solve_time'],
+                       r['setup_ratio'], r['ppe_ratio'], r['iterations_mean'],
+                       r['iterations_max'], r['run_time'], r['run_ratio'],
+                       r['front_rms_vs_reference'],
+                       r['front_max_difference']))
+    out.append('\n![AMG reuse](figures/amg_reuse.png)\n')
+
+
+def scaling(out):
+    d = load('scaling')
+    if not d:
+        return
+    out.append('## One machine: memory and time per step against N\n')
+    out.append('`python benchmarks/scaling.py`: %d steps from release of the '
+               'dam break (2D) and the slump flow (3D, semi-implicit viscous '
+               'step) at dx for a target number of fluid particles, serial, '
+               'one run at a time. Particles count fluid and solid; memory is '
+               'the process\'s peak resident set; parts are per step, from '
+               'PySPH\'s profile and the PPE\'s own timers.\n' % d['steps'])
+    out.append('| dim | particles (fluid) | peak memory [GB] | bytes / '
+               'particle | ms / step | us / particle-step | PPE unknowns | '
+               'PPE iterations (solver) |')
+    out.append('|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        if not r['ok']:
+            out.append('| %d | target %.3g fluid: failed | %.3g | | | | | '
+                       '%s |' % (r['dim'], r['target'],
+                                 r['peak_memory'] / 1e9, r['error']))
+            continue
+        out.append('| %d | %d (%d) | %.3g | %.0f | %.4g | %.3g | %d | %.1f '
+                   '(%s) |' % (r['dim'], r['particles'], r['fluid'],
+                               r['peak_memory'] / 1e9,
+                               r['bytes_per_particle'], r['ms_total'],
+                               r['us_per_particle_step'], r['ppe_unknowns'],
+                               r['ppe_iterations'], r['ppe_solver']))
+    out.append('')
+    dims = sorted(d['summary'])
+    names = sorted({k for dim in dims
+                    for k in d['summary'][dim]['growth_exponent']})
+    out.append('Growth exponent of each part (slope of log time per step '
+               'against log particles, fitted from 1e4 particles up; N log N '
+               'is 1.09 over 1e4-1e6) and the marginal memory (slope of peak '
+               'memory against particles):\n')
+    out.append('| part | ' + ' | '.join('%sD' % k for k in dims) + ' |')
+    out.append('|---|' + '---|' * len(dims))
+    for k in names:
+        out.append('| %s | %s |' % (k, ' | '.join(
+            f3(d['summary'][dim]['growth_exponent'].get(k)) for dim in dims)))
+    out.append('| marginal bytes per particle | %s |' % ' | '.join(
+        f3(d['summary'][dim]['marginal_bytes_per_particle']) for dim in dims))
+    out.append('\n![scaling](figures/scaling.png)\n')
+
+
 def lflow(out):
     d = load('lflow_timing')
     if not d:
@@ -534,8 +610,8 @@ def performance():
            'within a table. Each section names the command that reproduces '
            'it and ends with the commit and machine that made its numbers.',
            '']
-    for part in (summary, speed_accuracy, ppe_scaling, profiles, lflow,
-                 cost_3d, bingham, resolution, vtk):
+    for part in (summary, speed_accuracy, ppe_scaling, amg_reuse, scaling,
+                 profiles, lflow, cost_3d, bingham, resolution, vtk):
         del LOADED[:]
         n = len(out)
         part(out)

@@ -373,6 +373,8 @@ class ISPHApp(Application):
     def parts_summary(self):
         """Each part's own summary, keyed as in results.json."""
         parts = dict(monitor=self.record.summary(self.run_time()))
+        parts['particles'] = {pa.name: int(pa.get_number_of_particles(
+            real=True)) for pa in self.particles or []}
         integ = getattr(self.solver, 'integrator', None)
         if integ is not None:
             parts.update(integ.summary())
@@ -409,6 +411,12 @@ def main(app_cls, argv=None, fname=None):
         app = app_cls(fname=fname)
         app.run(argv)
         app.post_process(app.info_filename)
+        if not os.path.exists(os.path.join(app.output_dir, 'results.json')):
+            # the scenes that read their answer from the last dump
+            print('note: no results.json: this scene reads its results '
+                  'from the dumps%s' % (', which --disable-output turns off'
+                                         if app.options.disable_output
+                                         else ''), file=sys.stderr)
     except ISPHError as e:
         msg = str(e)
         solver = getattr(app, 'solver', None)

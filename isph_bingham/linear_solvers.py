@@ -110,6 +110,16 @@ class LinearSolver:
     def _solve(self, b, x0):
         raise NotImplementedError
 
+    def renew(self):
+        """After a failed solve: set up in full if the set-up was carried
+        over from an earlier matrix, and say so (then the solves are
+        repeated); False for the solvers that always set up in full."""
+        return False
+
+    def observe(self, iterations):
+        """The iterations of the columns just solved (a reusing solver
+        judges its kept set-up by them)."""
+
     def solve(self, A, b, x0=None, labels=None):
         """Set up for ``A`` and solve; returns (x, SolveInfo)."""
         return self.solve_columns(A, [b], [x0], labels=labels)[0]
@@ -133,8 +143,16 @@ class LinearSolver:
             t1 = time.perf_counter()
             x, its, ok = self._solve(bs[k], x0s[k])
             return x, its, ok, time.perf_counter() - t1
-        runs = list(pool.map(one, range(len(bs)))) if pool is not None \
-            else [one(k) for k in range(len(bs))]
+        def all_columns():
+            return list(pool.map(one, range(len(bs)))) if pool is not None \
+                else [one(k) for k in range(len(bs))]
+        runs = all_columns()
+        if not all(r[2] for r in runs) and self.renew():
+            t0 = time.perf_counter()
+            self.prepare(A, labels)
+            setup += time.perf_counter() - t0
+            runs = all_columns()
+        self.observe([r[1] for r in runs])
         out = []
         for b, (x, its, ok, dt) in zip(bs, runs):
             res = relative_residual(A, x, b)
@@ -329,7 +347,6 @@ class AMGCG(LinearSolver):
         self._M = ml.aspreconditioner(cycle='V')
 
     def prepare(self, A, labels=None):
-        self._labels = labels
         if self.reuse <= 0 or labels is None:
             self.setup(A)
             return
@@ -382,20 +399,22 @@ class AMGCG(LinearSolver):
         return True
 
     def _solve(self, b, x0):
-        x, its, ok = pcg(self.A, b, x0, lambda r: self._M @ r, self.tol,
-                         self.maxiter)
-        if self._age and (not ok or (self._fresh_its is not None and
-                                     its > self.growth * self._fresh_its)):
-            # a kept hierarchy that no longer serves: set up anew (now if
-            # it failed, at the next matrix otherwise)
-            self._age = self.reuse
-            if not ok:
-                self.prepare(self.A, self._labels)
-                x, its, ok = pcg(self.A, b, x0, lambda r: self._M @ r,
-                                 self.tol, self.maxiter)
-        if self._age == 0 and self._fresh_its is None:
-            self._fresh_its = max(its, 1)
-        return x, its, ok
+        return pcg(self.A, b, x0, lambda r: self._M @ r, self.tol,
+                   self.maxiter)
+
+    def renew(self):
+        if not self._age:
+            return False
+        self._age = self.reuse               # the next prepare is full
+        return True
+
+    def observe(self, iterations):
+        its = max(iterations)
+        if self._age == 0:
+            if self._fresh_its is None:
+                self._fresh_its = max(its, 1)
+        elif its > self.growth * self._fresh_its:
+            self._age = self.reuse           # set up in full next time
 
 
 class Direct(LinearSolver):
@@ -441,6 +460,12 @@ class Auto(LinearSolver):
 
     def setup(self, A):
         self.prepare(A)
+
+    def renew(self):
+        return self.chosen.renew()
+
+    def observe(self, iterations):
+        self.chosen.observe(iterations)
 
     def _solve(self, b, x0):
         return self.chosen._solve(b, x0)

@@ -273,3 +273,17 @@ def test_amg_reuse_sets_up_anew_when_the_hierarchy_is_old_or_unmatched():
     # no labels: a full set-up each time
     s.solve(A, b)
     assert s.setups == 4
+
+
+def test_a_kept_amg_hierarchy_that_does_not_converge_is_set_up_anew():
+    """Matched by position, the kept hierarchy needs more iterations than
+    maxiter allows: the solve is repeated after a full set-up and
+    converges, with no error."""
+    A, b = real_ppe()
+    n = A.shape[0]
+    A2, b2, _ = scrambled(A, b, scale=0.05)
+    s = get_solver('amg', tol=1e-8, maxiter=12, reuse=5)
+    s.solve(A, b, labels=np.arange(n))
+    x, info = s.solve(A2, b2, labels=np.arange(n))
+    assert (s.setups, s.reuses) == (2, 1)
+    assert info.residual <= 1e-8 and info.iterations <= 12
