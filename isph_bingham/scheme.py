@@ -108,10 +108,11 @@ PARAMETERS = {
                        'any dt)', (0, None, False)),
     'ppe_stride': (int, 0, '-', 'PPE row storage per particle (0: auto)',
                    (0, None, False)),
-    'amg_reuse': (int, 0, '-',
+    'amg_reuse': (int, 30, '-',
                   'PPE matrices an AMG hierarchy serves after its full '
                   'set-up, with only its Galerkin products made anew (0: a '
-                  'full set-up for every matrix)', (0, None, False)),
+                  'full set-up for every matrix; docs/performance.md)',
+                  (0, None, False)),
     'surface_correction': (bool, True, '-',
                            'kernel-corrected pressure gradient on free-'
                            'surface particles (symmetric elsewhere)', None),
