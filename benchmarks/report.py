@@ -80,7 +80,31 @@ def summary(out):
                    g['amg']['growth'], g['amg']['n_small'], g['amg']['n_large'],
                    g['iccg']['growth'], g['auto']['growth']))
     out.append('| PPE under half the step at 1e4 particles | %.0f %% (%d fluid '
-               'particles) |\n' % (100 * prof['ppe_fraction'], prof['n_fluid']))
+               'particles) |' % (100 * prof['ppe_fraction'], prof['n_fluid']))
+    sc, ar = load('scaling'), load('amg_reuse')
+    if sc:
+        for dim in sorted(sc['summary']):
+            rs = [r for r in sc['rows'] if str(r['dim']) == dim and r['ok']]
+            big = max(rs, key=lambda r: r['particles'])
+            worst = max((v, k) for k, v in
+                        sc['summary'][dim]['growth_exponent'].items()
+                        if v is not None)
+            out.append('| %sD: 1e6 particles on one machine (or the largest '
+                       'that fits), nothing in a step growing faster than '
+                       'N log N (slope 1.09 over 1e4-1e6) | largest run %d '
+                       'particles (%d fluid), %.3g GB peak, %.3g s per step; '
+                       'steepest part %s, slope %.2f; total %.2f |' % (
+                           dim, big['particles'], big['fluid'],
+                           big['peak_memory'] / 1e9, big['ms_total'] / 1e3,
+                           worst[1], worst[0],
+                           sc['summary'][dim]['growth_exponent']['total']))
+    if ar:
+        best = min(ar['rows'], key=lambda r: r['run_ratio'])
+        out.append('| AMG hierarchy reused across steps, the set-up saved '
+                   'shown | --amg-reuse %d: set-up %.2fx, time loop %.2fx of '
+                   'a full set-up per step |' % (
+                       best['reuse'], best['setup_ratio'], best['run_ratio']))
+    out.append('')
 
 
 def speed_accuracy(out):

@@ -320,6 +320,12 @@ class AMGCG(LinearSolver):
     name = 'amg'
     growth = 1.5
     unmatched = 0.05
+    #: direct interpolation (from the strong C-neighbours only): on the 3D
+    #: PPE and viscous matrices of about 1e5 unknowns (50-55 entries a row)
+    #: pyamg's classical interpolation costs 4-7x its set-up time for one
+    #: CG iteration less; on the 2D PPE the iterations are the same
+    #: (benchmarks/amg_interpolation.py)
+    interpolation = 'direct'
 
     def __init__(self, tol=1e-6, maxiter=2000, ordered=False, reuse=0):
         super().__init__(tol, maxiter, ordered)
@@ -335,7 +341,8 @@ class AMGCG(LinearSolver):
         except ImportError:
             raise PPESolverError('amg needs pyamg: pip install pyamg')
         self.A = A
-        ml = pyamg.ruge_stuben_solver(sp.csr_matrix(A))
+        ml = pyamg.ruge_stuben_solver(sp.csr_matrix(A),
+                                      interpolation=self.interpolation)
         self._use(ml)
         self.setups += 1
         self._age = 0
@@ -473,6 +480,16 @@ class Auto(LinearSolver):
 
 SOLVERS = {cls.name: cls for cls in (ICCG, MICCG, MDICCG, JacobiCG, AMGCG,
                                       Direct, Auto)}
+
+
+def describe(solver):
+    """What a solver is, for a summary: its name, the one it used last
+    (auto's choice) and, for AMG, its full and kept set-ups."""
+    used = getattr(solver, 'chosen', None) or solver
+    out = dict(solver=solver.name, solver_used_last=used.name)
+    if hasattr(used, 'setups'):
+        out.update(amg_setups=used.setups, amg_reuses=used.reuses)
+    return out
 
 
 def get_solver(name, tol=1e-6, maxiter=2000, ordered=False, reuse=0):

@@ -19,7 +19,7 @@ import scipy.sparse as sp
 
 from ._assembly import assemble_rows
 from .errors import StrideOverflowError
-from .linear_solvers import get_solver
+from .linear_solvers import describe, get_solver
 
 
 def ppe_stride(hdx, dim, safety=2.0):
@@ -184,9 +184,8 @@ class PPESystem:
             return {}
         s = self.stats()
         it = np.array(s['iterations'])
-        used = getattr(self.solver, 'chosen', None) or self.solver
-        out = dict(solver=self.solver.name, solver_used_last=used.name,
-                   solves=len(it), iterations_mean=float(it.mean()),
+        out = describe(self.solver)
+        out.update(solves=len(it), iterations_mean=float(it.mean()),
                    iterations_max=int(it.max()),
                    residual_max=float(np.max(s['residual'])),
                    unknowns_mean=float(np.mean(s['unknowns'])),
@@ -196,6 +195,4 @@ class PPESystem:
                    assembly_time=float(np.sum(s['assembly_time'])),
                    setup_time=float(np.sum(s['setup_time'])),
                    solve_time=float(np.sum(s['solve_time'])))
-        if hasattr(used, 'setups'):       # AMG: full and kept set-ups
-            out.update(amg_setups=used.setups, amg_reuses=used.reuses)
         return out

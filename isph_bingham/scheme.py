@@ -109,7 +109,8 @@ PARAMETERS = {
     'ppe_stride': (int, 0, '-', 'PPE row storage per particle (0: auto)',
                    (0, None, False)),
     'amg_reuse': (int, 30, '-',
-                  'PPE matrices an AMG hierarchy serves after its full '
+                  'PPE and implicit viscous matrices an AMG hierarchy '
+                  'serves after its full '
                   'set-up, with only its Galerkin products made anew (0: a '
                   'full set-up for every matrix; docs/performance.md)',
                   (0, None, False)),
@@ -312,7 +313,8 @@ class ISPHBinghamScheme(Scheme):
             viscous = ViscousSystem(solver=self.ppe_solver,
                                     stride=self.stride(),
                                     pressure_load=self.viscous_pressure,
-                                    threads=threads, coupled=self.coupled)
+                                    threads=threads, coupled=self.coupled,
+                                    reuse=self.amg_reuse)
         return StepSettings(
             ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,
                           maxiter=self.ppe_maxiter, stride=self.stride(),

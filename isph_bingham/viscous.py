@@ -11,7 +11,7 @@ is SPD and well conditioned.
 import numpy as np
 import scipy.sparse as sp
 
-from .linear_solvers import get_solver
+from .linear_solvers import describe, get_solver
 from .ppe import gather_rows
 
 
@@ -25,13 +25,18 @@ class ViscousSystem:
     """Assemble and solve the implicit viscous update of the fluids."""
 
     def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64,
-                 pressure_load=True, threads=1, coupled=False):
+                 pressure_load=True, threads=1, coupled=False, reuse=0):
         self.pressure_load = bool(pressure_load)
         # coupled: the rows of eq.StressRows, one solve for all components
         self.coupled = bool(coupled)
-        self.solver = get_solver(solver, tol=tol, maxiter=maxiter)
+        # the unknowns are the fluid particles (and their components) in
+        # array order, which labels them from step to step for a kept AMG
+        # hierarchy (``reuse``, linear_solvers.AMGCG)
+        self.solver = get_solver(solver, tol=tol, maxiter=maxiter,
+                                 reuse=reuse)
         self.stride = int(stride)
         self.history = []
+        self.setup_time = self.solve_time = 0.0     # summed over the run
         # viscous solves per step (the Picard iteration of the viscosity)
         self.passes = []
         # the velocity components share the matrix: one set-up, and with
@@ -92,11 +97,16 @@ class ViscousSystem:
         its = 0
         solved = self.solver.solve_columns(
             A, [rhs[:, c] for c in range(dim)], [un[:, c] for c in range(dim)],
-            self.pool)
+            self.pool, labels=np.arange(nf))
         for c, (x, info) in enumerate(solved):
             new[:, c] = x
             its += info.iterations
+            self._time(info)
         return its
+
+    def _time(self, info):
+        self.setup_time += info.setup_time
+        self.solve_time += info.solve_time
 
     def _solve_coupled(self, fluids, counts, rows, cols, vals, ghost, dt,
                        dim, un, rhs, new):
@@ -110,8 +120,10 @@ class ViscousSystem:
         A = M + dt * (M @ K)
         A = (0.5 * (A + A.T)).tocsr()        # symmetric to round-off
         x, info = self.solver.solve(
-            A, M @ (rhs[:, :dim].ravel() + dt * b), un[:, :dim].ravel())
+            A, M @ (rhs[:, :dim].ravel() + dt * b), un[:, :dim].ravel(),
+            labels=np.arange(A.shape[0]))
         new[:, :dim] = x.reshape(-1, dim)
+        self._time(info)
         return info.iterations
 
     def summary(self):
@@ -119,10 +131,11 @@ class ViscousSystem:
         if not self.history:
             return {}
         it = np.array(self.history)
-        out = dict(solver=self.solver.name, solves=len(it),
-                   threads=self.threads,
+        out = describe(self.solver)
+        out.update(solves=len(it), threads=self.threads,
                    iterations_mean=float(it.mean()),
-                   iterations_max=int(it.max()))
+                   iterations_max=int(it.max()),
+                   setup_time=self.setup_time, solve_time=self.solve_time)
         if self.passes:
             passes = np.array(self.passes)
             out.update(passes_mean=float(passes.mean()),
