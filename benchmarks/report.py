@@ -11,6 +11,7 @@ typed in by hand. Running it twice changes nothing.
 import os
 
 import report_validation
+import scaling as scaling_bench
 from common import ROOT, read_result
 
 OUT = os.path.join(ROOT, 'docs', 'performance.md')
@@ -86,17 +87,18 @@ def summary(out):
         for dim in sorted(sc['summary']):
             rs = [r for r in sc['rows'] if str(r['dim']) == dim and r['ok']]
             big = max(rs, key=lambda r: r['particles'])
-            worst = max((v, k) for k, v in
-                        sc['summary'][dim]['growth_exponent'].items()
-                        if v is not None)
+            growth = scaling_bench.amg_growth(sc['rows'], int(dim))[0]
+            worst = max((v, k) for k, v in growth.items()
+                        if v is not None and k != 'total')
             out.append('| %sD: 1e6 particles on one machine (or the largest '
                        'that fits), nothing in a step growing faster than '
                        'N log N (slope 1.09 over 1e4-1e6) | largest run %d '
                        'particles (%d fluid), %.3g GB peak, %.3g s per step; '
-                       'steepest part %s, slope %.2f; total %.2f |' % (
+                       'over the AMG runs the steepest part is %s, slope '
+                       '%.2f, the step %.2f (from 1e4 particles: %.2f) |' % (
                            dim, big['particles'], big['fluid'],
                            big['peak_memory'] / 1e9, big['ms_total'] / 1e3,
-                           worst[1], worst[0],
+                           worst[1], worst[0], growth['total'],
                            sc['summary'][dim]['growth_exponent']['total']))
     if ar:
         best = min(ar['rows'], key=lambda r: r['run_ratio'])
@@ -286,6 +288,30 @@ def amg_reuse(out):
     out.append('\n![AMG reuse](figures/amg_reuse.png)\n')
 
 
+def amg_interpolation(out):
+    d = load('amg_interpolation')
+    if not d:
+        return
+    out.append('## AMG: classical against direct interpolation\n')
+    out.append('`python benchmarks/amg_interpolation.py`: the systems a run '
+               'hands its solvers (the dam-break PPE in 2D; the slump flow\'s '
+               'implicit viscous matrix and PPE in 3D), set up by pyamg\'s '
+               'Ruge-Stuben solver with each interpolation and solved by '
+               'AMG-preconditioned CG from zero to the run\'s tolerance, '
+               'median of %d. `amg` uses direct interpolation.\n'
+               % d['repeat'])
+    out.append('| system | unknowns (entries / row) | interpolation | set-up '
+               '[s] | solve [s] | iterations | operator complexity |')
+    out.append('|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %dD %s, dx = %g m | %d (%.1f) | %s | %.3g | %.3g | %d | '
+                   '%.2f |' % (r['dim'], r['system'], r['dx'], r['unknowns'],
+                               r['nnz_per_row'], r['interpolation'],
+                               r['setup_time'], r['solve_time'],
+                               r['iterations'], r['operator_complexity']))
+    out.append('')
+
+
 def scaling(out):
     d = load('scaling')
     if not d:
@@ -317,17 +343,26 @@ def scaling(out):
     dims = sorted(d['summary'])
     names = sorted({k for dim in dims
                     for k in d['summary'][dim]['growth_exponent']})
+    amg = {dim: scaling_bench.amg_growth(d['rows'], int(dim))
+           for dim in dims}
     out.append('Growth exponent of each part (slope of log time per step '
-               'against log particles, fitted from 1e4 particles up; N log N '
-               'is 1.09 over 1e4-1e6) and the marginal memory (slope of peak '
-               'memory against particles):\n')
-    out.append('| part | ' + ' | '.join('%sD' % k for k in dims) + ' |')
-    out.append('|---|' + '---|' * len(dims))
+               'against log particles; N log N is 1.09 over 1e4-1e6): fitted '
+               'from 1e4 particles up, and over the runs whose PPE took AMG '
+               '(a fit across the switch from MDIC-CG, whose set-up is almost '
+               'free, overstates the PPE\'s growth); the marginal memory is the '
+               'slope of peak memory against particles:\n')
+    out.append('| part | ' + ' | '.join(
+        '%sD from 1e4 | %sD AMG runs (%s particles)' % (
+            k, k, ', '.join('%d' % n for n in amg[k][1])) for k in dims)
+        + ' |')
+    out.append('|---|' + '---|' * (2 * len(dims)))
     for k in names:
         out.append('| %s | %s |' % (k, ' | '.join(
-            f3(d['summary'][dim]['growth_exponent'].get(k)) for dim in dims)))
+            '%s | %s' % (f3(d['summary'][dim]['growth_exponent'].get(k)),
+                         f3(amg[dim][0].get(k))) for dim in dims)))
     out.append('| marginal bytes per particle | %s |' % ' | '.join(
-        f3(d['summary'][dim]['marginal_bytes_per_particle']) for dim in dims))
+        '%s | ' % f3(d['summary'][dim]['marginal_bytes_per_particle'])
+        for dim in dims))
     out.append('\n![scaling](figures/scaling.png)\n')
 
 
@@ -634,7 +669,8 @@ def performance():
            'within a table. Each section names the command that reproduces '
            'it and ends with the commit and machine that made its numbers.',
            '']
-    for part in (summary, speed_accuracy, ppe_scaling, amg_reuse, scaling,
+    for part in (summary, speed_accuracy, ppe_scaling, amg_interpolation,
+                 amg_reuse, scaling,
                  profiles, lflow, cost_3d, bingham, resolution, vtk):
         del LOADED[:]
         n = len(out)

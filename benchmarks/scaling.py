@@ -39,7 +39,7 @@ import sys
 import tempfile
 
 import numpy as np
-from common import save_figure, scene, scene_command, write_result
+from common import save_figure, scene_command, write_result
 
 #: volume of the slump cone [m^3]: pi h / 3 (R^2 + R r + r^2)
 CONE_VOLUME = np.pi * 0.3 / 3 * (0.1 ** 2 + 0.1 * 0.05 + 0.05 ** 2)
@@ -89,12 +89,27 @@ def parts_per_step(out, res):
     return {k: v / steps for k, v in parts.items()}, run_time
 
 
-def slope(n, t):
+def slope(n, t, smallest=FIT_FROM):
+    """Slope of log t against log n over the n >= ``smallest``."""
     n, t = np.asarray(n, float), np.asarray(t, float)
-    m = (n >= FIT_FROM) & (t > 0)
+    m = (n >= smallest) & (t > 0)
     if m.sum() < 2:
         return None
     return float(np.polyfit(np.log(n[m]), np.log(t[m]), 1)[0])
+
+
+def amg_growth(rows, dim):
+    """{part: slope} over the runs of ``dim`` whose PPE was solved by
+    AMG (the largest: below 5e4 unknowns auto takes MDIC-CG, whose set-up
+    is almost free, so a fit across the switch overstates the PPE's
+    growth)."""
+    rs = [r for r in rows if r['dim'] == dim and r['ok'] and
+          r['ppe_solver'] == 'amg']
+    n = [r['particles'] for r in rs]
+    out = {k: slope(n, [r['ms_per_step'].get(k, 0.0) for r in rs], 0)
+           for k in sorted({k for r in rs for k in r['ms_per_step']})}
+    out['total'] = slope(n, [r['ms_total'] for r in rs], 0)
+    return out, n
 
 
 def summarise(rows):

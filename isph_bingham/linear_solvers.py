@@ -442,11 +442,13 @@ class Auto(LinearSolver):
     """The default, chosen by measurement (benchmarks/ppe_scaling.py,
     benchmarks/results/ppe_scaling.json, matrices in reverse Cuthill-McKee
     order as a run gives them): MDIC-CG below ``switch`` unknowns, AMG-CG
-    from there on. In two runs MDIC-CG (omega 0.995) was the fastest from
-    974 to 29 409 unknowns, the two were about equal at 98 574 (AMG 2.3
-    and 2.6, MDIC-CG 2.5 and 2.6 us per unknown) and AMG clearly faster at
-    195 006 (3.1-3.3 against 5.2-5.4). With omega 0.97, MIC(0)-CG had been
-    faster at 29 409; at 0.995 it is not (1.65-1.75 against 1.46-1.55)."""
+    from there on: on the dam-break PPE, MDIC-CG (omega 0.995) is the
+    fastest up to 29 409 unknowns and AMG from 98 574 (docs/performance.md,
+    "PPE solvers: scaling with the number of unknowns"). The switch was
+    measured in 2D; a 3D matrix has about 2.5 times the entries a row and
+    MDIC-CG's iterations grow more slowly with the unknowns there, so the
+    crossover lies higher in 3D (by hand, MDIC-CG was the faster on the
+    slump flow's PPE and viscous systems of 1e5 unknowns; not yet charted)."""
     name = 'auto'
     switch = 50000
 
