@@ -108,7 +108,7 @@ PARAMETERS = {
                        'any dt)', (0, None, False)),
     'ppe_stride': (int, 0, '-', 'PPE row storage per particle (0: auto)',
                    (0, None, False)),
-    'amg_reuse': (int, 30, '-',
+    'amg_reuse': (int, 10, '-',
                   'PPE and implicit viscous matrices an AMG hierarchy '
                   'serves after its full '
                   'set-up, with only its Galerkin products made anew (0: a '
