@@ -23,15 +23,18 @@ from common import write_result
 
 
 def systems(scene, dx, steps):
-    """[(kind, A, b)]: every system the run's solvers were handed at its
-    last step (``kind``: ppe or viscous)."""
+    """[(kind, A, bs, tol)]: the systems the run's solvers were handed
+    at its last step (``kind``: ppe or viscous; ``bs`` the right-hand
+    sides, one for the PPE, one per velocity component for the viscous
+    step; ``tol`` the run's tolerance)."""
     from isph_bingham import linear_solvers as L
     from isph_bingham.examples import app_class
     seen = []
     orig = L.LinearSolver.solve_columns
 
     def keep(self, A, bs, x0s, pool=None, labels=None):
-        seen.append((A.copy(), np.array(bs[0]), getattr(self, 'tol', 0)))
+        seen.append((A.copy(), [np.array(b) for b in bs],
+                     getattr(self, 'tol', 0)))
         return orig(self, A, bs, x0s, pool, labels)
     L.LinearSolver.solve_columns = keep
     try:
@@ -43,8 +46,8 @@ def systems(scene, dx, steps):
     viscous = app.scheme.viscous_step == 'implicit'
     last = seen[-2:] if viscous else seen[-1:]
     kinds = ['viscous', 'ppe'] if viscous else ['ppe']
-    return [(k, sp.csr_matrix(A), b, tol)
-            for k, (A, b, tol) in zip(kinds, last)]
+    return [(k, sp.csr_matrix(A), bs, tol)
+            for k, (A, bs, tol) in zip(kinds, last)]
 
 
 def measure(A, b, tol, interpolation, repeat):
@@ -75,9 +78,9 @@ def main():
     rows = []
     for dim, scene, dx, steps in ((2, 'water_dam_break', a.dx2, 3),
                                   (3, 'slump_flow', a.dx3, 2)):
-        for kind, A, b, tol in systems(scene, dx, steps):
+        for kind, A, bs, tol in systems(scene, dx, steps):
             for interp in ('classical', 'direct'):
-                r = measure(A, b, tol, interp, a.repeat)
+                r = measure(A, bs[0], tol, interp, a.repeat)
                 r.update(dim=dim, scene=scene, dx=dx, system=kind,
                          unknowns=A.shape[0], nnz_per_row=A.nnz / A.shape[0],
                          tol=tol)
