@@ -257,6 +257,34 @@ def profiles(out):
     out.append('')
 
 
+def solver_crossover_3d(out):
+    d = load('solver_crossover_3d')
+    if not d:
+        return
+    out.append('## 3D: MDIC-CG against AMG-CG\n')
+    out.append('`python benchmarks/solver_crossover_3d.py`: the slump flow\'s '
+               'own PPE (tolerance 1e-6) and implicit viscous system (three '
+               'velocity components, 1e-8) at its second step, solved as a '
+               'run solves them (one set-up, then each column), from zero, '
+               'AMG with a full set-up; median of the repeats. auto takes '
+               'AMG from 5e4 unknowns in 2D and from 1e6 in 3D.\n')
+    out.append('| system | unknowns (entries / row) | mdiccg [s] (iterations) '
+               '| amg [s] (iterations) | amg / mdiccg |')
+    out.append('|---|---|---|---|---|')
+    keys = sorted({(r['system'], r['unknowns']) for r in d['rows']})
+    for kind, n in keys:
+        rr = {r['solver']: r for r in d['rows']
+              if r['system'] == kind and r['unknowns'] == n}
+        m, a = rr.get('mdiccg'), rr.get('amg')
+        if not (m and a):
+            continue
+        out.append('| %s | %d (%.1f) | %.3g (%s) | %.3g (%s) | %.2f |' % (
+            kind, n, m['nnz_per_row'], m['time'],
+            '+'.join(map(str, m['iterations'])), a['time'],
+            '+'.join(map(str, a['iterations'])), a['time'] / m['time']))
+    out.append('\n![3D solver crossover](figures/solver_crossover_3d.png)\n')
+
+
 def amg_reuse(out):
     d = load('amg_reuse')
     if not d:
@@ -669,8 +697,8 @@ def performance():
            'within a table. Each section names the command that reproduces '
            'it and ends with the commit and machine that made its numbers.',
            '']
-    for part in (summary, speed_accuracy, ppe_scaling, amg_interpolation,
-                 amg_reuse, scaling,
+    for part in (summary, speed_accuracy, ppe_scaling, solver_crossover_3d,
+                 amg_interpolation, amg_reuse, scaling,
                  profiles, lflow, cost_3d, bingham, resolution, vtk):
         del LOADED[:]
         n = len(out)

@@ -444,13 +444,18 @@ class Auto(LinearSolver):
     order as a run gives them): MDIC-CG below ``switch`` unknowns, AMG-CG
     from there on: on the dam-break PPE, MDIC-CG (omega 0.995) is the
     fastest up to 29 409 unknowns and AMG from 98 574 (docs/performance.md,
-    "PPE solvers: scaling with the number of unknowns"). The switch was
-    measured in 2D; a 3D matrix has about 2.5 times the entries a row and
-    MDIC-CG's iterations grow more slowly with the unknowns there, so the
-    crossover lies higher in 3D (by hand, MDIC-CG was the faster on the
-    slump flow's PPE and viscous systems of 1e5 unknowns; not yet charted)."""
+    "PPE solvers: scaling with the number of unknowns"). In 3D a row has
+    about 2.5 times the entries, which makes an AMG V-cycle dearer, and
+    MDIC-CG's iterations grow more slowly with the unknowns (as N^(1/3),
+    against N^(1/2) in 2D): on the slump flow's own PPE and viscous
+    systems MDIC-CG was the faster at every size charted
+    (benchmarks/solver_crossover_3d.py, docs/performance.md), so in 3D
+    AMG is taken only from 1e6 unknowns."""
     name = 'auto'
-    switch = 50000
+    #: unknowns from which AMG is taken, by dimension
+    switches = {1: 50000, 2: 50000, 3: 1000000}
+
+    switch = switches[2]          # get_solver sets it from the dimension
 
     def __init__(self, tol=1e-6, maxiter=2000, ordered=False, reuse=0):
         super().__init__(tol, maxiter, ordered)
@@ -494,17 +499,21 @@ def describe(solver):
     return out
 
 
-def get_solver(name, tol=1e-6, maxiter=2000, ordered=False, reuse=0):
+def get_solver(name, tol=1e-6, maxiter=2000, ordered=False, reuse=0,
+               dim=2):
     """Solver instance by registry name; unknown names are a ValueError.
     ``ordered``: the matrices will come in a bandwidth-reducing order;
     ``reuse``: matrices an AMG hierarchy may serve after its set-up
-    (:class:`AMGCG`; the other solvers set up anew for each)."""
+    (:class:`AMGCG`; the other solvers set up anew for each); ``dim``: of
+    the particles whose system it solves (:class:`Auto`'s switch)."""
     try:
         cls = SOLVERS[name]
     except KeyError:
         raise ValueError('unknown PPE solver %r; choose one of %s'
                          % (name, ', '.join(sorted(SOLVERS))))
     solver = cls(tol=tol, maxiter=maxiter, ordered=ordered)
+    if cls is Auto:
+        solver.switch = Auto.switches[dim]
     if hasattr(solver, 'reuse'):
         solver.reuse = int(reuse)
     return solver

@@ -97,7 +97,7 @@ class PPESystem:
     """Assemble and solve the PPE of the given particle arrays each step."""
 
     def __init__(self, solver='iccg', tol=1e-6, maxiter=2000, stride=64,
-                 clamp_negative=False, order='rcm', reuse=0):
+                 clamp_negative=False, order='rcm', reuse=0, dim=2):
         if order not in ('rcm', 'particles'):
             raise ValueError('PPE order must be rcm or particles, not %r'
                              % (order,))
@@ -105,7 +105,8 @@ class PPESystem:
         # the unknowns are labelled by their particle (global row), so that
         # an AMG hierarchy can follow them from one step to the next
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter,
-                                 ordered=self.reorder, reuse=reuse)
+                                 ordered=self.reorder, reuse=reuse,
+                                 dim=dim)
         self.stride = int(stride)
         self.clamp_negative = bool(clamp_negative)
         self.history = []      # one row per solve, see `stats`

@@ -314,12 +314,13 @@ class ISPHBinghamScheme(Scheme):
                                     stride=self.stride(),
                                     pressure_load=self.viscous_pressure,
                                     threads=threads, coupled=self.coupled,
-                                    reuse=self.amg_reuse)
+                                    reuse=self.amg_reuse, dim=self.dim)
         return StepSettings(
             ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,
                           maxiter=self.ppe_maxiter, stride=self.stride(),
                           clamp_negative=self.clamp_negative,
-                          order=self.ppe_order, reuse=self.amg_reuse),
+                          order=self.ppe_order, reuse=self.amg_reuse,
+                          dim=self.dim),
             viscous=viscous, fluids=list(self.fluids),
             ppe_arrays=self.fluids + self.boundaries,
             all_arrays=self.fluids + self.boundaries + self.walls,

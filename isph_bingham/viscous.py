@@ -25,7 +25,8 @@ class ViscousSystem:
     """Assemble and solve the implicit viscous update of the fluids."""
 
     def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64,
-                 pressure_load=True, threads=1, coupled=False, reuse=0):
+                 pressure_load=True, threads=1, coupled=False, reuse=0,
+                 dim=2):
         self.pressure_load = bool(pressure_load)
         # coupled: the rows of eq.StressRows, one solve for all components
         self.coupled = bool(coupled)
@@ -33,7 +34,7 @@ class ViscousSystem:
         # array order, which labels them from step to step for a kept AMG
         # hierarchy (``reuse``, linear_solvers.AMGCG)
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter,
-                                 reuse=reuse)
+                                 reuse=reuse, dim=dim)
         self.stride = int(stride)
         self.history = []
         self.setup_time = self.solve_time = 0.0     # summed over the run

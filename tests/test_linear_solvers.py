@@ -287,3 +287,14 @@ def test_a_kept_amg_hierarchy_that_does_not_converge_is_set_up_anew():
     x, info = s.solve(A2, b2, labels=np.arange(n))
     assert (s.setups, s.reuses) == (2, 1)
     assert info.residual <= 1e-8 and info.iterations <= 12
+
+
+def test_auto_takes_amg_later_in_3d():
+    """The switch follows the dimension of the particles (2D: from 5e4
+    unknowns, benchmarks/ppe_scaling.py; 3D: MDIC-CG was the faster at
+    every size of benchmarks/solver_crossover_3d.py)."""
+    A = poisson2d(320)                      # 102 400 unknowns
+    s2, s3 = get_solver('auto', dim=2), get_solver('auto', dim=3)
+    s2.setup(A)
+    s3.setup(A)
+    assert (s2.chosen.name, s3.chosen.name) == ('amg', 'mdiccg')
