@@ -89,7 +89,7 @@ PARAMETERS = {
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
     'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: mdiccg below 5e4 '
-                   'unknowns, amg above)', None),
+                   'unknowns in 2D and 1e6 in 3D, amg above)', None),
     'ppe_order': (str, 'rcm', '-',
                   'numbering of the PPE unknowns: rcm (reverse Cuthill-'
                   'McKee, SciPy) or particles (particle-array order)',
