@@ -448,9 +448,10 @@ class Auto(LinearSolver):
     about 2.5 times the entries, which makes an AMG V-cycle dearer, and
     MDIC-CG's iterations grow more slowly with the unknowns (as N^(1/3),
     against N^(1/2) in 2D): on the slump flow's own PPE and viscous
-    systems MDIC-CG was the faster at every size charted
+    systems MDIC-CG was the faster at every size charted, up to 1e6
+    unknowns, where the two come close on the viscous step
     (benchmarks/solver_crossover_3d.py, docs/performance.md), so in 3D
-    AMG is taken only from 1e6 unknowns."""
+    AMG is taken only beyond the chart, from 1e6 unknowns."""
     name = 'auto'
     #: unknowns from which AMG is taken, by dimension
     switches = {1: 50000, 2: 50000, 3: 1000000}
