@@ -87,18 +87,22 @@ def summary(out):
         for dim in sorted(sc['summary']):
             rs = [r for r in sc['rows'] if str(r['dim']) == dim and r['ok']]
             big = max(rs, key=lambda r: r['particles'])
-            growth = scaling_bench.amg_growth(sc['rows'], int(dim))[0]
+            growth, n = scaling_bench.amg_growth(sc['rows'], int(dim))
+            where = 'over the AMG runs'
+            if len(n) < 2:       # no solver switch within the sweep
+                growth = sc['summary'][dim]['growth_exponent']
+                where = 'from 1e4 particles'
             worst = max((v, k) for k, v in growth.items()
                         if v is not None and k != 'total')
             out.append('| %sD: 1e6 particles on one machine (or the largest '
                        'that fits), nothing in a step growing faster than '
                        'N log N (slope 1.09 over 1e4-1e6) | largest run %d '
                        'particles (%d fluid), %.3g GB peak, %.3g s per step; '
-                       'over the AMG runs the steepest part is %s, slope '
-                       '%.2f, the step %.2f (from 1e4 particles: %.2f) |' % (
+                       '%s the steepest part is %s, slope %.2f, the step '
+                       '%.2f (from 1e4 particles: %.2f) |' % (
                            dim, big['particles'], big['fluid'],
                            big['peak_memory'] / 1e9, big['ms_total'] / 1e3,
-                           worst[1], worst[0], growth['total'],
+                           where, worst[1], worst[0], growth['total'],
                            sc['summary'][dim]['growth_exponent']['total']))
     if ar:
         best = min(ar['rows'], key=lambda r: r['run_ratio'])
@@ -381,7 +385,8 @@ def scaling(out):
                'slope of peak memory against particles:\n')
     out.append('| part | ' + ' | '.join(
         '%sD from 1e4 | %sD AMG runs (%s particles)' % (
-            k, k, ', '.join('%d' % n for n in amg[k][1])) for k in dims)
+            k, k, ', '.join('%d' % n for n in amg[k][1]) or 'none')
+        for k in dims)
         + ' |')
     out.append('|---|' + '---|' * (2 * len(dims)))
     for k in names:
@@ -391,6 +396,10 @@ def scaling(out):
     out.append('| marginal bytes per particle | %s |' % ' | '.join(
         '%s | ' % f3(d['summary'][dim]['marginal_bytes_per_particle'])
         for dim in dims))
+    for dim, p in sorted((d.get('kept_rows_provenance') or {}).items()):
+        out.append('\nThe %sD rows were kept from an earlier sweep: %s' % (
+            dim, report_validation.prov(dict(provenance=p),
+                                        'python benchmarks/scaling.py')))
     out.append('\n![scaling](figures/scaling.png)\n')
 
 

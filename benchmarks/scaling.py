@@ -106,6 +106,8 @@ def amg_growth(rows, dim):
     rs = [r for r in rows if r['dim'] == dim and r['ok'] and
           r['ppe_solver'] == 'amg']
     n = [r['particles'] for r in rs]
+    if len(rs) < 2:
+        return {}, n
     out = {k: slope(n, [r['ms_per_step'].get(k, 0.0) for r in rs], 0)
            for k in sorted({k for r in rs for k in r['ms_per_step']})}
     out['total'] = slope(n, [r['ms_total'] for r in rs], 0)
@@ -141,11 +143,21 @@ def main():
                     help='pass --amg-reuse R to every run (default: the '
                     'scheme default)')
     ap.add_argument('--label', default='')
+    ap.add_argument('--keep-other-dims', action='store_true',
+                    help='keep the rows of the dimensions not run from the '
+                    'existing JSON (their provenance is kept beside)')
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_scaling_')
     extra = [] if a.amg_reuse is None else ['--amg-reuse', str(a.amg_reuse)]
-    rows = []
+    rows, kept = [], {}
     name_out = 'scaling' + ('_' + a.label if a.label else '')
+    if a.keep_other_dims:
+        from common import read_result
+        old = read_result(name_out) or {}
+        rows = [r for r in old.get('rows', []) if r['dim'] not in a.dim]
+        kept = dict(old.get('kept_rows_provenance') or {})
+        for dim in sorted({r['dim'] for r in rows}):
+            kept.setdefault(str(dim), old.get('provenance'))
     for dim in a.dim:
         name = SCENES[dim]
         base = ['--no-vtk', '--pfreq', '1000000'] + extra
@@ -184,8 +196,10 @@ def main():
                           row['us_per_particle_step'], rss / 1e9),
                       flush=True)
             rows.append(row)
+            rows.sort(key=lambda r: (r['dim'], r['target']))
             write_result(name_out, dict(rows=rows, summary=summarise(rows),
-                                        steps=a.steps))
+                                        steps=a.steps,
+                                        kept_rows_provenance=kept or None))
     plot(rows, name_out)
 
 
