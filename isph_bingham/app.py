@@ -212,8 +212,8 @@ class ISPHApp(Application):
             # The adaptive ceiling keeps below h / U too: the CFL limit on
             # the actual speeds acts only once a speed exists, and a flow
             # released from rest at a step above h / U makes spurious
-            # speeds at the walls first (the dam break at dx 4.5 mm and
-            # dt 2 ms, docs/theory.md, "The time step")
+            # speeds at the walls first (docs/theory.md, the time step of
+            # "Discretisation"; tests/test_scenes.py checks it)
             kw['dt'] = min(kw.get('dt', np.inf),
                            self.scheme.viscous_dt_limit(),
                            self.scheme.h / scale if scale else np.inf)
