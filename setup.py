@@ -34,7 +34,11 @@ setup(
         'pyamg',          # algebraic multigrid PPE solver
         'imageio',        # GIF animations of a run (PyVista's open_gif)
     ],
+    # mpi: built against Debian's Open MPI, Zoltan and PETSc by
+    # bash run.sh setup-mpi (a plain pip install cannot find them)
     extras_require={'test': ['pytest'],
+                    'mpi': ['mpi4py>=3.1', 'pyzoltan>=1.1',
+                            'petsc4py==3.18.5'],
                     'automate': ['automan']},   # python automate.py
     entry_points={'console_scripts': ['isph-bingham=isph_bingham.cli:main']},
     classifiers=['Programming Language :: Python :: 3',

@@ -23,7 +23,8 @@ SCRIPTS = {'speed_accuracy': 'speed_accuracy.py',
            'profile_step_n1e4': 'profile_step.py --label n1e4',
            'lflow_timing': 'lflow_timing.py', 'bingham_cost': 'bingham_cost.py',
            'stability_map': 'stability_map.py',
-           'vtk_overhead': 'vtk_overhead.py'}
+           'vtk_overhead': 'vtk_overhead.py',
+           'serial_regression': 'serial_regression.py --base BASE'}
 LOADED = []
 
 
@@ -318,6 +319,51 @@ def amg_reuse(out):
                        r['front_rms_vs_reference'],
                        r['front_max_difference']))
     out.append('\n![AMG reuse](figures/amg_reuse.png)\n')
+
+
+def mpi_scaling(out):
+    d = load('mpi_scaling')
+    if not d:
+        return
+    out.append('## Several MPI ranks: strong and weak scaling\n')
+    out.append('`python benchmarks/mpi_scaling.py` (the MPI extra of `bash '
+               'run.sh setup-mpi`): the dam break for %d steps from rest on '
+               '1, 2 and 4 ranks of this %d-core machine (4 oversubscribed: '
+               'correctness, not speed). Strong: dx = %g m on every count; '
+               'weak: dx / sqrt(P) on P ranks, the particles a rank of the '
+               'one-rank run. One rank is the serial run with its default '
+               'PPE solver; more solve the PPE with PETSc CG + BoomerAMG. '
+               'Seconds a step are rank 0\'s; the front column is Z/L after '
+               'the last step, minus the one-rank run\'s.\n'
+               % (d['steps'], d['cores'], d['dx']))
+    out.append('| scaling | ranks | particles | PPE solver | s / step | PPE '
+               'assembly / set-up / solve [s / step] | CG iterations | '
+               'efficiency | front diff. |')
+    out.append('|---|---|---|---|---|---|---|---|---|')
+    for name in ('strong', 'weak'):
+        for r in d[name]:
+            out.append('| %s | %d | %d | %s | %.4g | %.3g / %.3g / %.3g | '
+                       '%.1f | %.2f | %s |' % (
+                           name, r['ranks'], r['particles'], r['solver'],
+                           r['step_time'], r['assembly_time'],
+                           r['setup_time'], r['solve_time'],
+                           r['iterations_mean'], r['efficiency'],
+                           '%.2g' % r['front_difference']
+                           if 'front_difference' in r else '-'))
+    out.append('\n![MPI scaling](figures/mpi_scaling.png)\n')
+    reg = load('serial_regression')
+    if reg:
+        out.append('Serial speed across the change that brought the ranks '
+                   '(`python benchmarks/serial_regression.py --base %s`, '
+                   'both trees in one run, alternately, %d times each): the '
+                   'dam break at dx = %g m to t = %g s, median time loop %.3g '
+                   's before and %.3g s after, ratio %.3f; the front\'s rms '
+                   'against the reference %.5f before and %.5f after.\n' % (
+                       reg['base'][:7], reg['repeat'], reg['dx'], reg['tf'],
+                       reg['median_run_time']['base'],
+                       reg['median_run_time']['head'],
+                       reg['ratio_head_over_base'], reg['front_rms_base'],
+                       reg['front_rms_head']))
 
 
 def amg_interpolation(out):
@@ -707,7 +753,7 @@ def performance():
            'it and ends with the commit and machine that made its numbers.',
            '']
     for part in (summary, speed_accuracy, ppe_scaling, solver_crossover_3d,
-                 amg_interpolation, amg_reuse, scaling,
+                 amg_interpolation, amg_reuse, scaling, mpi_scaling,
                  profiles, lflow, cost_3d, bingham, resolution, vtk):
         del LOADED[:]
         n = len(out)

@@ -66,6 +66,8 @@ class ISPHApp(Application):
         self.front = None
         self.vtk = None
         self.restart_file = None
+        self.ranks = None         # parallel.Ranks on several MPI ranks
+        self.totals = None        # there: {array: particles on all ranks}
         self.g_vector = np.zeros(3)
         self.skin_off = ''
         super().__init__(fname=fname, **kw)
@@ -75,7 +77,7 @@ class ISPHApp(Application):
         return ISPHBinghamScheme(
             fluids=list(self.fluids), boundaries=list(self.boundaries),
             walls=list(self.walls), dim=self.dim, periodic=self.periodic,
-            **self.scheme_defaults)
+            parallel=self.num_procs > 1, **self.scheme_defaults)
 
     def add_user_options(self, group):
         if self.gravity is not None:
@@ -245,9 +247,15 @@ class ISPHApp(Application):
 
     def _start_parts(self):
         s, solver = self.scheme, self.solver
+        self.ranks = solver.integrator.ranks
+        if self.ranks is not None:
+            self._check_ranks()
+            self.totals = {pa.name: int(self.ranks.sum(
+                pa.get_number_of_particles(real=True)))
+                for pa in self.particles}
         self.guard = RunGuard(s.fluids, s.solids, self.dim, 2 * s.h,
                               self.g_vector)
-        self.guard.bind(self.particles)
+        self.guard.bind(self.particles, self.ranks)
         self.record = self._new_record()
         self.record.parameters = s.resolved_parameters()
         t0, count0 = 0.0, 0
@@ -266,13 +274,37 @@ class ISPHApp(Application):
                                      keep_until=t0 if self.restart_file
                                      else None)
                 listeners.insert(0, lambda sv: self.vtk.write(
-                    sv.particles, sv.t, sv.count))
+                    self.output_arrays(sv.particles), sv.t, sv.count))
             solver.dump_listeners.extend(listeners)
+
+    def output_arrays(self, particles):
+        """The arrays to write: ``particles``; on several ranks every
+        rank's particles gathered on rank 0 (None on the others, which
+        write nothing), as PySPH's own collected output does."""
+        return particles if self.ranks is None else \
+            self.ranks.gather(particles)
+
+    def _check_ranks(self):
+        """What a run on several ranks cannot do yet, refused in one line
+        (every rank raises the same error)."""
+        from .petsc_system import petsc
+        try:
+            petsc()
+        except ImportError as e:
+            raise InputError(str(e))
+        why = [text for off, text in (
+            (self.scheme.viscous_step == 'implicit',
+             'the implicit viscous step (--viscous-step implicit)'),
+            (self.periodic, 'periodic scenes')) if off]
+        if why:
+            raise InputError('a run on several MPI ranks does not do %s '
+                             'yet: run it serially' % ' or '.join(why))
 
     def _new_record(self):
         """A run record holding every history of this run: the front's
         and the scene's own (:meth:`keep_histories`)."""
-        record = RunRecord(self.output_dir, self.fname, self.scheme.fluids)
+        record = RunRecord(self.output_dir, self.fname, self.scheme.fluids,
+                           self.ranks)
         if self.front is not None:
             record.keep_history('front', self.front.history)
         self.keep_histories(record)
@@ -294,6 +326,9 @@ class ISPHApp(Application):
             raise InputError('--restart-file %s is not a PySPH output file '
                              '(%s)' % (path, e))
         saved = data['arrays']
+        if self.ranks is not None:
+            self._restore_on_ranks(path, saved)
+            return self._restore_solver(data)
         for pa in self.particles:
             src = saved.get(pa.name)
             n = pa.get_number_of_particles()
@@ -307,21 +342,71 @@ class ISPHApp(Application):
             for prop in src.output_property_arrays or src.properties:
                 if prop in pa.properties:
                     pa.get(prop)[:] = src.get(prop)
+        self._restore_solver(data)
+
+    def _restore_solver(self, data):
         sd = data['solver_data']
         self.solver.t, self.solver.dt = float(sd['t']), float(sd['dt'])
         self.solver.count = int(sd['count'])
+
+    def _restore_on_ranks(self, path, saved):
+        """Each rank takes its own particles' state from the dump, matched
+        by ``uid`` (the dump may come from any number of ranks); the
+        rank's id, PySPH's global ids and the tags stay this run's."""
+        for pa in self.particles:
+            src = saved.get(pa.name)
+            total = self.totals[pa.name]
+            if src is None or len(src.x) != total:
+                raise InputError(
+                    '--restart-file %s does not match this run: array %r '
+                    'has %s particles there and %d here (same example and '
+                    'options needed)' % (path, pa.name, 'no' if src is None
+                                         else len(src.x), total))
+            if 'uid' not in (src.output_property_arrays or []):
+                raise InputError('--restart-file %s has no particle ids '
+                                 '(uid): a run on several ranks restarts '
+                                 'from dumps that have them' % path)
+            n = pa.get_number_of_particles(real=True)
+            order = np.argsort(src.uid, kind='stable')
+            idx = order[np.searchsorted(src.uid[order], pa.uid[:n])]
+            for prop in src.output_property_arrays:
+                if prop in pa.properties and prop not in (
+                        'pid', 'gid', 'tag', 'uid'):
+                    values = np.asarray(src.get(prop))
+                    st = len(values) // total
+                    pa.get_carray(prop).get_npy_array()[:n * st] = \
+                        values.reshape(total, st)[idx].ravel()
 
     # Every step ------------------------------------------------------------
     def post_step(self, solver):
         """Check the step, keep it as the last good state, record the
         monitor row, then the scene's :meth:`observe` and the stop rule."""
         t = solver.t + solver.dt          # the end of the step just done
-        self.guard.check(self.particles, t, solver.count + 1)
+        self.check_step(t, solver.count + 1)
         self.guard.keep(self.particles, t, solver.dt, solver.count + 1)
         self.record.step(self.particles, t, solver.dt)
         self.observe(solver, t)
         if self.front is not None and self.front.should_stop(solver.count):
             solver.tf = solver.t + solver.dt
+
+    def check_step(self, t, step):
+        """The guard's checks; on several ranks every rank learns of a
+        fault on any of them and stops with the same error, naming the
+        first rank that found one."""
+        if self.ranks is None:
+            self.guard.check(self.particles, t, step)
+            return
+        fault = None
+        try:
+            self.guard.check(self.particles, t, step)
+        except SimulationFault as e:
+            fault = e
+        self.ranks.agree(fault)
+
+    def global_max(self, values):
+        """max of ``values`` over every rank (-inf where there are none)."""
+        local = float(np.max(values)) if len(values) else -np.inf
+        return local if self.ranks is None else self.ranks.max(local)
 
     def observe(self, solver, t):
         """Per-step hook of the scene, after the checks: the particles are
@@ -336,7 +421,16 @@ class ISPHApp(Application):
         solver = self.solver
         if self.guard is None or solver is None or solver.disable_output:
             return None
-        count = self.guard.restore(self.particles, solver)
+        if self.ranks is None:
+            count = self.guard.restore(self.particles, solver)
+        else:
+            # the dump is collective: every rank restores, or none dumps
+            count, error = None, None
+            try:
+                count = self.guard.restore(self.particles, solver)
+            except Exception as e:
+                error = e
+            self.ranks.agree(error)
         if count is None:
             return None
         solver.dump_output()
@@ -373,8 +467,8 @@ class ISPHApp(Application):
     def parts_summary(self):
         """Each part's own summary, keyed as in results.json."""
         parts = dict(monitor=self.record.summary(self.run_time()))
-        parts['particles'] = {pa.name: int(pa.get_number_of_particles(
-            real=True)) for pa in self.particles or []}
+        parts['particles'] = {pa.name: self.real_count(pa.name)
+                              for pa in self.particles or []}
         integ = getattr(self.solver, 'integrator', None)
         if integ is not None:
             parts.update(integ.summary())
@@ -386,6 +480,14 @@ class ISPHApp(Application):
         if self.front is not None:
             parts['front_tracker'] = self.front.summary()
         return parts
+
+    def real_count(self, name):
+        """Particles of array ``name`` (on several ranks: of all ranks, at
+        the start of the run)."""
+        if self.totals is not None:
+            return self.totals[name]
+        pa = {p.name: p for p in self.particles}[name]
+        return int(pa.get_number_of_particles(real=True))
 
     def write_results(self, results):
         """results.json: the scene's observables and every part's summary."""
@@ -410,6 +512,8 @@ def main(app_cls, argv=None, fname=None):
     try:
         app = app_cls(fname=fname)
         app.run(argv)
+        if app.ranks is not None and app.ranks.rank > 0:
+            return app       # rank 0 reads the collected dumps
         app.post_process(app.info_filename)
         if not os.path.exists(os.path.join(app.output_dir, 'results.json')):
             # the scenes that read their answer from the last dump
@@ -420,6 +524,7 @@ def main(app_cls, argv=None, fname=None):
     except ISPHError as e:
         msg = str(e)
         solver = getattr(app, 'solver', None)
+        ranks = getattr(app, 'ranks', None)
         running = isinstance(e, (SimulationFault, PPESolverError,
                                  StrideOverflowError)) and solver is not None
         if running and not isinstance(e, SimulationFault):
@@ -432,6 +537,18 @@ def main(app_cls, argv=None, fname=None):
                 good, msg = None, msg + ' (last good state not written: %s)' % e2
             if good:
                 msg += '; last good state (step %d) written to %s' % good
-        print('error: %s' % msg, file=sys.stderr)
+        # every rank stops with the same error (app.check_step): one line
+        if ranks is None or ranks.rank == 0:
+            print('error: %s' % msg, file=sys.stderr)
         sys.exit(2)
+    except Exception as e:
+        ranks = getattr(app, 'ranks', None)
+        if ranks is None:
+            raise
+        # a failure of this rank alone: the others wait for it in a
+        # collective, so it names itself and stops them all; the dumps
+        # written so far stay
+        print('error: rank %d: %s: %s' % (ranks.rank, type(e).__name__, e),
+              file=sys.stderr, flush=True)
+        ranks.comm.Abort(3)
     return app

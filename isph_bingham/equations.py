@@ -362,7 +362,7 @@ class StridedRows(Equation):
         d_ppe_diag[d_idx] = 0.0
 
     def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_eta_eff, s_eta_eff,
-             s_pid, s_ppe_off, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
+             s_prow, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
              XIJ, DWIJ, R2IJ, HIJ):
         k = declare('int')
         if R2IJ > 1e-24:
@@ -376,8 +376,7 @@ class StridedRows(Equation):
                 d_ppe_diag[d_idx] += c
                 k = d_ppe_nnz[d_idx]
                 if k < self.stride:
-                    d_ppe_col[d_idx * self.stride + k] = \
-                        s_ppe_off[0] + s_pid[s_idx]
+                    d_ppe_col[d_idx * self.stride + k] = s_prow[s_idx]
                     d_ppe_val[d_idx * self.stride + k] = c
                 d_ppe_nnz[d_idx] = k + 1
 
@@ -425,7 +424,7 @@ class StressRows(ViscousRows):
         d_eta_t[d_idx] = d_eta_eff[d_idx]
 
     def loop(self, d_idx, s_idx, s_m, s_rho, d_rho, d_eta_eff, s_eta_eff,
-             s_pid, s_ppe_off, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
+             s_prow, d_ppe_nnz, d_ppe_diag, d_ppe_col, d_ppe_val,
              d_ppe_grad, d_eta_t, XIJ, DWIJ, R2IJ, HIJ):
         k, a = declare('int', 2)
         if R2IJ > 1e-24:
@@ -439,8 +438,7 @@ class StressRows(ViscousRows):
                 d_ppe_diag[d_idx] += c
                 k = d_ppe_nnz[d_idx]
                 if k < self.stride:
-                    d_ppe_col[d_idx * self.stride + k] = \
-                        s_ppe_off[0] + s_pid[s_idx]
+                    d_ppe_col[d_idx * self.stride + k] = s_prow[s_idx]
                     d_ppe_val[d_idx * self.stride + k] = c
                     for a in range(3):
                         d_ppe_grad[3 * (d_idx * self.stride + k) + a] = \
@@ -542,7 +540,8 @@ class PPERows(StridedRows):
     (``surf = 1``, Dirichlet p = 0).
 
     Off-diagonal entries go to the strided properties ``ppe_col`` (global
-    column: ``s_ppe_off[0] + s_pid``) and ``ppe_val``, ``stride`` per row;
+    column: the source's ``prow``, :func:`ppe.number_rows`) and
+    ``ppe_val``, ``stride`` per row;
     ``ppe_nnz`` counts *all* neighbours, so a count above ``stride`` reveals
     an overflow (checked in :mod:`ppe`, never silent).
     """

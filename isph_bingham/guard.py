@@ -19,18 +19,26 @@ from .errors import SimulationFault
 AXES = 'xyz'
 
 
-def domain_box(solids, dim, pad, gravity=(0.0, 0.0, 0.0)):
+def domain_box(solids, dim, pad, gravity=(0.0, 0.0, 0.0), ranks=None):
     """(lo, hi) of the solid particles' box grown by ``pad`` in ``dim``
-    dimensions; the side opposite to gravity's largest component is open
-    (inf) so a splash may rise. With no solids the box is unbounded."""
-    lo, hi = np.full(dim, -np.inf), np.full(dim, np.inf)
-    pts = [[getattr(pa, AXES[k]) for pa in solids
-            if pa.get_number_of_particles()] for k in range(dim)]
-    if not pts[0]:
-        return lo, hi
-    for k in range(dim):
-        c = np.concatenate(pts[k])
-        lo[k], hi[k] = c.min() - pad, c.max() + pad
+    dimensions (on several ranks, :class:`parallel.Ranks` ``ranks``, the
+    box of all ranks' solids); the side opposite to gravity's largest
+    component is open (inf) so a splash may rise. With no solids the box
+    is unbounded."""
+    lo, hi = np.full(dim, np.inf), np.full(dim, -np.inf)
+    for pa in solids:
+        # serial: periodic copies of the walls widen the box; on ranks the
+        # remote copies are others' own particles
+        n = pa.get_number_of_particles(real=ranks is not None)
+        for k in range(dim):
+            if n:
+                c = getattr(pa, AXES[k])[:n]
+                lo[k], hi[k] = min(lo[k], c.min()), max(hi[k], c.max())
+    if ranks is not None:
+        lo, hi = -ranks.max(-lo), ranks.max(hi)
+    if not np.isfinite(lo[0]):
+        return np.full(dim, -np.inf), np.full(dim, np.inf)
+    lo, hi = lo - pad, hi + pad
     g = np.asarray(gravity, dtype=float)[:dim]
     if np.any(g != 0):
         k = int(np.argmax(np.abs(g)))
@@ -54,11 +62,11 @@ class RunGuard:
         self.good = None          # (t, dt, count, {array: {prop: values}})
         self.checked = 0
 
-    def bind(self, particles):
+    def bind(self, particles, ranks=None):
         """Fix the domain from the solid arrays (they do not move)."""
         by_name = {pa.name: pa for pa in particles}
         self.bounds = domain_box([by_name[n] for n in self.solids], self.dim,
-                                 self.pad, self.gravity)
+                                 self.pad, self.gravity, ranks)
 
     def check(self, particles, t, step):
         """Raise SimulationFault on a NaN or an escaped particle of the
@@ -75,7 +83,7 @@ class RunGuard:
                 ids = np.where(bad)[0]
                 raise SimulationFault(
                     'NaN in %s particle(s) %s at step %d (t = %.6g s)'
-                    % (pa.name, list(pa.pid[ids[:5]]), step, t))
+                    % (pa.name, list(pa.uid[ids[:5]]), step, t))
             pos = [getattr(pa, AXES[k])[:n] for k in range(self.dim)]
             out = np.logical_or.reduce(
                 [(c < lo[k]) | (c > hi[k]) for k, c in enumerate(pos)])
@@ -87,8 +95,8 @@ class RunGuard:
                                 for k in range(self.dim))
                 raise SimulationFault(
                     '%d %s particle(s) left the domain at step %d (t = %.6g '
-                    's), first: pid %d at (%s) m; domain %s'
-                    % (len(ids), pa.name, step, t, pa.pid[i], where, box))
+                    's), first: particle %d at (%s) m; domain %s'
+                    % (len(ids), pa.name, step, t, pa.uid[i], where, box))
         self.checked += 1
 
     def keep(self, particles, t, dt, count):
@@ -99,7 +107,8 @@ class RunGuard:
             props = pa.output_property_arrays
             # one get() for all: half the time of one call per property
             vals = pa.get(*props) if len(props) > 1 else [pa.get(*props)]
-            state[pa.name] = dict(zip(props, [v[:n].copy() for v in vals]))
+            state[pa.name] = {k: v[:n * pa.stride.get(k, 1)].copy()
+                              for k, v in zip(props, vals)}
         self.good = (t, dt, count, state)
 
     def restore(self, particles, solver):
@@ -109,8 +118,18 @@ class RunGuard:
             return None
         t, dt, count, state = self.good
         for pa in particles:
-            for k, v in state[pa.name].items():
-                pa.get(k)[:len(v)] = v
+            kept = state[pa.name]
+            n = len(kept['x']) if 'x' in kept else None
+            moved = n is not None and n != pa.get_number_of_particles(
+                real=True)
+            if moved:
+                # on several ranks particles have moved between ranks
+                # since: the rank's own particles of then, no copies
+                pa.resize(n)
+            for k, v in kept.items():
+                pa.get_carray(k).get_npy_array()[:len(v)] = v
+            if moved:
+                pa.align_particles()
         solver.t, solver.dt, solver.count = t, dt, count
         return count
 

@@ -12,7 +12,8 @@ from pysph.solver.solver import Solver
 from pysph.sph.integrator import Integrator
 from pysph.sph.integrator_step import IntegratorStep
 
-from .ppe import set_offsets
+from .parallel import ranks_of
+from .ppe import number_rows
 
 
 @dataclass
@@ -118,9 +119,14 @@ class ProjectionIntegrator(Integrator):
 
     settings = None
     skin = None
+    ranks = None     # parallel.Ranks on several MPI ranks, else None
 
     def configure(self, settings):
         self.settings = settings
+
+    def set_parallel_manager(self, pm):
+        super().set_parallel_manager(pm)
+        self.ranks = ranks_of(pm)
 
     def set_nnps(self, nnps):
         super().set_nnps(nnps)
@@ -164,6 +170,15 @@ class ProjectionIntegrator(Integrator):
 
     def compute_accelerations(self, index=0, update_nnps=True):
         skin = self.skin
+        if update_nnps and self.ranks is not None:
+            # the manager migrates particles and makes new remote copies:
+            # the rows are numbered again before any equation writes one
+            with profile_ctx('parallel_manager.update'):
+                self.parallel_manager.update()
+            with profile_ctx('nnps.update'):
+                self.nnps.update()
+            self.number_arrays()
+            update_nnps = False
         if update_nnps and skin is not None:
             if skin.stale():
                 with profile_ctx('nnps.update'):
@@ -178,9 +193,17 @@ class ProjectionIntegrator(Integrator):
         return {pa.name: pa for pa in self.acceleration_evals[0].particle_arrays}
 
     def number_arrays(self):
-        """Global row/column numbers: fluids, boundaries, then walls."""
+        """Global row/column numbers ``prow``: fluids, boundaries, then
+        walls (on several ranks: each rank's members of the PPE, then all
+        the others, parallel.Ranks.number)."""
         arrays = self._arrays()
-        set_offsets([arrays[n] for n in self.settings.all_arrays])
+        st = self.settings
+        if self.ranks is None:
+            number_rows([arrays[n] for n in st.all_arrays])
+        else:
+            self.ranks.number(
+                [arrays[n] for n in st.ppe_arrays],
+                [arrays[n] for n in st.all_arrays if n not in st.ppe_arrays])
 
     def implicit_viscous_step(self, dt):
         """Replace a_visc by the semi-implicit update (no-op if explicit)."""
@@ -244,7 +267,8 @@ class ProjectionIntegrator(Integrator):
         arrays = self._arrays()
         with profile_ctx('ppe_solve'):
             self.settings.ppe.solve(
-                [arrays[n] for n in self.settings.ppe_arrays], t, dt)
+                [arrays[n] for n in self.settings.ppe_arrays], t, dt,
+                ranks=self.ranks)
 
     def compute_time_step(self, dt, cfl):
         """dt = min(dt_max, cfl h / max|u|, explicit viscous limit,

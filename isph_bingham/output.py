@@ -83,6 +83,10 @@ class VTKWriter:
         return os.path.join(self.dir, self.stem + '.pvd')
 
     def write(self, arrays, t, count):
+        """A .vtp per array of ``arrays`` (None: nothing, as on the ranks
+        other than the first of a parallel run), the .pvd after them."""
+        if arrays is None:
+            return
         for pa in arrays:
             fname = vtp_name(self.stem, pa.name, count)
             _atomic_save(particles_to_polydata(pa), os.path.join(self.dir, fname))

@@ -35,12 +35,26 @@ def ppe_stride(hdx, dim, safety=2.0):
     return int(8 * np.ceil(safety * (count + 1) / 8.0))
 
 
-def set_offsets(arrays):
-    """Global PPE numbering: array k's particles start at ``ppe_off[0]``."""
+def whole(pa, name):
+    """Property ``name`` of every particle of ``pa``, periodic ghosts and
+    remote copies included (``pa.name`` gives the real particles only)."""
+    return pa.get_carray(name).get_npy_array()
+
+
+def number_rows(arrays):
+    """Global row numbers ``prow`` of a serial run: the real particles of
+    the arrays in order, the periodic ghosts (after the real particles)
+    those of the particles they copy (``pid``, the index of the copied
+    particle). The equations write a neighbour's ``prow`` as its column;
+    a run on several ranks numbers them with :meth:`parallel.Ranks.number`
+    instead. Returns the number of rows."""
     off = 0
     for pa in arrays:
-        pa.ppe_off[0] = off
-        off += pa.get_number_of_particles(real=True)
+        n = pa.get_number_of_particles(real=True)
+        prow = whole(pa, 'prow')
+        prow[:n] = off + np.arange(n)
+        prow[n:] = off + whole(pa, 'pid')[n:]
+        off += n
     return off
 
 
@@ -66,7 +80,7 @@ def overflow(arrays, counts, k, S):
 def strided_rows(arrays, S):
     """The strided rows of the real particles of ``arrays``, concatenated:
     ``(col, val, nnz, diag, counts)`` with ``S`` slots per row in ``col``
-    (global column numbers written by the equations: ``ppe_off`` + ``pid``)
+    (global column numbers written by the equations: ``prow``)
     and ``val``. Raises StrideOverflowError when a particle has more
     neighbours than the stride holds."""
     counts = [pa.get_number_of_particles(real=True) for pa in arrays]
@@ -107,6 +121,9 @@ class PPESystem:
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter,
                                  ordered=self.reorder, reuse=reuse,
                                  dim=dim)
+        # on several ranks: petsc_system.PETScCG, made at the first solve
+        self.distributed = None
+        self.tol, self.maxiter = float(tol), int(maxiter)
         self.stride = int(stride)
         self.clamp_negative = bool(clamp_negative)
         self.history = []      # one row per solve, see `stats`
@@ -145,8 +162,12 @@ class PPESystem:
         A.has_canonical_format = True       # sorted, repeats summed
         return A, b, rows, counts
 
-    def solve(self, arrays, t=0.0, dt=0.0):
-        """Assemble, solve and write ``p`` on every array (ghosts included)."""
+    def solve(self, arrays, t=0.0, dt=0.0, ranks=None):
+        """Assemble, solve and write ``p`` on every array (ghosts included;
+        on several ranks, :class:`parallel.Ranks` ``ranks``, the remote
+        copies too)."""
+        if ranks is not None:
+            return self.solve_on_ranks(arrays, t, dt, ranks)
         t0 = time.perf_counter()
         A, b, rows, counts = self.assemble(arrays)
         t1 = time.perf_counter()
@@ -172,6 +193,93 @@ class PPESystem:
             info.solve_time if info else 0.0))
         return info
 
+    def rows_on_ranks(self, arrays, ranks):
+        """This rank's block of the distributed PPE: ``(indptr, cols,
+        vals, b, counts)`` over the local particles of ``arrays`` in
+        order (global rows ``ranks.members_start`` on), global columns.
+
+        The serial reduction, without renumbering: a Dirichlet row (``surf
+        = 1``, or no neighbour in the PPE) is an identity row with zero
+        source, the other rows drop their Dirichlet columns and those
+        outside the PPE (dummy walls), so the matrix stays symmetric. A
+        column's flag is its owner's: the flags and diagonals are first
+        sent again to the remote copies.
+        """
+        S = self.stride
+        ranks.refresh(arrays, ['surf', 'ppe_diag'])
+        error = None
+        try:
+            col, val, nnz, diag, counts = strided_rows(arrays, S)
+        except StrideOverflowError as e:
+            error = e
+        ranks.agree(error)
+        rhs = np.concatenate([pa.ppe_rhs[:n] for pa, n in zip(arrays, counts)])
+        surf = np.concatenate([pa.surf[:n] for pa, n in zip(arrays, counts)])
+        known_row = (surf >= 0.5) | (diag <= 0.0)
+        # the flag of every particle this rank sees, local or remote, by
+        # global row
+        ids = np.concatenate([whole(pa, 'prow') for pa in arrays])
+        known = np.concatenate([(whole(pa, 'surf') >= 0.5) |
+                                (whole(pa, 'ppe_diag') <= 0.0)
+                                for pa in arrays])
+        order = np.argsort(ids, kind='stable')
+        ids, known = ids[order], known[order]
+        N = len(diag)
+        slot = np.arange(S)[None, :] < nnz[:, None]
+        r = np.repeat(np.arange(N), nnz)
+        c = col.reshape(N, S)[slot].astype(np.int64)
+        v = -val.reshape(N, S)[slot]
+        inside = (c >= 0) & (c < ranks.members_total)
+        at = np.searchsorted(ids, c).clip(0, max(len(ids) - 1, 0))
+        found = inside & (ids[at] == c) if len(ids) else inside
+        keep = found & ~known[at] & ~known_row[r]
+        start = ranks.members_start
+        rows = np.concatenate([r[keep], np.arange(N)])
+        cols = np.concatenate([c[keep], start + np.arange(N)])
+        vals = np.concatenate([v[keep], np.where(known_row, 1.0, diag)])
+        b = np.where(known_row, 0.0, rhs)
+        # a closed domain (no Dirichlet row on any rank): p = 0 at the
+        # first row, as in the serial reduction
+        if ranks.sum(int(known_row.sum())) == 0 and ranks.rank == 0 and N:
+            pin = (rows == 0) | (cols == start)
+            rows, cols, vals = rows[~pin], cols[~pin], vals[~pin]
+            rows = np.append(rows, 0)
+            cols = np.append(cols, start)
+            vals = np.append(vals, 1.0)
+            b[0] = 0.0
+        A = sp.csr_matrix((vals, (rows, cols)),
+                          shape=(N, ranks.members_total))
+        A.sum_duplicates()
+        A.sort_indices()
+        return A.indptr, A.indices, A.data, b, counts
+
+    def solve_on_ranks(self, arrays, t, dt, ranks):
+        """:meth:`solve` on several ranks: this rank's rows, PETSc's CG
+        with AMG (:mod:`petsc_system`), ``p`` on the local particles and
+        then, from their owners, on the remote copies."""
+        if self.distributed is None:
+            from .petsc_system import PETScCG
+            self.distributed = PETScCG(ranks.comm, tol=self.tol,
+                                       maxiter=self.maxiter)
+        t0 = time.perf_counter()
+        indptr, cols, vals, b, counts = self.rows_on_ranks(arrays, ranks)
+        t1 = time.perf_counter()
+        p_old = np.concatenate([pa.p[:n] for pa, n in zip(arrays, counts)])
+        p, info = self.distributed.solve(
+            ranks.members_start, ranks.members_total, indptr, cols, vals,
+            b, p_old)
+        if self.clamp_negative:
+            np.maximum(p, 0.0, out=p)
+        start = 0
+        for pa, n in zip(arrays, counts):
+            pa.p[:n] = p[start:start + n]
+            start += n
+        ranks.refresh(arrays, ['p'])
+        self.history.append((t, dt, ranks.members_total, info.iterations,
+                             info.residual, t1 - t0, info.setup_time,
+                             info.solve_time))
+        return info
+
     def stats(self):
         """Per-solve history as a dict of lists (JSON-ready)."""
         keys = ('t', 'dt', 'unknowns', 'iterations', 'residual',
@@ -185,7 +293,8 @@ class PPESystem:
             return {}
         s = self.stats()
         it = np.array(s['iterations'])
-        out = describe(self.solver)
+        out = describe(self.solver) if self.distributed is None else dict(
+            solver='%s-%s' % (self.distributed.name, self.distributed.pc))
         out.update(solves=len(it), iterations_mean=float(it.mean()),
                    iterations_max=int(it.max()),
                    residual_max=float(np.max(s['residual'])),

@@ -48,18 +48,16 @@ def write_json(path, data):
     return path
 
 
-def volume_error(pa, n):
-    """Volume error of array ``pa`` (``n`` real particles): n0 / mean(n*)
-    - 1 over the particles not at the free surface, where n* is the number
-    density at the predicted positions (the quantity the PPE drives to n0)
-    and n0 the reference of each particle. 0 when every particle is at the
-    surface."""
+def density_sum(pa, n):
+    """``(sum n*/n0, count)`` over the particles of array ``pa`` (``n``
+    real particles) not at the free surface, where n* is the number
+    density at the predicted positions (the quantity the PPE drives to
+    n0) and n0 the reference of each particle."""
     if not n or 'surf' not in pa.properties:
-        return 0.0
+        return 0.0, 0
     inner = pa.surf[:n] < 0.5
-    if not inner.any():
-        return 0.0
-    return float(1.0 / np.mean(pa.n[:n][inner] / pa.n_ref[:n][inner]) - 1.0)
+    return float(np.sum(pa.n[:n][inner] / pa.n_ref[:n][inner])), \
+        int(inner.sum())
 
 
 def read_history(path, count):
@@ -84,8 +82,12 @@ def read_history(path, count):
 class RunRecord:
     """Per-step monitor, histories kept across restarts, results.json."""
 
-    def __init__(self, output_dir, fname, moving):
+    def __init__(self, output_dir, fname, moving, ranks=None):
         self.output_dir = output_dir
+        # on several ranks (parallel.Ranks): the monitor is reduced over
+        # them and rank 0 alone writes
+        self.ranks = ranks
+        self.root = ranks is None or ranks.rank == 0
         self.fname = fname
         self.moving = list(moving)
         self.monitor = []           # (t, dt, u_max, volume error) per step
@@ -105,7 +107,7 @@ class RunRecord:
 
     def step(self, particles, t, dt):
         """One monitor row for the step that ended at ``t``."""
-        umax, vol = 0.0, 0.0
+        umax, dens = 0.0, (0.0, 0)
         for pa in particles:
             if pa.name not in self.moving:
                 continue
@@ -114,7 +116,12 @@ class RunRecord:
                 u2 = pa.u[:n] ** 2 + pa.v[:n] ** 2 + pa.w[:n] ** 2
                 umax = max(umax, float(np.sqrt(u2.max())))
             if pa.name == self.moving[0]:
-                vol = volume_error(pa, n)
+                dens = density_sum(pa, n)
+        if self.ranks is not None:
+            umax = self.ranks.max(umax)
+            dens = self.ranks.sum(np.array(dens))
+        total, count = dens
+        vol = float(count / total - 1.0) if count else 0.0
         self.monitor.append((t, dt, umax, vol))
 
     def flush(self, count):
@@ -123,6 +130,8 @@ class RunRecord:
         for name, rows in self.histories.items():
             new[name] = rows[self.flushed[name]:]
             self.flushed[name] = len(rows)
+        if not self.root:
+            return
         with open(self.history_path, 'a') as f:
             f.write(json.dumps(jsonable(dict(count=count, rows=new))) + '\n')
 
@@ -137,7 +146,7 @@ class RunRecord:
             old = read_history(src, count)
             self.restart = dict(file=os.path.abspath(restart_file), t=t,
                                 count=count, history=old is not None)
-        if os.path.exists(self.history_path):
+        if self.root and os.path.exists(self.history_path):
             os.remove(self.history_path)
         if old:
             for name, rows in self.histories.items():
@@ -182,5 +191,7 @@ class RunRecord:
         results.setdefault('restart', self.restart)
         for key, value in parts.items():
             results.setdefault(key, value)
+        if not self.root:
+            return results
         return write_json(os.path.join(self.output_dir, 'results.json'),
                           results)

@@ -156,16 +156,24 @@ class ISPHBinghamScheme(Scheme):
     Particle arrays: ``fluids`` move; ``boundaries`` (inner wall layer) take
     part in the PPE; ``walls`` (outer dummy layers) only fill the kernel
     support. ``periodic`` must be True when a DomainManager makes periodic
-    ghosts (the stress is then refreshed on the ghosts).
+    ghosts (the stress is then refreshed on the ghosts). ``parallel``: a
+    run on several MPI ranks (:mod:`parallel`), whose remote copies of the
+    other ranks' particles then compute for themselves what they lend to
+    the local particles (the walls' ghost velocity and pressure, the
+    stress), as periodic ghosts do.
     """
 
-    def __init__(self, fluids, boundaries, walls, dim, periodic=False, **kw):
+    def __init__(self, fluids, boundaries, walls, dim, periodic=False,
+                 parallel=False, **kw):
         self.fluids = list(fluids)
         self.boundaries = list(boundaries)
         self.walls = list(walls)
         self.solids = self.boundaries + self.walls
         self.dim = dim
         self.periodic = periodic
+        self.parallel = parallel
+        # groups whose results other particles read on copies too
+        self.copies = periodic or parallel
         self.solver = None
         #: how the regularising parameter was chosen (the app may set it
         #: from the scene's scales, rheology.scale_rate)
@@ -374,7 +382,7 @@ class ISPHBinghamScheme(Scheme):
         viscous = []
         if self.viscous_step != 'none' and self.solids:
             viscous.append(Group(
-                name='ghost_velocity', real=not self.periodic,
+                name='ghost_velocity', real=not self.copies,
                 equations=[eq.GhostVelocity(
                     dest=s, sources=self.fluids,
                     extrapolate=int(self.wall_velocity == 'extrapolate'))
@@ -390,6 +398,7 @@ class ISPHBinghamScheme(Scheme):
                 law = LAWS[self.rheology].code
                 viscous.append(Group(
                     name='strain_rate_stress', update_nnps=self.periodic,
+                    real=not self.parallel,
                     equations=[eq.StrainRateStress(
                         dest=d, sources=everything, tau_y=self.tau_y,
                         eta_p=self.eta_p, beta=self.beta, law=law,
@@ -442,7 +451,7 @@ class ISPHBinghamScheme(Scheme):
         correct = []
         if self.walls:
             correct.append(Group(name='wall_pressure',
-                                 real=not self.periodic, equations=[
+                                 real=not self.copies, equations=[
                 eq.WallPressure(dest=w, sources=ppe_members, **g)
                 for w in self.walls]))
         correct.append(Group(name='pressure_gradient', equations=[
@@ -479,7 +488,9 @@ class ISPHBinghamScheme(Scheme):
         # the one-pass Laplacian computes no strain rate and no stress
         strain = not self.laplacian
         common = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'rho', 'h', 'p', 'gid',
-                  'tag', {'name': 'pid', 'type': 'int'}, 'n'] + (
+                  'tag', {'name': 'pid', 'type': 'int'},
+                  {'name': 'uid', 'type': 'int'},
+                  {'name': 'prow', 'type': 'int'}, 'n'] + (
             [{'name': 'gradv', 'stride': 9}, {'name': 'tau', 'stride': 9},
              'Pi', 'eta_eff', 'yielded', 'wsum'] if strain else
             ['eta_eff', 'wsum'])
@@ -504,14 +515,19 @@ class ISPHBinghamScheme(Scheme):
             if 'n_ref' in pa.properties:
                 # fluid: n0; solids: recorded at the first evaluation
                 pa.n_ref[:] = n0 if pa.name in self.fluids else -1.0
+            # pid: the particle's index, which periodic copies keep (under
+            # MPI PySPH's parallel manager makes it the owning rank); uid:
+            # the same index, which nothing changes (it names a particle
+            # in messages and matches the particles of a restart on ranks)
             pa.pid[:] = np.arange(pa.get_number_of_particles())
-            for name, val in (('n0', float(n0)), ('ppe_off', 0)):
-                if name not in pa.constants:
-                    pa.add_constant(name, val)
-                else:
-                    pa.get_carray(name)[0] = val
+            pa.uid[:] = pa.pid
+            pa.prow[:] = pa.pid
+            if 'n0' not in pa.constants:
+                pa.add_constant('n0', float(n0))
+            else:
+                pa.get_carray('n0')[0] = float(n0)
             out = ['x', 'y', 'z', 'u', 'v', 'w', 'p', 'm', 'rho', 'h', 'n',
-                   'pid', 'gid', 'tag']
+                   'pid', 'uid', 'gid', 'tag']
             if pa.name in self.boundaries:
                 out += ['n_ref', 'surf']
             if pa.name in self.fluids:

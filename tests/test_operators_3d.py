@@ -165,7 +165,7 @@ def test_implicit_viscous_rows_apply_eta_laplacian_in_3d(block):
     yy, zz = (pa.y - c) / c, (pa.z - c) / c
     u = U * (1 - yy ** 2) * (1 - zz ** 2)
     pa.u[:], pa.v[:], pa.w[:] = u, 0.0, 0.0
-    pa.ppe_off[0] = 0
+    pa.prow[:] = np.arange(len(pa.prow))
     block['viscous_rows'].evaluate(0.0, 1e-3)
     exact = -2 * eta * U / (RHO * c ** 2) * ((1 - zz ** 2) + (1 - yy ** 2))
     got = -apply_rows(pa, u)

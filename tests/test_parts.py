@@ -13,7 +13,8 @@ from isph_bingham.record import RunRecord, read_history
 
 
 def props(pa):
-    pa.add_property('pid', type='int', data=np.arange(len(pa.x)))
+    for name in ('pid', 'uid'):
+        pa.add_property(name, type='int', data=np.arange(len(pa.x)))
     pa.set_output_arrays(['x', 'y', 'z', 'u', 'v', 'w', 'p'])
     return pa
 

@@ -66,13 +66,14 @@ class DamBreak(ISPHApp):
         if self._t0 is None:
             self._t0 = time.perf_counter()
         if not self.fronts:
-            self.fronts.append((solver.t, front(self.particles[0].x, self.dx),
-                                solver.dt))
+            self.observe(solver, solver.t)
 
     def observe(self, solver, t):
         f = self.particles[0]
         n = f.get_number_of_particles(real=True)
-        self.fronts.append((t, front(f.x[:n], self.dx), solver.dt))
+        # on several ranks the front of all of them
+        self.fronts.append((t, front([self.global_max(f.x[:n])], self.dx),
+                            solver.dt))
 
     def front_curve(self):
         """(T, Z/L) from this run, or from the dumps after --post-only."""
@@ -97,7 +98,7 @@ class DamBreak(ISPHApp):
         Tm, Zm = exp['martin_moyce']
         res = dict(scene='water_dam_break',
                    L_over_dx=self.L / self.dx,
-                   n_fluid=self.particles[0].get_number_of_particles()
+                   n_fluid=self.real_count('fluid')
                    if self.particles else None,
                    T=T, Z_over_L=Z, T_max=float(T.max()),
                    front_rms_vs_martin_moyce=rms_difference(T, Z, Tm, Zm))

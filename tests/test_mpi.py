@@ -1,0 +1,119 @@
+"""Runs on two MPI ranks against the serial run (bash run.sh test-mpi).
+
+They need the MPI extra (bash run.sh setup-mpi) and are left out of the
+default test command. Each runs the coarse water dam break (the default
+L / dx) on two ranks with ``mpirun``: the pressure system is then solved
+by PETSc's CG with BoomerAMG, the particles partitioned by Zoltan.
+"""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.mpi
+
+SCENE = 'isph_bingham.examples.water_dam_break'
+
+
+def run(out, *args, ranks=2):
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT='1',
+               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1')
+    cmd = [sys.executable, '-m', SCENE, '-d', str(out), *args]
+    if ranks > 1:
+        cmd = ['mpirun', '-n', str(ranks), '--oversubscribe'] + cmd
+    return subprocess.run(cmd, capture_output=True, text=True, env=env,
+                          timeout=900)
+
+
+def fronts(out):
+    rows = []
+    with open(os.path.join(out, 'water_dam_break_history.jsonl')) as f:
+        for line in f:
+            rows += json.loads(line)['rows'].get('front', [])
+    return np.array(rows)
+
+
+@pytest.fixture(scope='module')
+def serial_and_two(tmp_path_factory):
+    base = tmp_path_factory.mktemp('mpi')
+    one, two = base / 'one', base / 'two'
+    for out, ranks in ((one, 1), (two, 2)):
+        q = run(out, ranks=ranks)
+        assert q.returncode == 0, q.stderr[-2000:]
+    return one, two
+
+
+def test_two_ranks_give_the_serial_dam_break_front(serial_and_two):
+    """The front Z(t) of the run on two ranks is the serial one within
+    what the PPE tolerance (1e-6) allows: the same number of steps, at
+    times within 1e-4 s (the adaptive step follows the largest speed),
+    the front within 1e-4 m of a surge of 4 m (measured: 6e-6 s, 2e-5 m).
+    A missing refresh of the row numbers on the remote copies (the halo)
+    drops the couplings across ranks and sends particles out of the tank
+    within 40 steps."""
+    one, two = serial_and_two
+    a, b = fronts(one), fronts(two)
+    assert a.shape == b.shape and len(a) > 100
+    assert np.abs(a[:, 0] - b[:, 0]).max() < 1e-4
+    assert np.abs(a[:, 1] - b[:, 1]).max() < 1e-4
+    ra = json.load(open(one / 'results.json'))
+    rb = json.load(open(two / 'results.json'))
+    assert rb['ppe']['solver'].startswith('petsc-cg')
+    assert rb['particles'] == ra['particles']
+    assert abs(ra['front_rms_vs_reference'] -
+               rb['front_rms_vs_reference']) < 1e-5
+
+
+def test_two_ranks_write_one_series_over_all_particles(serial_and_two):
+    """Rank 0 writes every rank's particles into one .vtp per array and
+    dump, in one .pvd, as a serial run does."""
+    import pyvista as pv
+    from isph_bingham.output import read_pvd
+    one, two = serial_and_two
+    ea = read_pvd(str(one / 'vtk' / 'water_dam_break.pvd'))
+    eb = read_pvd(str(two / 'vtk' / 'water_dam_break.pvd'))
+    assert [p for _, p, _ in ea] == [p for _, p, _ in eb]
+    assert np.allclose([t for t, _, _ in ea], [t for t, _, _ in eb],
+                       rtol=0, atol=1e-4)
+    for k, ((_, part, fa), (_, _, fb)) in enumerate(zip(ea, eb)):
+        ma, mb = pv.read(fa), pv.read(fb)
+        assert ma.n_points == mb.n_points > 0
+        if k < 9:
+            # the first dumps (before the surge hits the far wall, whose
+            # impact pressures are chaotic): the same particles, sorted
+            # pressures within 1e-4 of the largest
+            pa, pb = np.sort(ma['p']), np.sort(mb['p'])
+            assert np.abs(pa - pb).max() <= 1e-4 * max(np.abs(pa).max(), 1.)
+
+
+def test_a_restart_on_two_ranks_ends_where_the_run_ends(tmp_path,
+                                                        serial_and_two):
+    """Restarted from a dump of the middle of the two-rank run, on two
+    ranks, the run ends at the uninterrupted run's front (the state is
+    matched to each rank's particles by their ids)."""
+    _, two = serial_and_two
+    dumps = sorted(f for f in os.listdir(two) if f.endswith('.npz'))
+    mid = os.path.join(two, dumps[len(dumps) // 2])
+    q = run(tmp_path, '--restart-file', mid)
+    assert q.returncode == 0, q.stderr[-2000:]
+    a, b = fronts(two), fronts(tmp_path)
+    assert abs(a[-1, 0] - b[-1, 0]) < 1e-4
+    assert abs(a[-1, 1] - b[-1, 1]) < 1e-4
+
+
+def test_a_rank_that_fails_stops_every_rank_in_one_line(tmp_path):
+    """A step far above the CFL limit throws particles out of the tank on
+    one of the ranks: every rank stops, one line names the rank, the
+    cause and the last good state, which is on disk."""
+    q = run(tmp_path, '--timestep', '0.012', '--no-dt-check',
+            '--no-adaptive-timestep', '--max-steps', '60')
+    assert q.returncode == 2, q.stderr[-2000:]
+    lines = [ln for ln in q.stderr.splitlines() if ln.startswith('error')]
+    assert len(lines) == 1, q.stderr[-2000:]
+    line = lines[0]
+    assert line.startswith('error: rank ') and 'left the domain' in line
+    assert 'last good state (step ' in line
+    assert os.path.exists(line.rsplit(' written to ', 1)[1])
