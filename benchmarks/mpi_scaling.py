@@ -81,7 +81,7 @@ def main():
     for P in a.ranks:
         strong.append(run(P, a.dx, a.steps, os.path.join(tmp, 's%d' % P)))
         weak.append(strong[-1] if P == 1 else
-                    run(P, a.dx / np.sqrt(P), a.steps,
+                    run(P, float(a.dx / np.sqrt(P)), a.steps,
                         os.path.join(tmp, 'w%d' % P)))
     base = strong[0]
     for row in strong:
