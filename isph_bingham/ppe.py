@@ -182,8 +182,11 @@ class PPESystem:
         start = 0
         for pa, n in zip(arrays, counts):
             pa.p[:n] = p[start:start + n]
-            if pa.get_number_of_particles() > n:   # periodic ghosts
-                pa.p[n:] = pa.p[pa.pid[n:]]
+            if pa.get_number_of_particles() > n:
+                # periodic ghosts: their particle's new pressure (pid
+                # is the index of the particle a ghost copies)
+                pw = whole(pa, 'p')
+                pw[n:] = pw[whole(pa, 'pid')[n:]]
             start += n
         self.last_matrix = (A, b)
         self.history.append((
