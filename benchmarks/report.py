@@ -105,6 +105,23 @@ def summary(out):
                            big['peak_memory'] / 1e9, big['ms_total'] / 1e3,
                            where, worst[1], worst[0], growth['total'],
                            sc['summary'][dim]['growth_exponent']['total']))
+    ms, reg = load('mpi_scaling'), load('serial_regression')
+    if ms:
+        two = [r for r in ms['strong'] if r['ranks'] == 2][0]
+        out.append('| MPI: two ranks give the serial dam-break front; strong '
+                   'and weak scaling on 1, 2, 4 ranks | front after %d steps '
+                   'within %.2g of the serial run (Z/L); strong efficiency '
+                   '%s; weak %s (on %d cores: below 1, not met as speed) |'
+                   % (ms['steps'], two['front_difference'], ', '.join(
+                       '%d: %.2f' % (r['ranks'], r['efficiency'])
+                       for r in ms['strong']), ', '.join(
+                       '%d: %.2f' % (r['ranks'], r['efficiency'])
+                       for r in ms['weak']), ms['cores']))
+    if reg:
+        out.append('| serial speed does not regress (dam break before and '
+                   'after, one run) | median time loop ratio %.3f (after / '
+                   'before %s) |' % (reg['ratio_head_over_base'],
+                                     reg['base'][:7]))
     if ar:
         best = min(ar['rows'], key=lambda r: r['run_ratio'])
         out.append('| AMG hierarchy reused across steps, the set-up saved '
@@ -351,6 +368,25 @@ def mpi_scaling(out):
                            '%.2g' % r['front_difference']
                            if 'front_difference' in r else '-'))
     out.append('\n![MPI scaling](figures/mpi_scaling.png)\n')
+    w1, w2 = d['weak'][0], d['weak'][1]
+    n_rank = w1['particles']
+    out.append('On paper, to 1e8 particles: at the weak-scaling load of '
+               '%d particles a rank that takes %.0f ranks. If the weak '
+               'efficiency measured from 1 to 2 ranks here (%.2f, where the '
+               'second rank shares two cores with other work) held to '
+               'there, a step would take %.3g s; BoomerAMG\'s CG iterations '
+               'went from %.1f to %.1f between 2 and %d ranks, which is '
+               'the property that published hypre scaling rests on. The '
+               'anchor is Guo et al. (2018, docs/theory.md references), '
+               'ISPH with PETSc and BoomerAMG on 1e8 particles. What grows '
+               'most from one rank to two here is not the PPE but the rest '
+               'of the step (chart above), which holds PySPH\'s manager '
+               '(migration, remote copies, Zoltan) and the equations: that '
+               'is what such a run would first have to cut.\n'
+               % (n_rank, 1e8 / n_rank, w2['efficiency'],
+                  w1['step_time'] / w2['efficiency'],
+                  d['weak'][1]['iterations_mean'],
+                  d['weak'][-1]['iterations_mean'], d['weak'][-1]['ranks']))
     reg = load('serial_regression')
     if reg:
         out.append('Serial speed across the change that brought the ranks '
