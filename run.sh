@@ -16,6 +16,19 @@ setup() {
     "$PY" -m pip install --quiet --disable-pip-version-check -e '.[test]'
 }
 
+tests() {
+    # pytest on the tests marked $1; collecting none (pytest's 5) fails
+    set +e
+    "$PY" -m pytest -m "$1" tests "${@:2}"
+    local rc=$?
+    set -e
+    if [ "$rc" -eq 5 ]; then
+        echo "error: pytest collected no tests (-m '$1')" >&2
+        exit 1
+    fi
+    exit "$rc"
+}
+
 case "${1:-}" in
     main)
         setup
@@ -28,15 +41,7 @@ case "${1:-}" in
         ;;
     test)
         setup
-        set +e
-        "$PY" -m pytest -m 'not slow and not mpi' tests "${@:2}"
-        rc=$?
-        set -e
-        if [ "$rc" -eq 5 ]; then
-            echo 'error: pytest collected no tests' >&2
-            exit 1
-        fi
-        exit "$rc"
+        tests 'not slow and not mpi' "${@:2}"
         ;;
     setup-openfoam)
         # interFoam and its utilities from Debian (root, as on these
@@ -85,15 +90,7 @@ case "${1:-}" in
     test-mpi)
         # as root Open MPI asks for these two before it starts ranks
         export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-        set +e
-        "$PY" -m pytest -m mpi tests "${@:2}"
-        rc=$?
-        set -e
-        if [ "$rc" -eq 5 ]; then
-            echo 'error: pytest collected no MPI tests' >&2
-            exit 1
-        fi
-        exit "$rc"
+        tests mpi "${@:2}"
         ;;
     *)
         echo 'usage: bash run.sh main|test|setup-openfoam|setup-mpi|test-mpi [options]' >&2

@@ -32,6 +32,7 @@ from .errors import (InputError, ISPHError, PPESolverError, SimulationFault,
                      StrideOverflowError)
 from .front import FrontTracker
 from .guard import RunGuard
+from .ppe import whole
 from .record import RunRecord
 from .scheme import ISPHBinghamScheme
 
@@ -43,6 +44,18 @@ def require_min(flag, value, lo, unit='', strict=True):
         raise InputError('%s = %r%s is outside the allowed range %s%s, inf)'
                          % (flag, value, ' ' + unit if unit else '',
                             '(' if strict else '[', lo))
+
+
+def matching(path, saved, name, n):
+    """The dumped array ``name`` of ``saved`` (a restart file's arrays),
+    InputError unless it holds ``n`` particles."""
+    src = saved.get(name)
+    if src is None or len(src.x) != n:
+        raise InputError(
+            '--restart-file %s does not match this run: array %r has %s '
+            'particles there and %d here (same example and options needed)'
+            % (path, name, 'no' if src is None else len(src.x), n))
+    return src
 
 
 class ISPHApp(Application):
@@ -330,14 +343,7 @@ class ISPHApp(Application):
             self._restore_on_ranks(path, saved)
             return self._restore_solver(data)
         for pa in self.particles:
-            src = saved.get(pa.name)
-            n = pa.get_number_of_particles()
-            if src is None or len(src.x) != n:
-                raise InputError(
-                    '--restart-file %s does not match this run: array %r '
-                    'has %s particles there and %d here (same example and '
-                    'options needed)' % (path, pa.name, 'no' if src is None
-                                         else len(src.x), n))
+            src = matching(path, saved, pa.name, pa.get_number_of_particles())
             # load() gives every property, zeros for those not dumped
             for prop in src.output_property_arrays or src.properties:
                 if prop in pa.properties:
@@ -354,14 +360,8 @@ class ISPHApp(Application):
         by ``uid`` (the dump may come from any number of ranks); the
         rank's id, PySPH's global ids and the tags stay this run's."""
         for pa in self.particles:
-            src = saved.get(pa.name)
             total = self.totals[pa.name]
-            if src is None or len(src.x) != total:
-                raise InputError(
-                    '--restart-file %s does not match this run: array %r '
-                    'has %s particles there and %d here (same example and '
-                    'options needed)' % (path, pa.name, 'no' if src is None
-                                         else len(src.x), total))
+            src = matching(path, saved, pa.name, total)
             if 'uid' not in (src.output_property_arrays or []):
                 raise InputError('--restart-file %s has no particle ids '
                                  '(uid): a run on several ranks restarts '
@@ -374,7 +374,7 @@ class ISPHApp(Application):
                         'pid', 'gid', 'tag', 'uid'):
                     values = np.asarray(src.get(prop))
                     st = len(values) // total
-                    pa.get_carray(prop).get_npy_array()[:n * st] = \
+                    whole(pa, prop)[:n * st] = \
                         values.reshape(total, st)[idx].ravel()
 
     # Every step ------------------------------------------------------------

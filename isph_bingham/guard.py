@@ -15,6 +15,7 @@ the moving arrays and the solid ones.
 import numpy as np
 
 from .errors import SimulationFault
+from .ppe import whole
 
 AXES = 'xyz'
 
@@ -127,7 +128,7 @@ class RunGuard:
                 # since: the rank's own particles of then, no copies
                 pa.resize(n)
             for k, v in kept.items():
-                pa.get_carray(k).get_npy_array()[:len(v)] = v
+                whole(pa, k)[:len(v)] = v
             if moved:
                 pa.align_particles()
         solver.t, solver.dt, solver.count = t, dt, count

@@ -177,7 +177,7 @@ class ProjectionIntegrator(Integrator):
                 self.parallel_manager.update()
             with profile_ctx('nnps.update'):
                 self.nnps.update()
-            self.number_arrays()
+            self.number_on_ranks()
             update_nnps = False
         if update_nnps and skin is not None:
             if skin.stale():
@@ -193,17 +193,22 @@ class ProjectionIntegrator(Integrator):
         return {pa.name: pa for pa in self.acceleration_evals[0].particle_arrays}
 
     def number_arrays(self):
-        """Global row/column numbers ``prow``: fluids, boundaries, then
-        walls (on several ranks: each rank's members of the PPE, then all
-        the others, parallel.Ranks.number)."""
+        """Global row/column numbers ``prow`` at the start of a step:
+        fluids, boundaries, then walls. On several ranks nothing: the
+        numbering follows every update of the manager there
+        (:meth:`number_on_ranks`), which reorders the particles."""
+        if self.ranks is None:
+            arrays = self._arrays()
+            number_rows([arrays[n] for n in self.settings.all_arrays])
+
+    def number_on_ranks(self):
+        """Each rank's members of the PPE, then all the others
+        (parallel.Ranks.number)."""
         arrays = self._arrays()
         st = self.settings
-        if self.ranks is None:
-            number_rows([arrays[n] for n in st.all_arrays])
-        else:
-            self.ranks.number(
-                [arrays[n] for n in st.ppe_arrays],
-                [arrays[n] for n in st.all_arrays if n not in st.ppe_arrays])
+        self.ranks.number(
+            [arrays[n] for n in st.ppe_arrays],
+            [arrays[n] for n in st.all_arrays if n not in st.ppe_arrays])
 
     def implicit_viscous_step(self, dt):
         """Replace a_visc by the semi-implicit update (no-op if explicit)."""

@@ -27,6 +27,8 @@ In a serial run :func:`ranks_of` returns None and nothing here is used.
 """
 import numpy as np
 
+from .ppe import whole
+
 
 def mpi_size():
     """Number of MPI ranks of this run (1 without MPI or mpi4py)."""
@@ -50,6 +52,9 @@ class Ranks:
 
     def __init__(self, pm):
         self.pm = pm
+        # {array name: ZComm}: the exchange plan of the manager's last
+        # update, made at the first refresh after it (number() clears it)
+        self.plans = {}
         self.comm = pm.comm
         self.rank = self.comm.Get_rank()
         self.size = self.comm.Get_size()
@@ -61,6 +66,7 @@ class Ranks:
         """Set ``prow`` on the local particles of the arrays ``members``
         (the pressure system's, in order) and ``others``, then on their
         remote copies. Returns ``(start, total)`` of the members' rows."""
+        self.plans.clear()          # called after every manager update
         n_mem = [pa.get_number_of_particles(real=True) for pa in members]
         n_oth = [pa.get_number_of_particles(real=True) for pa in others]
         counts = np.array([sum(n_mem), sum(n_oth)], dtype=np.int64)
@@ -88,24 +94,10 @@ class Ranks:
         """Send ``props`` of the local particles of ``arrays`` again to
         their remote copies on the other ranks (collective: every rank
         calls it with the same arrays and properties)."""
-        from pyzoltan.core.zoltan_comm import ZComm
-        index = {pa.name: i for i, pa in enumerate(self.pm.particles)}
         for pa in arrays:
-            ex = self.pm.pa_exchanges[index[pa.name]]
-            local = int(ex.num_local)
-            procs = ex.exportParticleProcs.get_npy_array()
-            ids = ex.exportParticleLocalids.get_npy_array().astype(np.int64)
-            zcomm = ZComm(self.comm, self.TAG, len(procs), procs)
-            if zcomm.nreturn != int(ex.num_remote):
-                raise RuntimeError(
-                    'rank %d: array %r expects %d remote particles, the '
-                    'exchange plan brings %d' % (self.rank, pa.name,
-                                                 ex.num_remote,
-                                                 zcomm.nreturn))
+            local, ids, zcomm = self._plan(pa)
             for k, prop in enumerate(props):
-                # the whole array, remote copies included (pa.get gives
-                # the local particles only)
-                arr = pa.get_carray(prop).get_npy_array()
+                arr = whole(pa, prop)
                 stride = pa.stride.get(prop, 1)
                 if stride > 1:
                     sel = (ids[:, None] * stride +
@@ -122,6 +114,25 @@ class Ranks:
                 zcomm.set_nbytes(arr.dtype.itemsize * stride)
                 zcomm.set_tag(self.TAG + 1 + k)
                 zcomm.Comm_Do(send, recv)
+
+    def _plan(self, pa):
+        """``(local count, exported local ids, ZComm)`` of array ``pa``
+        for the plan of the manager's last update (collective when made)."""
+        if pa.name not in self.plans:
+            from pyzoltan.core.zoltan_comm import ZComm
+            index = {p.name: i for i, p in enumerate(self.pm.particles)}
+            ex = self.pm.pa_exchanges[index[pa.name]]
+            procs = ex.exportParticleProcs.get_npy_array()
+            ids = ex.exportParticleLocalids.get_npy_array().astype(np.int64)
+            zcomm = ZComm(self.comm, self.TAG, len(procs), procs)
+            if zcomm.nreturn != int(ex.num_remote):
+                raise RuntimeError(
+                    'rank %d: array %r expects %d remote particles, the '
+                    'exchange plan brings %d' % (self.rank, pa.name,
+                                                 ex.num_remote,
+                                                 zcomm.nreturn))
+            self.plans[pa.name] = (int(ex.num_local), ids, zcomm)
+        return self.plans[pa.name]
 
     # Faults ----------------------------------------------------------------
     def agree(self, error):

@@ -172,8 +172,6 @@ class ISPHBinghamScheme(Scheme):
         self.dim = dim
         self.periodic = periodic
         self.parallel = parallel
-        # groups whose results other particles read on copies too
-        self.copies = periodic or parallel
         self.solver = None
         #: how the regularising parameter was chosen (the app may set it
         #: from the scene's scales, rheology.scale_rate)
@@ -373,6 +371,12 @@ class ISPHBinghamScheme(Scheme):
                 'time step %.3g s exceeds the CFL limit h / U = %.3g s '
                 '(h = %.3g m, U = %.3g m/s, the scene\'s velocity scale); '
                 'lower --timestep' % (dt, self.h / u_scale, self.h, u_scale))
+
+    @property
+    def copies(self):
+        """Copies of particles (periodic ghosts, remote copies) compute
+        too what their neighbours read off them."""
+        return self.periodic or self.parallel
 
     # Equations -------------------------------------------------------------
     def get_equations(self):
