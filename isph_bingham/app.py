@@ -306,8 +306,11 @@ class ISPHApp(Application):
         except ImportError as e:
             raise InputError(str(e))
         why = [text for off, text in (
-            (self.scheme.viscous_step == 'implicit',
-             'the implicit viscous step (--viscous-step implicit)'),
+            (self.scheme.coupled,
+             'the coupled viscous step (--viscous-operator stress)'),
+            (self.scheme.outer_correctors > 1,
+             'outer correctors (--outer-correctors), whose passes would '
+             'start from particles the manager has moved between ranks'),
             (self.periodic, 'periodic scenes')) if off]
         if why:
             raise InputError('a run on several MPI ranks does not do %s '
@@ -407,6 +410,14 @@ class ISPHApp(Application):
         """max of ``values`` over every rank (-inf where there are none)."""
         local = float(np.max(values)) if len(values) else -np.inf
         return local if self.ranks is None else self.ranks.max(local)
+
+    def join(self, *columns):
+        """The ``columns`` (1D arrays of one row per local particle) of
+        every rank's particles, joined in rank order (serial: as given),
+        for an observable that needs all particles at once."""
+        if self.ranks is None:
+            return columns
+        return tuple(self.ranks.join(c) for c in columns)
 
     def observe(self, solver, t):
         """Per-step hook of the scene, after the checks: the particles are

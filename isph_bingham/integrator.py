@@ -171,13 +171,24 @@ class ProjectionIntegrator(Integrator):
     def compute_accelerations(self, index=0, update_nnps=True):
         skin = self.skin
         if update_nnps and self.ranks is not None:
-            # the manager migrates particles and makes new remote copies:
-            # the rows are numbered again before any equation writes one
-            with profile_ctx('parallel_manager.update'):
-                self.parallel_manager.update()
+            if index == 0:
+                # the start of the step: the manager migrates particles
+                # and makes new remote copies; the rows are numbered
+                # again before any equation writes one
+                with profile_ctx('parallel_manager.update'):
+                    self.parallel_manager.update()
+                self.number_on_ranks()
+            else:
+                # after the predictor: the same particles on each rank,
+                # the copies given their owners' new positions and
+                # velocities (a step moves a particle by a fraction of h,
+                # well inside the halo of two kernel supports)
+                with profile_ctx('parallel.refresh'):
+                    self.ranks.refresh(
+                        [self._arrays()[n] for n in self.settings.fluids],
+                        ['x', 'y', 'z', 'u', 'v', 'w'])
             with profile_ctx('nnps.update'):
                 self.nnps.update()
-            self.number_on_ranks()
             update_nnps = False
         if update_nnps and skin is not None:
             if skin.stale():
@@ -218,8 +229,9 @@ class ProjectionIntegrator(Integrator):
         arrays = self._arrays()
         fluids = [arrays[n] for n in st.fluids]
         solids = [arrays[n] for n in st.solids]
+        ranks = self.ranks
         with profile_ctx('viscous_solve'):
-            w = st.viscous.solve(fluids, solids, dt, st.dim)
+            w = st.viscous.solve(fluids, solids, dt, st.dim, ranks)
         passes = 1
         while passes < st.picard:
             # eta_eff (and the walls' ghost velocities) from the velocities
@@ -231,18 +243,33 @@ class ProjectionIntegrator(Integrator):
                 n = f.get_number_of_particles(real=True)
                 f.u[:n], f.v[:n], f.w[:n] = w[start:start + n].T
                 start += n
+            self._refresh_velocities(fluids)
             self.compute_accelerations(0, update_nnps=False)
             for f, old in zip(fluids, saved):
                 for k, v in old.items():
                     f.get(k)[:] = v
+            self._refresh_velocities(fluids)
             with profile_ctx('viscous_solve'):
-                new = st.viscous.solve(fluids, solids, dt, st.dim)
+                new = st.viscous.solve(fluids, solids, dt, st.dim, ranks)
             passes += 1
-            change = np.abs(new - w).max()
+            change, scale = self._global_max(np.abs(new - w)), \
+                self._global_max(np.abs(w))
             w = new
-            if change <= st.picard_tol * max(np.abs(w).max(), 1e-300):
+            # every rank takes the same decision
+            if change <= st.picard_tol * max(scale, 1e-300):
                 break
         st.viscous.passes.append(passes)
+
+    def _refresh_velocities(self, fluids):
+        """On several ranks, the local velocities sent again to their
+        remote copies (nothing in a serial run)."""
+        if self.ranks is not None:
+            self.ranks.refresh(fluids, ['u', 'v', 'w'])
+
+    def _global_max(self, values):
+        """Largest of ``values`` over every rank (0 where there are none)."""
+        local = float(values.max()) if values.size else 0.0
+        return local if self.ranks is None else self.ranks.max(local)
 
     def outer_passes(self):
         return self.settings.outer

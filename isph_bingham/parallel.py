@@ -60,6 +60,7 @@ class Ranks:
         self.size = self.comm.Get_size()
         self.members_total = 0     # rows of the pressure system, all ranks
         self.members_start = 0     # this rank's first row
+        self.members_local = 0     # and its number of rows
 
     # Numbering -------------------------------------------------------------
     def number(self, members, others):
@@ -87,6 +88,7 @@ class Ranks:
             start += n
         self.refresh(list(members) + list(others), ['prow'])
         self.members_start, self.members_total = int(before[0]), int(total[0])
+        self.members_local = int(counts[0])
         return self.members_start, self.members_total
 
     # Halo ------------------------------------------------------------------
@@ -162,6 +164,11 @@ class Ranks:
     def sum(self, value):
         from mpi4py import MPI
         return self._reduce(value, MPI.SUM)
+
+    def join(self, values):
+        """Every rank's ``values`` (1D arrays) joined in rank order, on
+        every rank."""
+        return np.concatenate(self.comm.allgather(np.asarray(values)))
 
     # Output ----------------------------------------------------------------
     def gather(self, arrays):

@@ -40,8 +40,6 @@ class PETScCG:
     the particles move, and so does the pattern.
     """
 
-    name = 'petsc-cg'
-
     def __init__(self, comm, tol=1e-6, maxiter=2000, pc='auto'):
         self.PETSc = petsc()
         self.comm = comm
@@ -50,7 +48,10 @@ class PETScCG:
         if pc == 'auto':
             pc = 'hypre' if self._hypre() else 'gamg'
         self.pc = pc
-        self.setups = 0
+        self.name = 'petsc-cg-%s' % pc
+        # AMG set-ups made and kept (linear_solvers.describe): one per
+        # matrix, none kept
+        self.setups = self.reuses = 0
 
     def _hypre(self):
         try:
@@ -65,8 +66,15 @@ class PETScCG:
         """x on this rank's rows for the global system whose rows
         ``start`` .. ``start + len(b)`` are ``(indptr, cols, vals)``.
         Collective. Raises PPESolverError when CG does not converge."""
+        return self.solve_columns(start, total, indptr, cols, vals, [b],
+                                  [x0])[0]
+
+    def solve_columns(self, start, total, indptr, cols, vals, bs, x0s):
+        """:meth:`solve` for several right-hand sides ``bs`` (initial
+        guesses ``x0s``) with one matrix and one AMG set-up; a list of
+        ``(x, info)``, the set-up time in the first."""
         PETSc = self.PETSc
-        n = len(b)
+        n = len(bs[0])
         t0 = time.perf_counter()
         comm = PETSc.Comm(self.comm)
         A = PETSc.Mat().createAIJWithArrays(
@@ -85,28 +93,31 @@ class PETScCG:
         ksp.setInitialGuessNonzero(True)
         ksp.setUp()
         self.setups += 1
-        t1 = time.perf_counter()
-        bv = A.createVecLeft()
-        bv.setArray(np.ascontiguousarray(b, dtype=float))
-        xv = A.createVecRight()
-        xv.setArray(np.ascontiguousarray(x0, dtype=float))
-        ksp.solve(bv, xv)
-        t2 = time.perf_counter()
-        its = ksp.getIterationNumber()
-        bnorm = bv.norm()
-        r = A.createVecLeft()
-        A.mult(xv, r)
-        r.aypx(-1.0, bv)
-        res = r.norm() / bnorm if bnorm > 0 else 0.0
-        reason = ksp.getConvergedReason()
-        x = xv.getArray().copy()
+        setup = time.perf_counter() - t0
+        bv, xv, r = A.createVecLeft(), A.createVecRight(), A.createVecLeft()
+        out, failed = [], None
+        for b, x0 in zip(bs, x0s):
+            t1 = time.perf_counter()
+            bv.setArray(np.ascontiguousarray(b, dtype=float))
+            xv.setArray(np.ascontiguousarray(x0, dtype=float))
+            ksp.solve(bv, xv)
+            t2 = time.perf_counter()
+            its = ksp.getIterationNumber()
+            bnorm = bv.norm()
+            A.mult(xv, r)
+            r.aypx(-1.0, bv)
+            res = r.norm() / bnorm if bnorm > 0 else 0.0
+            reason = ksp.getConvergedReason()
+            if reason < 0 and failed is None:
+                failed = (reason, its, res)
+            out.append((xv.getArray().copy(), SolveInfo(
+                solver=self.name, iterations=int(its),
+                residual=float(res), setup_time=setup if not out else 0.0,
+                solve_time=t2 - t1, n=n)))
         for obj in (ksp, A, bv, xv, r):
             obj.destroy()
-        if reason < 0:
+        if failed is not None:
             raise PPESolverError(
-                'PETSc CG (%s) did not converge: reason %d after %d '
-                'iterations, relative residual %.3g'
-                % (self.pc, reason, its, res))
-        return x, SolveInfo(solver='%s-%s' % (self.name, self.pc),
-                            iterations=int(its), residual=float(res),
-                            setup_time=t1 - t0, solve_time=t2 - t1, n=n)
+                '%s did not converge: reason %d after %d '
+                'iterations, relative residual %.3g' % ((self.name,) + failed))
+        return out

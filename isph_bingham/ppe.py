@@ -58,6 +58,25 @@ def number_rows(arrays):
     return off
 
 
+def seen(arrays, cols):
+    """Where the global rows ``cols`` are among every particle of
+    ``arrays`` (local, remote copies and periodic ghosts: all a rank
+    sees): ``(found, at)``, ``at[k]`` the index of column k's particle in
+    the arrays' whole properties concatenated in order, valid where
+    ``found[k]``."""
+    ids = np.concatenate([whole(pa, 'prow') for pa in arrays])
+    order = np.argsort(ids, kind='stable')
+    if not len(ids):
+        return np.zeros(len(cols), bool), np.zeros(len(cols), np.int64)
+    k = np.searchsorted(ids[order], cols).clip(0, len(ids) - 1)
+    return ids[order][k] == cols, order[k]
+
+
+def whole_of(arrays, name):
+    """:func:`whole` of ``name`` over ``arrays``, concatenated in order."""
+    return np.concatenate([whole(pa, name) for pa in arrays])
+
+
 def locate(counts, k):
     """``(a, i)``: global row ``k`` (rows numbered over arrays of
     ``counts`` particles, in order) is particle ``i`` of array ``a``."""
@@ -105,6 +124,19 @@ def gather_rows(arrays, S):
     rows = np.repeat(np.arange(N), nnz)
     return (rows, col.reshape(N, S)[mask], val.reshape(N, S)[mask], diag,
             counts)
+
+
+def gather_on_ranks(arrays, S, ranks):
+    """:func:`gather_rows` on several ranks (columns as int64): a stride
+    overflow on any rank stops every rank (parallel.Ranks.agree)."""
+    error = out = None
+    try:
+        out = gather_rows(arrays, S)
+    except StrideOverflowError as e:
+        error = e
+    ranks.agree(error)
+    rows, cols, vals, diag, counts = out
+    return rows, cols.astype(np.int64), vals, diag, counts
 
 
 class PPESystem:
@@ -210,32 +242,18 @@ class PPESystem:
         """
         S = self.stride
         ranks.refresh(arrays, ['surf', 'ppe_diag'])
-        error = None
-        try:
-            col, val, nnz, diag, counts = strided_rows(arrays, S)
-        except StrideOverflowError as e:
-            error = e
-        ranks.agree(error)
+        r, c, v, diag, counts = gather_on_ranks(arrays, S, ranks)
+        v = -v
         rhs = np.concatenate([pa.ppe_rhs[:n] for pa, n in zip(arrays, counts)])
         surf = np.concatenate([pa.surf[:n] for pa, n in zip(arrays, counts)])
         known_row = (surf >= 0.5) | (diag <= 0.0)
-        # the flag of every particle this rank sees, local or remote, by
-        # global row
-        ids = np.concatenate([whole(pa, 'prow') for pa in arrays])
-        known = np.concatenate([(whole(pa, 'surf') >= 0.5) |
-                                (whole(pa, 'ppe_diag') <= 0.0)
-                                for pa in arrays])
-        order = np.argsort(ids, kind='stable')
-        ids, known = ids[order], known[order]
         N = len(diag)
-        slot = np.arange(S)[None, :] < nnz[:, None]
-        r = np.repeat(np.arange(N), nnz)
-        c = col.reshape(N, S)[slot].astype(np.int64)
-        v = -val.reshape(N, S)[slot]
+        # a column's flag, local or remote, by its global row
+        found, at = seen(arrays, c)
+        known = (whole_of(arrays, 'surf') >= 0.5) | \
+            (whole_of(arrays, 'ppe_diag') <= 0.0)
         inside = (c >= 0) & (c < ranks.members_total)
-        at = np.searchsorted(ids, c).clip(0, max(len(ids) - 1, 0))
-        found = inside & (ids[at] == c) if len(ids) else inside
-        keep = found & ~known[at] & ~known_row[r]
+        keep = inside & found & ~known[at] & ~known_row[r]
         start = ranks.members_start
         rows = np.concatenate([r[keep], np.arange(N)])
         cols = np.concatenate([c[keep], start + np.arange(N)])
@@ -296,8 +314,7 @@ class PPESystem:
             return {}
         s = self.stats()
         it = np.array(s['iterations'])
-        out = describe(self.solver) if self.distributed is None else dict(
-            solver='%s-%s' % (self.distributed.name, self.distributed.pc))
+        out = describe(self.distributed or self.solver)
         out.update(solves=len(it), iterations_mean=float(it.mean()),
                    iterations_max=int(it.max()),
                    residual_max=float(np.max(s['residual'])),

@@ -12,7 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .linear_solvers import describe, get_solver
-from .ppe import gather_rows
+from .ppe import gather_on_ranks, gather_rows, seen, whole, whole_of
 
 
 def velocities(pa):
@@ -36,6 +36,9 @@ class ViscousSystem:
         self.solver = get_solver(solver, tol=tol, maxiter=maxiter,
                                  reuse=reuse, dim=dim)
         self.stride = int(stride)
+        self.tol, self.maxiter = float(tol), int(maxiter)
+        # on several ranks: petsc_system.PETScCG, made at the first solve
+        self.distributed = None
         self.history = []
         self.setup_time = self.solve_time = 0.0     # summed over the run
         # viscous solves per step (the Picard iteration of the viscosity)
@@ -48,14 +51,14 @@ class ViscousSystem:
             from concurrent.futures import ThreadPoolExecutor
             self.pool = ThreadPoolExecutor(threads)
 
-    def solve(self, fluids, solids, dt, dim):
+    def solve(self, fluids, solids, dt, dim, ranks=None):
         """Solve for the fluids' new velocities and leave the viscous
         acceleration in ``au, av, aw``; returns the solution w, (n, 3),
         the velocities at the end of the step as far as this solve knows
-        them (with the last pressure acceleration's part)."""
-        rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
-        ghost = np.concatenate(
-            [velocities(s) for s in solids] or [np.zeros((0, 3))])
+        them (with the last pressure acceleration's part). On several
+        ranks (:class:`parallel.Ranks` ``ranks``) each rank's rows go to
+        PETSc (:meth:`_solve_on_ranks`)."""
+        counts = [f.get_number_of_particles(real=True) for f in fluids]
         un = np.concatenate([velocities(f) for f in fluids])
         acc = np.concatenate([np.column_stack([f.au[:n], f.av[:n], f.aw[:n]])
                               for f, n in zip(fluids, counts)])
@@ -67,12 +70,19 @@ class ViscousSystem:
             acc = acc + ap
         rhs = un + dt * acc
         new = rhs.copy()          # components beyond dim keep the load
-        if self.coupled:
-            its = self._solve_coupled(fluids, counts, rows, cols, vals,
-                                      ghost, dt, dim, un, rhs, new)
+        if ranks is not None:
+            its = self._solve_on_ranks(fluids, solids, dt, dim, ranks, un,
+                                       rhs, new)
         else:
-            its = self._solve_components(rows, cols, vals, diag, ghost, dt,
-                                         dim, un, rhs, new)
+            rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
+            ghost = np.concatenate(
+                [velocities(s) for s in solids] or [np.zeros((0, 3))])
+            if self.coupled:
+                its = self._solve_coupled(fluids, counts, rows, cols, vals,
+                                          ghost, dt, dim, un, rhs, new)
+            else:
+                its = self._solve_components(rows, cols, vals, diag, ghost,
+                                             dt, dim, un, rhs, new)
         # u* leaves the last pressure acceleration's part to the projection
         ustar = new - dt * ap if self.pressure_load else new
         self.history.append(its)
@@ -82,6 +92,52 @@ class ViscousSystem:
             f.au[:n], f.av[:n], f.aw[:n] = a[:, 0], a[:, 1], a[:, 2]
             start += n
         return new
+
+    def _solve_on_ranks(self, fluids, solids, dt, dim, ranks, un, rhs, new):
+        """The components' solves of :meth:`_solve_components` on several
+        ranks, in the pressure system's numbering (``prow``,
+        parallel.Ranks.number): this rank's rows of that system are its
+        fluid particles, then its boundary particles, which here get
+        identity rows (zero load) so that the matrix keeps the PPE's row
+        blocks. A solid column, local or remote, enters the load with its
+        no-slip ghost velocity (whose group runs on the remote copies
+        too), as in the serial solve."""
+        if self.distributed is None:
+            from .petsc_system import PETScCG
+            self.distributed = PETScCG(ranks.comm, tol=self.tol,
+                                       maxiter=self.maxiter)
+        r, c, v, diag, counts = gather_on_ranks(fluids, self.stride, ranks)
+        nf, N, start = len(diag), ranks.members_local, ranks.members_start
+        arrays = list(fluids) + list(solids)
+        found, at = seen(arrays, c)
+        fluid = np.concatenate([np.full(len(whole(pa, 'prow')),
+                                        i < len(fluids))
+                                for i, pa in enumerate(arrays)])
+        inner = found & fluid[at]
+        outer = found & ~fluid[at]
+        if outer.any():
+            ghost = np.column_stack([whole_of(arrays, k)
+                                     for k in ('u', 'v', 'w')])
+            np.add.at(rhs, r[outer], dt * v[outer, None] * ghost[at[outer]])
+        rest = np.zeros(N - nf)
+        A = sp.csr_matrix(
+            (np.concatenate([-dt * v[inner], 1.0 + dt * diag,
+                             np.ones(N - nf)]),
+             (np.concatenate([r[inner], np.arange(N)]),
+              np.concatenate([c[inner], start + np.arange(N)]))),
+            shape=(N, ranks.members_total))
+        A.sum_duplicates()
+        A.sort_indices()
+        solved = self.distributed.solve_columns(
+            start, ranks.members_total, A.indptr, A.indices, A.data,
+            [np.concatenate([rhs[:, k], rest]) for k in range(dim)],
+            [np.concatenate([un[:, k], rest]) for k in range(dim)])
+        its = 0
+        for k, (x, info) in enumerate(solved):
+            new[:, k] = x[:nf]
+            its += info.iterations
+            self._time(info)
+        return its
 
     def _solve_components(self, rows, cols, vals, diag, ghost, dt, dim, un,
                           rhs, new):
@@ -132,7 +188,7 @@ class ViscousSystem:
         if not self.history:
             return {}
         it = np.array(self.history)
-        out = describe(self.solver)
+        out = describe(self.distributed or self.solver)
         out.update(solves=len(it), threads=self.threads,
                    iterations_mean=float(it.mean()),
                    iterations_max=int(it.max()),

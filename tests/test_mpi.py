@@ -1,9 +1,10 @@
 """Runs on two MPI ranks against the serial run (bash run.sh test-mpi).
 
 They need the MPI extra (bash run.sh setup-mpi) and are left out of the
-default test command. Each runs the coarse water dam break (the default
-L / dx) on two ranks with ``mpirun``: the pressure system is then solved
-by PETSc's CG with BoomerAMG, the particles partitioned by Zoltan.
+default test command. They run the coarse water dam break (the default
+L / dx) and the default L-flow to rest on two ranks with ``mpirun``: the
+pressure system and the implicit viscous system are then solved by
+PETSc's CG with BoomerAMG, the particles partitioned by Zoltan.
 """
 import json
 import os
@@ -16,21 +17,23 @@ import pytest
 pytestmark = pytest.mark.mpi
 
 SCENE = 'isph_bingham.examples.water_dam_break'
+#: a quarter of the default L-flow's dx [m]
+LFLOW_TOL = 0.25 * 0.1 / 12
 
 
-def run(out, *args, ranks=2):
+def run(out, *args, ranks=2, scene=SCENE):
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT='1',
                OMPI_ALLOW_RUN_AS_ROOT_CONFIRM='1')
-    cmd = [sys.executable, '-m', SCENE, '-d', str(out), *args]
+    cmd = [sys.executable, '-m', scene, '-d', str(out), *args]
     if ranks > 1:
         cmd = ['mpirun', '-n', str(ranks), '--oversubscribe'] + cmd
     return subprocess.run(cmd, capture_output=True, text=True, env=env,
                           timeout=900)
 
 
-def fronts(out):
+def fronts(out, name='water_dam_break'):
     rows = []
-    with open(os.path.join(out, 'water_dam_break_history.jsonl')) as f:
+    with open(os.path.join(out, name + '_history.jsonl')) as f:
         for line in f:
             rows += json.loads(line)['rows'].get('front', [])
     return np.array(rows)
@@ -117,3 +120,33 @@ def test_a_rank_that_fails_stops_every_rank_in_one_line(tmp_path):
     assert line.startswith('error: rank ') and 'left the domain' in line
     assert 'last good state (step ' in line
     assert os.path.exists(line.rsplit(' written to ', 1)[1])
+
+
+def test_two_ranks_give_the_serial_l_flow_and_its_arrested_value(
+        tmp_path):
+    """The default L-flow (Bingham, implicit viscous step) run to rest on
+    two ranks, its viscous system on PETSc too: the front's history is the
+    serial one within a quarter of dx (the front moves by whole particles;
+    measured 1.1e-3 m, as much as two serial runs whose PPE solvers differ
+    at the same tolerance: benchmarks/mpi_agreement.py) at every common
+    step, and so is the arrested value (the rest position from the fit of
+    the late history). When each run stops is left out: the stop rule
+    reads a threshold on a speed decaying to zero, which a tolerance-sized
+    change moves by a second. Without the walls' ghost velocities in the
+    viscous load on ranks the front is 4.6 cm off after 1 s; without the
+    copies' positions sent again after the predictor, 4.1 mm."""
+    out = {}
+    for ranks in (1, 2):
+        out[ranks] = tmp_path / str(ranks)
+        q = run(out[ranks], '--pfreq', '100000', '--no-vtk', ranks=ranks,
+                scene='isph_bingham.examples.l_flow')
+        assert q.returncode == 0, q.stderr[-2000:]
+    a, b = (fronts(out[k], 'l_flow') for k in (1, 2))
+    n = min(len(a), len(b))
+    assert n > 1000
+    assert np.abs(a[:n, 0] - b[:n, 0]).max() < 1e-9
+    assert np.abs(a[:n, 1] - b[:n, 1]).max() < LFLOW_TOL
+    ra, rb = (json.load(open(out[k] / 'results.json')) for k in (1, 2))
+    assert rb['viscous']['solver'].startswith('petsc-cg')
+    assert ra['stopped'] and rb['stopped']
+    assert abs(ra['l_flow_final'] - rb['l_flow_final']) < LFLOW_TOL

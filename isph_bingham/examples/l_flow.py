@@ -60,6 +60,12 @@ from isph_bingham.geometry import l_box
 LAYERS = ('lower', 'middle', 'upper')
 
 
+def by_uid(arr, uids):
+    """Indices in particle array ``arr`` of the particles ``uids``."""
+    order = np.argsort(arr.uid, kind='stable')
+    return order[np.searchsorted(arr.uid[order], uids)]
+
+
 class LFlow(ISPHApp):
     # gamma = 0.015: at the paper's dt = 1e-4 s the density part of the PPE
     # source, gamma rho0/dt^2 (n* - n0)/n0, is 2.3e11 gamma Pa per unit
@@ -120,7 +126,7 @@ class LFlow(ISPHApp):
                              'height %g m' % (self.hc, self.hh))
         require_min('--tracer-every', self.tr_every, 1, strict=False)
         require_min('--tracers', self.ntr, 0, strict=False)
-        self.tracers = []         # (t, pid..., x..., y...) rows
+        self.tracers = []         # (t, uid..., x..., y...) rows
 
     def scheme_overrides(self):
         if not self.paper:
@@ -171,15 +177,18 @@ class LFlow(ISPHApp):
         x, y = f.x[:n], f.y[:n]
         inside = np.where((x > 0) & (x < self.wh + self.lc) & (y > 0) &
                           ((x < self.wh) | (y < self.hc)))[0]
-        order = inside[np.argsort(x[inside])]
+        # on several ranks the body spans them: every rank walks it all,
+        # equal x in uid order (whatever rank holds the particles)
+        x, layer, uid = self.join(x[inside], f.layer[:n][inside],
+                                  f.uid[:n][inside])
+        order = np.lexsort((uid, x))
         gaps = np.where(np.diff(x[order]) > 2 * self.dx)[0]
         k = order[gaps[0]] if len(gaps) else order[-1]
-        self.front.record(t, float(f.x[k]) + 0.5 * self.dx,
-                          int(f.layer[k]))
+        self.front.record(t, float(x[k]) + 0.5 * self.dx, int(layer[k]))
         if solver.count % self.tr_every == 0 or not self.tracers:
             sel = np.where(f.tracer[:n] > 0.5)[0]
-            self.tracers.append((t, f.pid[sel].tolist(),
-                                 f.x[sel].tolist(), f.y[sel].tolist()))
+            uid, tx, ty = self.join(f.uid[sel], f.x[sel], f.y[sel])
+            self.tracers.append((t, uid.tolist(), tx.tolist(), ty.tolist()))
 
     # Post-processing -----------------------------------------------------
     def post_process(self, info_fname):
@@ -247,9 +256,9 @@ class LFlow(ISPHApp):
                                        float(xN - self.wh)),
                    time=t[::50], l_flow=lf[::50])
         self.write_results(res)
-        tr_layer = last.layer[np.searchsorted(last.pid, trid)]
+        tr_layer = last.layer[by_uid(last, trid)]
         np.savez(os.path.join(self.output_dir, 'tracers.npz'), t=trt, x=trx,
-                 y=try_, pid=trid, layer=tr_layer)
+                 y=try_, uid=trid, layer=tr_layer)
         if len(trid) and len(trt) > 1:
             from isph_bingham.output import write_pathlines
             write_pathlines(os.path.join(self.output_dir,
@@ -303,21 +312,23 @@ class LFlow(ISPHApp):
         return float(np.interp(value, lf[k - 1:k + 1], t[k - 1:k + 1]))
 
     def _initial_positions(self, arr):
-        """Initial positions of the particles of ``arr``, matched by pid."""
+        """Initial positions of the particles of ``arr``, matched by uid
+        (on several ranks the dumps hold the ranks' particles in rank
+        order, which changes as they migrate)."""
         from pysph.solver.utils import load
         first = load(self.output_files[0])['arrays']['fluid']
-        pos = {int(p): (x, y) for p, x, y in zip(first.pid, first.x, first.y)}
-        return np.array([pos[int(p)] for p in arr.pid])
+        k = by_uid(first, arr.uid)
+        return np.column_stack([first.x[k], first.y[k]])
 
     def _tracer_arrays(self):
         if not self.tracers:
             return [np.zeros(0)] * 4
         rows = [[np.asarray(c) for c in r] for r in self.tracers]
         t = np.array([r[0] for r in rows])
-        pid = rows[0][1]
+        uid = rows[0][1]
         x = np.array([r[2][np.argsort(r[1])] for r in rows])
         y = np.array([r[3][np.argsort(r[1])] for r in rows])
-        return t, x, y, np.sort(pid)
+        return t, x, y, np.sort(uid)
 
     def _outline(self, ax):
         wh, hh, hc, L = self.wh, self.hh, self.hc, self.wh + self.lc
@@ -373,7 +384,7 @@ class LFlow(ISPHApp):
         fig.savefig(os.path.join(self.output_dir, 'l_flow_snapshots.png'), dpi=90)
         plt.close(fig)
 
-        lay = last.layer[np.searchsorted(last.pid, trid)] if len(trid) else []
+        lay = last.layer[by_uid(last, trid)] if len(trid) else []
         fig, axes = plt.subplots(1, 4, figsize=(15, 4))
         for j, ax in enumerate(axes):
             for i in range(len(trid)):
