@@ -117,6 +117,19 @@ def summary(out):
                        for r in ms['strong']), ', '.join(
                        '%d: %.2f' % (r['ranks'], r['efficiency'])
                        for r in ms['weak']), ms['cores']))
+    ag = load('mpi_agreement')
+    if ag:
+        r, y = ag['runs'][-1], ag['runs'][1]
+        out.append('| MPI: two ranks give the L-flow history of the serial '
+                   'run and the same arrested value | front within %.2g m, '
+                   'arrested value %.4f m against %.4f m serial (within %.2g '
+                   'm; a serial run with other solvers at the same tolerance: '
+                   '%.2g m and %.2g m) |' % (
+                       r['front_max_difference'], r['l_flow_final'],
+                       ag['runs'][0]['l_flow_final'],
+                       r['l_flow_final_difference'],
+                       y['front_max_difference'],
+                       y['l_flow_final_difference']))
     if reg:
         out.append('| serial speed does not regress (dam break before and '
                    'after, one run) | median time loop ratio %.3f (after / '

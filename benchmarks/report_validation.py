@@ -1523,6 +1523,59 @@ def stability(out):
     out.append(prov(sm, 'python benchmarks/stability_map.py') + '\n')
 
 
+def mpi_agreement(out):
+    d = section(out, 'mpi_agreement', 'L-flow on two MPI ranks against '
+                'the serial run', 'mpi_agreement.py')
+    if not d:
+        return
+    runs = d['runs']
+    out.append('`python benchmarks/mpi_agreement.py` (the MPI extra of `bash '
+               'run.sh setup-mpi`): the default L-flow (dx = %.4g m, the '
+               'implicit viscous step) run to rest serially with its default '
+               'solvers, serially with pyamg\'s CG + smoothed aggregation '
+               'for both systems (`--ppe-solver amg`, the same tolerances), '
+               'and on %d ranks, where PETSc\'s CG + BoomerAMG solves both. '
+               'The second serial run is the yardstick: its solves differ '
+               'from the first only within the tolerance, as those on ranks '
+               'do. "Front diff." is the largest difference of the front from '
+               'the first run\'s over their common steps (the steps fall at '
+               'the same times); the arrested value is the rest position '
+               'from the fit of the late history, with its band. '
+               '`tests/test_mpi.py` (`bash run.sh test-mpi`) checks the '
+               'run on two ranks against the serial one.\n'
+               % (d['dx'], runs[-1]['ranks']))
+    out.append('| run | PPE / viscous solver (mean iterations) | steps | '
+               'stopped at [s] | arrested L-flow [m] (band) | time to 500 '
+               'mm [s] | front diff. [m] | arrested diff. [m] | time loop '
+               '[s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|')
+    for r in runs:
+        band = r['l_flow_final_band'] or [None, None]
+        out.append('| %s | %s (%.1f) / %s (%.1f) | %d | %s | %.4f (%s-%s) | '
+                   '%s | %s | %s | %.0f |' % (
+                       r['label'], r['ppe']['solver'],
+                       r['ppe']['iterations_mean'], r['viscous']['solver'],
+                       r['viscous']['iterations_mean'], r['steps'],
+                       g3(r['stop_time']), r['l_flow_final'], g3(band[0]),
+                       g3(band[1]), g3(r['time_to_500']),
+                       g3(r.get('front_max_difference')),
+                       g3(r.get('l_flow_final_difference')), r['run_time']))
+    ranks, amg = runs[-1], runs[1]
+    out.append('\nOn ranks the front stays within %.2g dx of the serial '
+               'run\'s and the arrested value within %.2g dx, against %.2g '
+               'dx and %.2g dx for the serial run with the other solvers: '
+               'the ranks agree with the serial run as closely as two serial '
+               'runs at the same tolerance agree with each other. When each '
+               'run stops differs by more: the stop rule reads a threshold '
+               'on a speed that decays to zero.\n' % (
+                   ranks['front_max_difference'] / d['dx'],
+                   ranks['l_flow_final_difference'] / d['dx'],
+                   amg['front_max_difference'] / d['dx'],
+                   amg['l_flow_final_difference'] / d['dx']))
+    out.append('![L-flow on ranks](figures/mpi_agreement.png)\n')
+    out.append(prov(d, 'python benchmarks/mpi_agreement.py') + '\n')
+
+
 def faults(out):
     out.append('## Bad input, faults, restart and determinism\n')
     out.append('Tests: `tests/test_cli.py`, `tests/test_faults.py`, '
@@ -1550,13 +1603,14 @@ def build():
            'not this file -->', '',
            'Every number here comes from a JSON file written by a script in '
            'benchmarks/; each section names the command and the commit '
-           'that made it. All runs are serial.', '']
+           'that made it. All runs are serial but those of the section on '
+           'MPI ranks.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille,
                  poiseuille_operators, collapse,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, small_dt, openfoam_lflow, outer,
                  tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
-                 stability, faults):
+                 stability, mpi_agreement, faults):
         part(out)
     return out

@@ -146,6 +146,10 @@ class RunRecord:
             old = read_history(src, count)
             self.restart = dict(file=os.path.abspath(restart_file), t=t,
                                 count=count, history=old is not None)
+        if self.ranks is not None:
+            # every rank has read the old history before rank 0 starts
+            # the new one, which may be the same file (a restart in place)
+            self.ranks.comm.Barrier()
         if self.root and os.path.exists(self.history_path):
             os.remove(self.history_path)
         if old:
