@@ -1523,6 +1523,15 @@ def stability(out):
     out.append(prov(sm, 'python benchmarks/stability_map.py') + '\n')
 
 
+def f4(x):
+    return '-' if x is None else '%.4f' % x
+
+
+def rest_time(r):
+    """When a run stopped, or its last time where it did not."""
+    return r['stop_time'] if r['stop_time'] is not None else r['t_final']
+
+
 def mpi_agreement(out):
     d = section(out, 'mpi_agreement', 'L-flow on two MPI ranks against '
                 'the serial run', 'mpi_agreement.py')
@@ -1556,22 +1565,29 @@ def mpi_agreement(out):
                        r['label'], r['ppe']['solver'],
                        r['ppe']['iterations_mean'], r['viscous']['solver'],
                        r['viscous']['iterations_mean'], r['steps'],
-                       g3(r['stop_time']), r['l_flow_final'], g3(band[0]),
-                       g3(band[1]), g3(r['time_to_500']),
+                       g3(rest_time(r)), r['l_flow_final'], f4(band[0]),
+                       f4(band[1]), g3(r['time_to_500']),
                        g3(r.get('front_max_difference')),
                        g3(r.get('l_flow_final_difference')), r['run_time']))
     ranks, amg = runs[-1], runs[1]
+    closer = (ranks['front_max_difference'] <= amg['front_max_difference']
+              and ranks['l_flow_final_difference'] <=
+              amg['l_flow_final_difference'])
     out.append('\nOn ranks the front stays within %.2g dx of the serial '
                'run\'s and the arrested value within %.2g dx, against %.2g '
                'dx and %.2g dx for the serial run with the other solvers: '
-               'the ranks agree with the serial run as closely as two serial '
-               'runs at the same tolerance agree with each other. When each '
-               'run stops differs by more: the stop rule reads a threshold '
-               'on a speed that decays to zero.\n' % (
+               'the ranks are %s the serial run than a serial run with '
+               'other solvers at the same tolerance. The stop times differ '
+               'by up to %.2g s: the stop rule reads a threshold on a speed '
+               'that decays to zero, which a small change crosses at another '
+               'time.\n' % (
                    ranks['front_max_difference'] / d['dx'],
                    ranks['l_flow_final_difference'] / d['dx'],
                    amg['front_max_difference'] / d['dx'],
-                   amg['l_flow_final_difference'] / d['dx']))
+                   amg['l_flow_final_difference'] / d['dx'],
+                   'no further from' if closer else 'further from',
+                   max(abs(rest_time(r) - rest_time(runs[0]))
+                       for r in runs[1:])))
     out.append('![L-flow on ranks](figures/mpi_agreement.png)\n')
     out.append(prov(d, 'python benchmarks/mpi_agreement.py') + '\n')
 
