@@ -150,3 +150,25 @@ def test_two_ranks_give_the_serial_l_flow_and_its_arrested_value(
     assert rb['viscous']['solver'].startswith('petsc-cg')
     assert ra['stopped'] and rb['stopped']
     assert abs(ra['l_flow_final'] - rb['l_flow_final']) < LFLOW_TOL
+
+
+def test_an_l_flow_restarted_on_two_ranks_ends_where_the_run_ends(tmp_path):
+    """The L-flow to 1 s on two ranks, and again from its dump at step
+    250 on two ranks: the same front history (the part before the restart
+    read back, the rest computed again on a new partition, so equal to
+    the solver tolerance, not to the bit) and the same tracer paths
+    (matched by uid across ranks)."""
+    scene = 'isph_bingham.examples.l_flow'
+    whole, again = tmp_path / 'whole', tmp_path / 'again'
+    q = run(whole, '--tf', '1.0', '--pfreq', '250', '--no-vtk', scene=scene)
+    assert q.returncode == 0, q.stderr[-2000:]
+    mid = sorted(whole.glob('l_flow*_00250.npz'))[0]
+    q = run(again, '--tf', '1.0', '--pfreq', '250', '--no-vtk',
+            '--restart-file', str(mid), scene=scene)
+    assert q.returncode == 0, q.stderr[-2000:]
+    a, b = fronts(whole, 'l_flow'), fronts(again, 'l_flow')
+    assert a.shape == b.shape
+    assert np.abs(a - b).max() < 1e-6
+    ta, tb = (np.load(d / 'tracers.npz') for d in (whole, again))
+    assert (ta['uid'] == tb['uid']).all()
+    assert np.abs(ta['x'] - tb['x']).max() < 1e-6
