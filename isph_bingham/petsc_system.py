@@ -91,7 +91,12 @@ class PETScCG:
         ksp.setNormType(PETSc.KSP.NormType.UNPRECONDITIONED)
         ksp.setTolerances(rtol=self.tol, atol=0.0, max_it=self.maxiter)
         ksp.setInitialGuessNonzero(True)
+        # PETSc's options (PETSC_OPTIONS, e.g. -pc_hypre_boomeramg_*) have
+        # the last word, as in any PETSc code
+        ksp.setFromOptions()
         ksp.setUp()
+        # named for what runs, which the options may have changed
+        self.name = 'petsc-%s-%s' % (ksp.getType(), ksp.getPC().getType())
         self.setups += 1
         setup = time.perf_counter() - t0
         bv, xv, r = A.createVecLeft(), A.createVecRight(), A.createVecLeft()
