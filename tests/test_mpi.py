@@ -172,3 +172,36 @@ def test_an_l_flow_restarted_on_two_ranks_ends_where_the_run_ends(tmp_path):
     ta, tb = (np.load(d / 'tracers.npz') for d in (whole, again))
     assert (ta['uid'] == tb['uid']).all()
     assert np.abs(ta['x'] - tb['x']).max() < 1e-6
+
+
+@pytest.mark.parametrize('name', ['water_at_rest', 'bingham_collapse',
+                                  'channel_collapse', 'slump_flow', 'l_box'])
+def test_every_scene_on_two_ranks_takes_the_serial_steps(tmp_path, name):
+    """Each other scene, 2D and 3D, for 20 steps on two ranks: every
+    fluid particle (matched by uid) where the serial run puts it, within
+    1e-7 m, and its velocity within 1e-6 m/s (measured: 1.5e-10 m and
+    1.4e-8 m/s at most). The periodic Poiseuille channel is refused on
+    ranks in one line."""
+    from pysph.solver.utils import load
+    scene = 'isph_bingham.examples.' + name
+    last = {}
+    for ranks in (1, 2):
+        out = tmp_path / str(ranks)
+        q = run(out, '--max-steps', '20', '--no-vtk', ranks=ranks,
+                scene=scene)
+        assert q.returncode == 0, q.stderr[-2000:]
+        f = load(str(sorted(out.glob('*_00020.npz'))[0]))['arrays']['fluid']
+        order = np.argsort(f.uid)
+        last[ranks] = {k: getattr(f, k)[order]
+                       for k in ('uid', 'x', 'y', 'z', 'u', 'v', 'w')}
+    a, b = last[1], last[2]
+    assert (a['uid'] == b['uid']).all()
+    assert max(np.abs(a[k] - b[k]).max() for k in 'xyz') < 1e-7
+    assert max(np.abs(a[k] - b[k]).max() for k in 'uvw') < 1e-6
+
+
+def test_a_periodic_scene_is_refused_on_ranks_in_one_line(tmp_path):
+    q = run(tmp_path, scene='isph_bingham.examples.bingham_poiseuille')
+    assert q.returncode == 2
+    lines = [ln for ln in q.stderr.splitlines() if ln.startswith('error')]
+    assert len(lines) == 1 and 'periodic' in lines[0], q.stderr[-2000:]
