@@ -351,6 +351,11 @@ def amg_reuse(out):
     out.append('\n![AMG reuse](figures/amg_reuse.png)\n')
 
 
+def ppe_part(row):
+    """Seconds a step in the PPE's assembly, set-up and solve."""
+    return row['assembly_time'] + row['setup_time'] + row['solve_time']
+
+
 def mpi_scaling(out):
     d = load('mpi_scaling')
     if not d:
@@ -391,15 +396,21 @@ def mpi_scaling(out):
                'went from %.1f to %.1f between 2 and %d ranks, which is '
                'the property that published hypre scaling rests on. The '
                'anchor is Guo et al. (2018, docs/theory.md references), '
-               'ISPH with PETSc and BoomerAMG on 1e8 particles. What grows '
-               'most from one rank to two here is not the PPE but the rest '
-               'of the step (chart above), which holds PySPH\'s manager '
-               '(migration, remote copies, Zoltan) and the equations: that '
-               'is what such a run would first have to cut.\n'
+               'ISPH with PETSc and BoomerAMG on 1e8 particles. From one '
+               'rank to two at the same load a rank, the PPE\'s parts grow '
+               'by %.3g s a step (BoomerAMG\'s set-up, made anew each step, '
+               'by %.3g s of it) and the rest of the step, which holds '
+               'PySPH\'s manager (migration, remote copies, Zoltan) and the '
+               'equations, by %.3g s (chart above): these are what such a '
+               'run would first have to cut.\n'
                % (n_rank, 1e8 / n_rank, w2['efficiency'],
                   w1['step_time'] / w2['efficiency'],
                   d['weak'][1]['iterations_mean'],
-                  d['weak'][-1]['iterations_mean'], d['weak'][-1]['ranks']))
+                  d['weak'][-1]['iterations_mean'], d['weak'][-1]['ranks'],
+                  ppe_part(w2) - ppe_part(w1),
+                  w2['setup_time'] - w1['setup_time'],
+                  (w2['step_time'] - ppe_part(w2)) -
+                  (w1['step_time'] - ppe_part(w1))))
     reg = load('serial_regression')
     if reg:
         out.append('Serial speed across the change that brought the ranks '
