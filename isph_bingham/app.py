@@ -32,6 +32,7 @@ from .errors import (InputError, ISPHError, PPESolverError, SimulationFault,
                      StrideOverflowError)
 from .front import FrontTracker
 from .guard import RunGuard
+from .parallel import mpi_rank, wait_for_all
 from .ppe import whole
 from .record import RunRecord
 from .scheme import ISPHBinghamScheme
@@ -297,6 +298,22 @@ class ISPHApp(Application):
         return particles if self.ranks is None else \
             self.ranks.gather(particles)
 
+    def _parse_command_line(self, force=False):
+        """PySPH's parse; under mpirun every rank parses the same command
+        line, so only rank 0 prints its usage and errors."""
+        import contextlib
+        try:
+            if mpi_rank() == 0:
+                return super()._parse_command_line(force)
+            with open(os.devnull, 'w') as quiet, \
+                    contextlib.redirect_stderr(quiet), \
+                    contextlib.redirect_stdout(quiet):
+                return super()._parse_command_line(force)
+        except SystemExit:
+            # a bad option or --help, on every rank alike
+            wait_for_all()
+            raise
+
     def _check_ranks(self):
         """What a run on several ranks cannot do yet, refused in one line
         (every rank raises the same error)."""
@@ -535,7 +552,6 @@ def main(app_cls, argv=None, fname=None):
     except ISPHError as e:
         msg = str(e)
         solver = getattr(app, 'solver', None)
-        ranks = getattr(app, 'ranks', None)
         running = isinstance(e, (SimulationFault, PPESolverError,
                                  StrideOverflowError)) and solver is not None
         if running and not isinstance(e, SimulationFault):
@@ -548,9 +564,11 @@ def main(app_cls, argv=None, fname=None):
                 good, msg = None, msg + ' (last good state not written: %s)' % e2
             if good:
                 msg += '; last good state (step %d) written to %s' % good
-        # every rank stops with the same error (app.check_step): one line
-        if ranks is None or ranks.rank == 0:
-            print('error: %s' % msg, file=sys.stderr)
+        # every rank stops with the same error (app.check_step, or bad
+        # input, which every rank reads alike): one line, from rank 0
+        if mpi_rank() == 0:
+            print('error: %s' % msg, file=sys.stderr, flush=True)
+        wait_for_all()
         sys.exit(2)
     except Exception as e:
         ranks = getattr(app, 'ranks', None)

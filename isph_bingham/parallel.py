@@ -39,6 +39,25 @@ def mpi_size():
     return MPI.COMM_WORLD.Get_size()
 
 
+def mpi_rank():
+    """This process's MPI rank (0 without MPI or mpi4py)."""
+    from pysph import in_parallel
+    if not in_parallel():
+        return 0
+    from mpi4py import MPI
+    return MPI.COMM_WORLD.Get_rank()
+
+
+def wait_for_all():
+    """Collective: every rank waits here for the others (nothing without
+    MPI). Before a rank exits on an error that every rank meets, so that
+    mpirun does not stop rank 0 before it has said why."""
+    from pysph import in_parallel
+    if in_parallel():
+        from mpi4py import MPI
+        MPI.COMM_WORLD.Barrier()
+
+
 def ranks_of(pm):
     """The :class:`Ranks` of a PySPH parallel manager, or None (serial)."""
     return None if pm is None else Ranks(pm)

@@ -205,3 +205,17 @@ def test_a_periodic_scene_is_refused_on_ranks_in_one_line(tmp_path):
     assert q.returncode == 2
     lines = [ln for ln in q.stderr.splitlines() if ln.startswith('error')]
     assert len(lines) == 1 and 'periodic' in lines[0], q.stderr[-2000:]
+
+
+@pytest.mark.parametrize('args, says', [
+    (('--dx', '-1'), 'error: --dx = -1.0 m is outside the allowed range'),
+    (('--bogus',), 'error: unrecognized arguments: --bogus')])
+def test_bad_input_on_two_ranks_is_one_line(tmp_path, args, says):
+    """Every rank reads the same bad command line; one of them says so
+    (before, each rank printed the line and the usage)."""
+    q = run(tmp_path, *args)
+    assert q.returncode == 2
+    lines = [ln for ln in q.stderr.splitlines()
+             if ln.startswith('error') or 'error:' in ln]
+    assert len(lines) == 1 and says in lines[0], q.stderr[-2000:]
+    assert q.stderr.count('usage:') <= 1
