@@ -6,7 +6,8 @@ operations (a dozen to assemble, more to reorder) was most of the PPE
 time, so the path from the equations' strided rows to the reduced,
 reordered CSR matrix is written here: :func:`assemble_rows` (strided
 rows -> CSR with sorted columns, Dirichlet rows eliminated, optionally in
-reverse Cuthill-McKee order), :func:`rcm_order` and :func:`permute`
+reverse Cuthill-McKee order), :func:`viscous_rows` (the same for the
+implicit viscous matrix), :func:`rcm_order` and :func:`permute`
 (``A[order][:, order]`` by two counting transposes). The factorisations
 and CG loops are in ``_krylov.pyx``.
 """
@@ -224,6 +225,105 @@ def assemble_rows(list blocks, int S, bint reorder=False):
     # views, not copies: the unused tail (Dirichlet and wall columns) is
     # small beside a copy of the whole matrix
     return ip_np, ix_np[:q], a_np[:q], b_np, rows_np, -1
+
+
+def viscous_rows(list blocks, int S, double dt, double[:, ::1] ghost,
+                 double[:, ::1] rhs):
+    """CSR of the implicit viscous matrix ``I + dt C`` of the fluids,
+    straight from their strided rows (S8; the compiled counterpart of
+    ``A = I + dt diag - dt vals`` built from COO triplets, whose dozen
+    SciPy calls cost more than the solve at a few thousand unknowns).
+
+    ``blocks``: one ``(col, val, nnz, diag)`` per fluid array, real
+    particles only, rows numbered in that order; a column ``c`` below the
+    number of rows N is an unknown, one at or above it is solid particle
+    ``c - N`` (global numbering: the fluids, then the solids), known at its
+    ghost velocity ``ghost[c - N]``: ``dt val ghost`` joins row r of
+    ``rhs`` (N x 3, in place) in the order of the row's entries, and the
+    column leaves the matrix. The entries are ``-dt val``, the diagonal
+    ``1 + dt diag``; columns are sorted in each row (two counting
+    transposes) and repeated columns summed.
+
+    Returns ``(indptr, indices, data, overflow)``: int32 indices,
+    ``overflow`` the first row with more than ``S`` neighbours (-1 if
+    none; then nothing is built).
+    """
+    cdef Py_ssize_t nb = len(blocks), a, i, k, n, off
+    cdef int N = 0, r, c, pos, q, start, last, cap = 0, j, bad = -1
+    cdef int ns = ghost.shape[0]
+    cdef int[::1] col, nnz
+    cdef double[::1] val, diag
+    cdef double w
+    for a in range(nb):
+        nnz = blocks[a][2]
+        n = nnz.shape[0]
+        for i in range(n):
+            if nnz[i] > S:
+                return None, None, None, N + i
+            cap += nnz[i] + 1
+        N += n
+    ip_np = np.zeros(N + 1, dtype=np.int32)
+    ix_np = np.empty(cap, dtype=np.int32)
+    a_np = np.empty(cap, dtype=np.float64)
+    cdef int[::1] ip = ip_np, ix = ix_np
+    cdef double[::1] dat = a_np
+    pos = 0
+    off = 0
+    for a in range(nb):
+        col = blocks[a][0]
+        val = blocks[a][1]
+        nnz = blocks[a][2]
+        diag = blocks[a][3]
+        n = nnz.shape[0]
+        with nogil:
+            for i in range(n):
+                r = off + i
+                ix[pos] = r
+                dat[pos] = 1.0 + dt * diag[i]
+                pos += 1
+                for k in range(i * S, i * S + nnz[i]):
+                    c = col[k]
+                    if c < 0 or c >= N + ns:
+                        bad = r          # not a particle of these arrays
+                        continue
+                    if c >= N:
+                        w = dt * val[k]
+                        for j in range(3):
+                            rhs[r, j] += w * ghost[c - N, j]
+                        continue
+                    ix[pos] = c
+                    dat[pos] = -dt * val[k]
+                    pos += 1
+                ip[r + 1] = pos
+        off += n
+    if bad >= 0:
+        raise ValueError('viscous row %d has a column outside the %d fluid '
+                         'and %d solid particles' % (bad, N, ns))
+    tp_np = np.zeros(N + 1, dtype=np.int32)
+    tx_np = np.empty(pos, dtype=np.int32)
+    ta_np = np.empty(pos, dtype=np.float64)
+    cdef int[::1] tp = tp_np, tx = tx_np
+    cdef double[::1] ta = ta_np
+    with nogil:
+        _transpose(N, N, ip, ix, dat, tp, tx, ta)
+        for r in range(N + 1):
+            ip[r] = 0
+        _transpose(N, N, tp, tx, ta, ip, ix, dat)
+        q = 0
+        for r in range(N):
+            start = ip[r]
+            last = -1
+            ip[r] = q
+            for k in range(start, ip[r + 1]):
+                if ix[k] == last:
+                    dat[q - 1] += dat[k]
+                else:
+                    ix[q] = ix[k]
+                    dat[q] = dat[k]
+                    last = ix[k]
+                    q += 1
+        ip[N] = q
+    return ip_np, ix_np[:q], a_np[:q], -1
 
 
 def rcm_order(int n, int[::1] ip, int[::1] ix,

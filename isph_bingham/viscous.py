@@ -12,7 +12,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from .linear_solvers import describe, get_solver
-from .ppe import gather_on_ranks, gather_rows, seen, whole, whole_of
+from ._assembly import viscous_rows
+from .ppe import (gather_on_ranks, gather_rows, overflow, seen, whole,
+                  whole_of)
 
 
 def velocities(pa):
@@ -74,15 +76,16 @@ class ViscousSystem:
             its = self._solve_on_ranks(fluids, solids, dt, dim, ranks, un,
                                        rhs, new)
         else:
-            rows, cols, vals, diag, counts = gather_rows(fluids, self.stride)
             ghost = np.concatenate(
                 [velocities(s) for s in solids] or [np.zeros((0, 3))])
             if self.coupled:
+                rows, cols, vals, diag, counts = gather_rows(fluids,
+                                                             self.stride)
                 its = self._solve_coupled(fluids, counts, rows, cols, vals,
                                           ghost, dt, dim, un, rhs, new)
             else:
-                its = self._solve_components(rows, cols, vals, diag, ghost,
-                                             dt, dim, un, rhs, new)
+                its = self._solve_components(fluids, counts, ghost, dt, dim,
+                                             un, rhs, new)
         # u* leaves the last pressure acceleration's part to the projection
         ustar = new - dt * ap if self.pressure_load else new
         self.history.append(its)
@@ -139,18 +142,21 @@ class ViscousSystem:
             self._time(info)
         return its
 
-    def _solve_components(self, rows, cols, vals, diag, ghost, dt, dim, un,
-                          rhs, new):
-        """(I + dt C) w = rhs for each component with one matrix (S8)."""
-        nf = len(diag)
-        inner = cols < nf
-        A = sp.csr_matrix((-dt * vals[inner], (rows[inner], cols[inner])),
-                          shape=(nf, nf))
-        A = A + sp.diags(1.0 + dt * diag, format='csr')
-        outer = ~inner
-        if outer.any():
-            contrib = dt * vals[outer, None] * ghost[cols[outer] - nf]
-            np.add.at(rhs, rows[outer], contrib)
+    def _solve_components(self, fluids, counts, ghost, dt, dim, un, rhs,
+                          new):
+        """(I + dt C) w = rhs for each component with one matrix (S8),
+        assembled in compiled code (``_assembly.viscous_rows``), the solid
+        columns moved into ``rhs`` with their ghost velocities."""
+        S = self.stride
+        blocks = [(f.ppe_col[:n * S], f.ppe_val[:n * S], f.ppe_nnz[:n],
+                   f.ppe_diag[:n]) for f, n in zip(fluids, counts)]
+        ip, ix, data, over = viscous_rows(
+            blocks, S, dt, np.ascontiguousarray(ghost, dtype=np.float64), rhs)
+        if over >= 0:
+            overflow(fluids, counts, over, S)
+        nf = len(ip) - 1
+        A = sp.csr_matrix((data, ix, ip), shape=(nf, nf))
+        A.has_canonical_format = True       # sorted, repeats summed
         its = 0
         solved = self.solver.solve_columns(
             A, [rhs[:, c] for c in range(dim)], [un[:, c] for c in range(dim)],

@@ -189,3 +189,42 @@ def test_a_piece_held_by_no_surface_particle_gets_one_dirichlet_row():
         lhs -= sum(c * p[b_ if a == i else a]
                    for (a, b_), c in links.items() if i in (a, b_))
         assert lhs == pytest.approx(arr.ppe_rhs[i], rel=1e-8)
+
+
+def test_compiled_viscous_rows_equal_scipy():
+    # Given strided rows of two fluid arrays (60 rows) whose columns 60-64
+    # are solid particles with known ghost velocities
+    from isph_bingham._assembly import viscous_rows
+    arrs = arrays(7)
+    dt = 0.01
+    ghost = np.column_stack([np.linspace(-1.0, 1.0, 5), np.linspace(2, 3, 5),
+                             np.zeros(5)])
+    load = np.outer(np.linspace(0.5, 1.5, 60), [1.0, -2.0, 0.25])
+    # When the compiled assembly builds I + dt C and moves the solid
+    # columns into the load
+    blocks = [(a.ppe_col, a.ppe_val, a.ppe_nnz, a.ppe_diag) for a in arrs]
+    rhs = load.copy()
+    ip, ix, data, over = viscous_rows(blocks, S, dt, ghost, rhs)
+    A = sp.csr_matrix((data, ix, ip), shape=(60, 60))
+    # Then they equal the COO triplets summed by SciPy (the serial
+    # assembly before the compiled one), with sorted unique columns
+    rows, cols, vals, diag, _ = gather_rows(arrs, S)
+    inner = cols < 60
+    R = sp.csr_matrix((-dt * vals[inner], (rows[inner], cols[inner])),
+                      shape=(60, 60)) + sp.diags(1.0 + dt * diag)
+    ref = load.copy()
+    np.add.at(ref, rows[~inner], dt * vals[~inner, None] *
+              ghost[cols[~inner] - 60])
+    assert over == -1 and (~inner).sum() > 10
+    assert abs(A - R).max() < 1e-15 and A.nnz == R.tocsr().nnz
+    assert np.array_equal(rhs, ref)
+    assert all(np.all(np.diff(ix[ip[i]:ip[i + 1]]) > 0) for i in range(60))
+    # And a row over the stride is reported, a column beyond the solids
+    # refused
+    arrs[1].ppe_nnz[2] = S + 1
+    blocks = [(a.ppe_col, a.ppe_val, a.ppe_nnz, a.ppe_diag) for a in arrs]
+    assert viscous_rows(blocks, S, dt, ghost, load.copy())[3] == 39
+    arrs[1].ppe_nnz[2] = 1
+    blocks = [(a.ppe_col, a.ppe_val, a.ppe_nnz, a.ppe_diag) for a in arrs]
+    with pytest.raises(ValueError, match='outside the 60 fluid and 4 solid'):
+        viscous_rows(blocks, S, dt, ghost[:4], load.copy())
