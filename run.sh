@@ -77,6 +77,10 @@ case "${1:-}" in
         pysph=$("$PY" -c 'import pysph; print(pysph.__version__)')
         "$build/new/bin/pip" wheel -q --no-build-isolation --no-deps \
             -w "$build/w" pyzoltan==1.1.1
+        # PySPH's parallel manager cimports pyzoltan's declarations, so
+        # pyzoltan is installed before PySPH is built
+        "$PY" -m pip install -q --disable-pip-version-check --no-deps \
+            "$build"/w/pyzoltan-*.whl
         "$build/new/bin/pip" wheel -q --no-build-isolation --no-deps \
             --no-binary pysph --no-cache-dir -w "$build/w" "pysph==$pysph"
         "$build/old/bin/pip" wheel -q --no-build-isolation --no-deps \
