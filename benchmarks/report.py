@@ -105,6 +105,16 @@ def summary(out):
                            big['peak_memory'] / 1e9, big['ms_total'] / 1e3,
                            where, worst[1], worst[0], growth['total'],
                            sc['summary'][dim]['growth_exponent']['total']))
+    mj = load('main_job')
+    if mj:
+        o = mj['summary']['openmp']
+        out.append('| main job (`bash run.sh main`) time loop <= %.0f s '
+                   '(stretch %.0f s) | %.1f s (median of %d, %d steps; '
+                   'serial %.1f s): %s |' % (
+                       mj['target'], mj['stretch'], o['median_time_loop'],
+                       mj['repeats'], o['steps'],
+                       mj['summary']['serial']['median_time_loop'],
+                       'met' if mj['target_met'] else 'not met'))
     ms, reg = load('mpi_scaling'), load('serial_regression')
     if ms:
         two = [r for r in ms['strong'] if r['ranks'] == 2][0]
@@ -509,6 +519,45 @@ def scaling(out):
     out.append('\n![scaling](figures/scaling.png)\n')
 
 
+def main_job(out):
+    d = load('main_job')
+    if not d:
+        return
+    out.append('## The main job: time loop against its target\n')
+    out.append('`%s`: what `bash run.sh main` runs (`%s`, VTK written) and '
+               'the same serially, %d times each, alternating; medians. '
+               'The target is a time loop of at most %.0f s (stretch %.0f '
+               's).\n' % (d['command'], d['summary']['openmp']['command'],
+                          d['repeats'], d['target'], d['stretch']))
+    out.append('| run | steps | simulated [s] | arrested value [m] | time '
+               'loops [s] | median [s] | ms / step |')
+    out.append('|---|---|---|---|---|---|---|')
+    for mode, s in d['summary'].items():
+        out.append('| `%s` | %d | %.3g | %.6f | %s | %.1f | %.2f |' % (
+            s['command'], s['steps'], s['t_final'], s['l_flow_final'],
+            ', '.join('%.1f' % x for x in s['time_loops']),
+            s['median_time_loop'], s['ms_per_step']))
+    out.append('\nOpenMP against serial: %.2fx; the two give %s. The target '
+               'is %s: the median is %.2fx the %.0f s.\n' % (
+                   d['openmp_speedup'],
+                   'the same steps and arrested value to the bit'
+                   if d['identical'] else 'DIFFERENT results',
+                   'met' if d['target_met'] else 'not met',
+                   d['summary']['openmp']['median_time_loop'] / d['target'],
+                   d['target']))
+    out.append('Where a step goes (ms per step, the last run of each):\n')
+    keys = sorted(d['summary']['openmp']['parts_ms_per_step'],
+                  key=lambda k: -d['summary']['openmp'][
+                      'parts_ms_per_step'][k])
+    out.append('| part | ' + ' | '.join(d['summary']) + ' |')
+    out.append('|---|' + '---|' * len(d['summary']))
+    for k in keys:
+        out.append('| %s | %s |' % (k, ' | '.join(
+            '%.3f' % s['parts_ms_per_step'].get(k, 0.0)
+            for s in d['summary'].values())))
+    out.append('\n![main job](figures/main_job.png)\n')
+
+
 def lflow(out):
     d = load('lflow_timing')
     if not d:
@@ -790,6 +839,16 @@ def readme_blocks():
                            pp['steps'], duration(pp['run_time']),
                            pp['end_wall_reached_time'])
                        if pp and pp.get('end_wall_reached_time') else ''))
+    mj = read_result('main_job')
+    if mj:
+        o, se = mj['summary']['openmp'], mj['summary']['serial']
+        text.append('`bash run.sh main` runs it with `--openmp` (%d cores): '
+                    '%d steps in a %.0f s time loop, serially %.0f s (medians '
+                    'of %d; the target of %.0f s is %s; docs/performance.md, '
+                    '"The main job").' % (
+                        mj['cores'], o['steps'], o['median_time_loop'],
+                        se['median_time_loop'], mj['repeats'], mj['target'],
+                        'met' if mj['target_met'] else 'not met'))
     return dict(examples=rows, l_flow=text)
 
 
@@ -812,9 +871,10 @@ def performance():
            'within a table. Each section names the command that reproduces '
            'it and ends with the commit and machine that made its numbers.',
            '']
-    for part in (summary, speed_accuracy, ppe_scaling, solver_crossover_3d,
-                 amg_interpolation, amg_reuse, scaling, mpi_scaling,
-                 profiles, lflow, cost_3d, bingham, resolution, vtk):
+    for part in (summary, main_job, speed_accuracy, ppe_scaling,
+                 solver_crossover_3d, amg_interpolation, amg_reuse, scaling,
+                 mpi_scaling, profiles, lflow, cost_3d, bingham, resolution,
+                 vtk):
         del LOADED[:]
         n = len(out)
         part(out)
