@@ -1,6 +1,7 @@
 """The main job's time loop against its target: the default L-flow to rest.
 
     python benchmarks/main_job.py [--repeats 3]
+    python benchmarks/main_job.py --chart    # redraw from the JSON
 
 Runs what `bash run.sh main` runs, `isph-bingham run l_flow --openmp`
 (VTK written, OpenMP on every core), and the same serially, `--repeats`
@@ -47,7 +48,11 @@ def parts(out, steps):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--repeats', type=int, default=3)
+    ap.add_argument('--chart', action='store_true')
     a = ap.parse_args()
+    if a.chart:
+        from common import read_result
+        return chart(read_result('main_job'))
     tmp = tempfile.mkdtemp(prefix='isph_main_job_')
     runs = {m: [] for m, _ in MODES}
     last = {}
@@ -98,7 +103,7 @@ def chart(res):
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(8, 3.6))
+    fig, ax = plt.subplots(figsize=(8, 4.4))
     modes = list(res['summary'])
     keys = sorted({k for s in res['summary'].values()
                    for k in s['parts_ms_per_step']})
@@ -118,7 +123,8 @@ def chart(res):
                  % (res['summary']['openmp']['steps'], ', '.join(
                      '%s %.1f s' % (m, res['summary'][m]['median_time_loop'])
                      for m in modes)), fontsize=9)
-    ax.legend(fontsize=7, loc='lower right', ncol=2)
+    ax.legend(fontsize=7, loc='upper center', bbox_to_anchor=(0.5, -0.22),
+              ncol=3)
     fig.tight_layout()
     save_figure(fig, 'main_job.png')
 

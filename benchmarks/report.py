@@ -555,6 +555,12 @@ def main_job(out):
         out.append('| %s | %s |' % (k, ' | '.join(
             '%.3f' % s['parts_ms_per_step'].get(k, 0.0)
             for s in d['summary'].values())))
+    # what PySPH's profile does not cover: its own loop between the parts
+    out.append('| PySPH\'s loop between these parts (the rest of that run) '
+               '| %s |' % ' | '.join(
+                   '%.3f' % (1e3 * d['runs'][m][-1]['run_time'] / s['steps'] -
+                             sum(s['parts_ms_per_step'].values()))
+                   for m, s in d['summary'].items()))
     out.append('\n![main job](figures/main_job.png)\n')
 
 
@@ -816,6 +822,7 @@ def readme_blocks():
     default = (read_result('lflow_convergence') or {}).get('default')
     lf, pp = cases.get(default), cases.get('paper settings')
     text = []
+    mj = read_result('main_job')
     if lf:
         end = lf.get('end_wall_reached_time')
         if end is not None:
@@ -829,17 +836,18 @@ def readme_blocks():
         else:
             where = 'runs to %.0f mm at t = %.3g s, still moving' % (
                 1000 * lf['l_flow_last'], lf['t_final'])
+        # the main job's own benchmark gives its time loop, when there is one
         text.append('At tau_y = 150 Pa, eta_p = 50 Pa s and dx = %.3g mm it '
-                    '%s, %d steps in a %s time loop%s (docs/validation.md).'
+                    '%s, %d steps%s%s (docs/validation.md).'
                     % (1000 * lf['dx'], where,
                        lf['steps'],
-                       duration(lf.get('run_time')),
+                       '' if mj else ' in a %s time loop'
+                       % duration(lf.get('run_time')),
                        '; the paper\'s settings (`--paper`) take %d steps '
                        'and %s to the end wall at t = %.2f s' % (
                            pp['steps'], duration(pp['run_time']),
                            pp['end_wall_reached_time'])
                        if pp and pp.get('end_wall_reached_time') else ''))
-    mj = read_result('main_job')
     if mj:
         o, se = mj['summary']['openmp'], mj['summary']['serial']
         text.append('`bash run.sh main` runs it with `--openmp` (%d cores): '
