@@ -706,6 +706,10 @@ SMALL_DT_VARIANTS = (
      'contracts slowly (docs/theory.md): where the mean number of solves '
      'is close to the cap, most steps ended at the cap, not at the '
      'tolerance, so this bounds what a partial iteration does.'),
+    ('small_dt_ppetol', 'The same with the PPE solved tighter',
+     '--ppe-tol %(ppe_tol)g', '`--ppe-tol %(ppe_tol)g` (the default is '
+     '1e-6)', 'The PPE\'s tolerance is not what moves the front as dt '
+     'shrinks.'),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),

@@ -32,7 +32,13 @@ small_dt_picard.png, and
     python benchmarks/small_dt.py --tau-y 0 [--lflow-dt ...]
 
 the L-flow runs alone with that yield stress (0: a Newtonian fluid of
-viscosity eta_p, the control) into small_dt_tau0.json.
+viscosity eta_p, the control) into small_dt_tau0.json, and
+
+    python benchmarks/small_dt.py --ppe-tol TOL [--lflow-dt ...]
+
+the same with the PPE solved to TOL (default 1e-6) into
+small_dt_ppetol.json: whether the solver's tolerance is what moves the
+front as dt shrinks.
 """
 import argparse
 import glob
@@ -80,6 +86,8 @@ def main():
     ap.add_argument('--tau-y', type=float, default=None,
                     help='--tau-y of every L-flow run (0: the Newtonian '
                     'control; no collapse runs then)')
+    ap.add_argument('--ppe-tol', type=float, default=None,
+                    help='--ppe-tol of every run')
     a = ap.parse_args()
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
@@ -92,6 +100,9 @@ def main():
         extra += ['--tau-y', repr(a.tau_y)]
         name += '_tau%g' % a.tau_y
         a.collapse_dt = []
+    if a.ppe_tol is not None:
+        extra += ['--ppe-tol', repr(a.ppe_tol)]
+        name += '_ppetol'
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
@@ -124,7 +135,8 @@ def main():
     command = ' '.join(['python benchmarks/small_dt.py'] + sys.argv[1:])
     write_result(name, dict(l_flow=lflow, collapse=collapse,
                             times=list(TIMES), operator=a.operator,
-                            viscosity_iterations=a.picard, tau_y=a.tau_y),
+                            viscosity_iterations=a.picard, tau_y=a.tau_y,
+                            ppe_tol=a.ppe_tol),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -144,9 +156,11 @@ def main():
     ax[1].grid(alpha=0.3)
     lf = scene('l_flow').scheme
     fig.suptitle('L-flow (tau_y %g Pa, eta_p %g Pa s) against the time step, '
-                 'implicit operator %s, %d viscosity pass(es)'
+                 'implicit operator %s, %d viscosity pass(es), PPE tol %g'
                  % (lf.tau_y if a.tau_y is None else a.tau_y, lf.eta_p,
-                    a.operator, a.picard), fontsize=10)
+                    a.operator, a.picard,
+                    lf.ppe_tol if a.ppe_tol is None else a.ppe_tol),
+                 fontsize=10)
     fig.tight_layout()
     save_figure(fig, name + '.png')
 
