@@ -708,8 +708,10 @@ SMALL_DT_VARIANTS = (
      'tolerance, so this bounds what a partial iteration does.'),
     ('small_dt_ppetol', 'The same with the PPE solved tighter',
      '--ppe-tol %(ppe_tol)g', '`--ppe-tol %(ppe_tol)g` (the default is '
-     '1e-6)', 'The PPE\'s tolerance is not what moves the front as dt '
-     'shrinks.'),
+     '1e-6)', 'The PPE\'s tolerance is not what moves the L-flow front '
+     'as dt shrinks. In the collapse (tables above and below) a tighter '
+     'PPE leaves the runout at the larger dt and shortens it at the '
+     'smaller one: there too it does not remove the dependence.'),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
