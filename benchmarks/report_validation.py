@@ -709,9 +709,10 @@ SMALL_DT_VARIANTS = (
     ('small_dt_ppetol', 'The same with the PPE solved tighter',
      '--ppe-tol %(ppe_tol)g', '`--ppe-tol %(ppe_tol)g` (the default is '
      '1e-6)', 'The PPE\'s tolerance is not what moves the L-flow front '
-     'as dt shrinks. In the collapse (tables above and below) a tighter '
-     'PPE leaves the runout at the larger dt and shortens it at the '
-     'smaller one: there too it does not remove the dependence.'),
+     'as dt shrinks. In the collapse (the default runs in the table '
+     'above) a tighter PPE leaves the runout at the larger dt and '
+     'shortens it at the smaller one: there too it does not remove the '
+     'dependence.'),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
@@ -747,8 +748,8 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
     elif pairs:
         out.append('Against the default runs at the same dt, at %s s: %s.%s\n'
                    % (last, '; '.join(
-                       '%g s: %.0f against %.0f mm (%+.0f mm)'
-                       % (dt, 1000 * a, 1000 * b, 1000 * (a - b))
+                       '%g s: %.0f against %.0f mm (%+d mm)'
+                       % (dt, 1000 * a, 1000 * b, round(1000 * (a - b)))
                        for dt, a, b in pairs),
                       ' ' + conclusion if conclusion else ''))
     out.append('![%s](figures/%s.png)\n' % (title, name))
