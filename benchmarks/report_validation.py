@@ -713,6 +713,13 @@ SMALL_DT_VARIANTS = (
      'above) a tighter PPE leaves the runout at the larger dt and '
      'shortens it at the smaller one: there too it does not remove the '
      'dependence.'),
+    ('small_dt_beta0.5', 'A soft plug: beta = 0.5',
+     '--beta %(beta)g', '`--beta %(beta)g` (a plug of viscosity eta_p / '
+     'beta = 2 eta_p, the paper\'s ratio, instead of the regularisation '
+     'from the scene\'s scales)', None),
+    ('small_dt_beta0.01', 'A stiffer plug: beta = 0.01',
+     '--beta %(beta)g', '`--beta %(beta)g` (a plug of viscosity 100 eta_p)',
+     None),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
@@ -735,13 +742,14 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
         out.append('Viscous solves per step: %s.\n' % ', '.join(
             '%.1f at dt %g s' % (p, r['dt'])
             for p, r in zip(passes, d['l_flow'])))
-    if d.get('tau_y') is not None:
-        # another material: compare the spread over dt, not the values
+    if d.get('tau_y') is not None or d.get('beta') is not None:
+        # another material or plug: compare the spread over dt, not the
+        # values
         z = [r['l_flow_at'][last] for r in d['l_flow']]
         zb = [base[r['dt']]['l_flow_at'][last] for r in d['l_flow']
               if r['dt'] in base]
         out.append('From dt = %g to %g s the value at %s s changes by %+.1f '
-                   '%% here, and by %+.1f %% with the default material over '
+                   '%% here, and by %+.1f %% with the default settings over '
                    'the same steps.\n' % (
                        d['l_flow'][0]['dt'], d['l_flow'][-1]['dt'], last,
                        100 * (z[-1] / z[0] - 1), 100 * (zb[-1] / zb[0] - 1)))

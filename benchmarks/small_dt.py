@@ -38,7 +38,12 @@ viscosity eta_p, the control) into small_dt_tau0.json, and
 
 the same with the PPE solved to TOL (default 1e-6) into
 small_dt_ppetol.json: whether the solver's tolerance is what moves the
-front as dt shrinks.
+front as dt shrinks, and
+
+    python benchmarks/small_dt.py --beta B [--lflow-dt ...]
+
+the same with the bi-viscosity ratio B (plug viscosity eta_p / B) into
+small_dt_betaB.json: whether the dependence belongs to a stiff plug.
 """
 import argparse
 import glob
@@ -88,6 +93,8 @@ def main():
                     'control; no collapse runs then)')
     ap.add_argument('--ppe-tol', type=float, default=None,
                     help='--ppe-tol of every run')
+    ap.add_argument('--beta', type=float, default=None,
+                    help='--beta of every run (the plug is eta_p / beta)')
     a = ap.parse_args()
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
@@ -103,6 +110,9 @@ def main():
     if a.ppe_tol is not None:
         extra += ['--ppe-tol', repr(a.ppe_tol)]
         name += '_ppetol'
+    if a.beta is not None:
+        extra += ['--beta', repr(a.beta)]
+        name += '_beta%g' % a.beta
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
@@ -136,7 +146,7 @@ def main():
     write_result(name, dict(l_flow=lflow, collapse=collapse,
                             times=list(TIMES), operator=a.operator,
                             viscosity_iterations=a.picard, tau_y=a.tau_y,
-                            ppe_tol=a.ppe_tol),
+                            ppe_tol=a.ppe_tol, beta=a.beta),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -155,9 +165,10 @@ def main():
     ax[1].set_ylabel('velocity noise / smoothed speed at 3 s')
     ax[1].grid(alpha=0.3)
     lf = scene('l_flow').scheme
-    fig.suptitle('L-flow (tau_y %g Pa, eta_p %g Pa s) against the time step, '
-                 'implicit operator %s, %d viscosity pass(es), PPE tol %g'
+    fig.suptitle('L-flow (tau_y %g Pa, eta_p %g Pa s%s) against the time '
+                 'step, implicit operator %s, %d viscosity pass(es), PPE tol %g'
                  % (lf.tau_y if a.tau_y is None else a.tau_y, lf.eta_p,
+                    '' if a.beta is None else ', beta %g' % a.beta,
                     a.operator, a.picard,
                     lf.ppe_tol if a.ppe_tol is None else a.ppe_tol),
                  fontsize=10)
