@@ -767,15 +767,26 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
 def small_dt_tables(d, out):
     """The L-flow and collapse tables of a small_dt result, and what they
     show."""
-    out.append('| dt ceiling [s] | %s | velocity noise / speed | steps | '
-               'time loop [s] |' % ' | '.join(
-                   'L-flow at %g s [mm]' % t for t in d['times']))
-    out.append('|---|%s---|---|---|' % ('---|' * len(d['times'])))
+    # the yield state at the end (results made before it was recorded
+    # have none)
+    state = all('yielded_fraction' in r for r in d['l_flow'])
+    out.append('| dt ceiling [s] | %s | velocity noise / speed |%s steps | '
+               'time loop [s] |' % (' | '.join(
+                   'L-flow at %g s [mm]' % t for t in d['times']),
+                   ' yielded fraction | sqrt(Pi) 10 / 50 / 90 %% [1/s] | '
+                   'gamma_c [1/s] |' if state else ''))
+    out.append('|---|%s---|%s---|---|' % ('---|' * len(d['times']),
+                                         '---|---|---|' if state else ''))
     for r in d['l_flow']:
-        out.append('| %g | %s | %.2f | %d | %.0f |' % (
+        out.append('| %g | %s | %.2f |%s %d | %.0f |' % (
             r['dt'], ' | '.join('%.0f' % (1000 * r['l_flow_at'][str(t)])
                                 for t in d['times']),
-            r['noise_ratio'], r['steps'], r['run_time']))
+            r['noise_ratio'],
+            ' %.2f | %s | %.2g |' % (
+                r['yielded_fraction'], ' / '.join(
+                    '%.2g' % v for v in r['strain_rate_percentiles']),
+                r['gamma_c']) if state else '',
+            r['steps'], r['run_time']))
     if d['collapse']:
         out.append('\n| collapse dt ceiling [s] | runout [m] | error against '
                    'lubrication | run |')

@@ -63,7 +63,10 @@ TIMES = (1.0, 2.0, 3.0)
 
 
 def noise(out):
-    """(RMS of u - <u>_2h, mean |<u>_2h|) of the last dump's fluid."""
+    """(RMS of u - <u>_2h, mean |<u>_2h|, the yield state) of the last
+    dump's fluid; the yield state is the yielded fraction and the 10th, 50th
+    and 90th percentiles of the strain rate sqrt(Pi) [1/s], against which
+    the regularisation's critical rate gamma_c is read."""
     from pysph.solver.utils import load
     from scipy.spatial import cKDTree
     f = sorted(glob.glob(os.path.join(out, '*_[0-9]*.npz')))[-1]
@@ -73,8 +76,12 @@ def noise(out):
     nb = cKDTree(X).query_ball_point(X, 2 * float(a.h[0]))
     smooth = np.array([U[j].mean(axis=0) for j in nb])
     dev = np.linalg.norm(U - smooth, axis=1)
+    rate = np.sqrt(np.maximum(a.Pi, 0.0))
+    state = dict(yielded_fraction=float(np.mean(a.yielded > 0.5)),
+                 strain_rate_percentiles=[
+                     float(v) for v in np.percentile(rate, [10, 50, 90])])
     return float(np.sqrt(np.mean(dev ** 2))), \
-        float(np.linalg.norm(smooth, axis=1).mean())
+        float(np.linalg.norm(smooth, axis=1).mean()), state
 
 
 def main():
@@ -122,12 +129,14 @@ def main():
     for k, (dt, args, (r, p)) in enumerate(zip(
             a.lflow_dt, largs, run_many('l_flow', largs, tmp + '/l',
                                         a.jobs))):
-        rms, mean = noise(os.path.join(tmp + '/l', 'c%d' % k))
+        rms, mean, state = noise(os.path.join(tmp + '/l', 'c%d' % k))
         at = l_flow_at(r, TIMES)
         lflow.append(dict(dt=dt, command=scene_command('l_flow', args),
                           l_flow_at=at,
                           noise_rms=rms, smoothed_speed=mean,
                           noise_ratio=rms / mean if mean > 0 else None,
+                          gamma_c=r['regularisation'].get('critical_shear_rate'),
+                          **state,
                           steps=r['monitor']['steps'],
                           run_time=r['monitor']['run_time'],
                           viscous_passes=r['viscous'].get('passes_mean')))
