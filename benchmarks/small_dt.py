@@ -135,7 +135,8 @@ def main():
                           l_flow_at=at,
                           noise_rms=rms, smoothed_speed=mean,
                           noise_ratio=rms / mean if mean > 0 else None,
-                          gamma_c=r['regularisation'].get('critical_shear_rate'),
+                          gamma_c=r['regularisation'].get(
+                              'critical_shear_rate'),
                           **state,
                           steps=r['monitor']['steps'],
                           run_time=r['monitor']['run_time'],
