@@ -773,7 +773,7 @@ def small_dt_tables(d, out):
     out.append('| dt ceiling [s] | %s | velocity noise / speed |%s steps | '
                'time loop [s] |' % (' | '.join(
                    'L-flow at %g s [mm]' % t for t in d['times']),
-                   ' yielded fraction | sqrt(Pi) 10 / 50 / 90 %% [1/s] | '
+                   ' yielded fraction | sqrt(Pi) 10 / 50 / 90 % [1/s] | '
                    'gamma_c [1/s] |' if state else ''))
     out.append('|---|%s---|%s---|---|' % ('---|' * len(d['times']),
                                          '---|---|---|' if state else ''))
