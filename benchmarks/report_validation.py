@@ -720,6 +720,12 @@ SMALL_DT_VARIANTS = (
     ('small_dt_beta0.01', 'A stiffer plug: beta = 0.01',
      '--beta %(beta)g', '`--beta %(beta)g` (a plug of viscosity 100 eta_p)',
      None),
+    ('small_dt_shift6', 'With particle shifting',
+     '--shift %(shift)g', '`--shift %(shift)g` (Fickian particle shifting, '
+     'dr = -A h |u| dt grad C, docs/theory.md; off by default)',
+     'Shifting, which keeps the particles more evenly spaced, moves the '
+     'front and changes how it depends on dt: compare the spread over dt '
+     'with the default\'s in the table of the default runs.'),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),

@@ -43,7 +43,12 @@ front as dt shrinks, and
     python benchmarks/small_dt.py --beta B [--lflow-dt ...]
 
 the same with the bi-viscosity ratio B (plug viscosity eta_p / B) into
-small_dt_betaB.json: whether the dependence belongs to a stiff plug.
+small_dt_betaB.json: whether the dependence belongs to a stiff plug, and
+
+    python benchmarks/small_dt.py --shift A [--lflow-dt ...]
+
+the same with particle shifting of coefficient A (`--shift A`) into
+small_dt_shiftA.json: whether the particles' disorder carries it.
 """
 import argparse
 import glob
@@ -102,6 +107,8 @@ def main():
                     help='--ppe-tol of every run')
     ap.add_argument('--beta', type=float, default=None,
                     help='--beta of every run (the plug is eta_p / beta)')
+    ap.add_argument('--shift', type=float, default=None,
+                    help='--shift of every run (particle shifting)')
     a = ap.parse_args()
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
@@ -120,6 +127,9 @@ def main():
     if a.beta is not None:
         extra += ['--beta', repr(a.beta)]
         name += '_beta%g' % a.beta
+    if a.shift is not None:
+        extra += ['--shift', repr(a.shift)]
+        name += '_shift%g' % a.shift
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
@@ -156,7 +166,8 @@ def main():
     write_result(name, dict(l_flow=lflow, collapse=collapse,
                             times=list(TIMES), operator=a.operator,
                             viscosity_iterations=a.picard, tau_y=a.tau_y,
-                            ppe_tol=a.ppe_tol, beta=a.beta),
+                            ppe_tol=a.ppe_tol, beta=a.beta,
+                            shift=a.shift),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -178,7 +189,8 @@ def main():
     fig.suptitle('L-flow (tau_y %g Pa, eta_p %g Pa s%s) against the time '
                  'step, implicit operator %s, %d viscosity pass(es), PPE tol %g'
                  % (lf.tau_y if a.tau_y is None else a.tau_y, lf.eta_p,
-                    '' if a.beta is None else ', beta %g' % a.beta,
+                    ('' if a.beta is None else ', beta %g' % a.beta) +
+                    ('' if a.shift is None else ', shift %g' % a.shift),
                     a.operator, a.picard,
                     lf.ppe_tol if a.ppe_tol is None else a.ppe_tol),
                  fontsize=10)
