@@ -723,9 +723,10 @@ SMALL_DT_VARIANTS = (
     ('small_dt_shift6', 'With particle shifting',
      '--shift %(shift)g', '`--shift %(shift)g` (Fickian particle shifting, '
      'dr = -A h |u| dt grad C, docs/theory.md; off by default)',
-     'Shifting, which keeps the particles more evenly spaced, moves the '
-     'front and changes how it depends on dt: compare the spread over dt '
-     'with the default\'s in the table of the default runs.'),
+     'Shifting moves the L-flow front, leaves its spread over dt at 2 s '
+     'about as it was and cuts it at 3 s to less than half, and sends the '
+     'collapse far beyond its arrested state: it is no fix, but the '
+     'particles\' arrangement takes part in the dependence.'),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
@@ -748,9 +749,10 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
         out.append('Viscous solves per step: %s.\n' % ', '.join(
             '%.1f at dt %g s' % (p, r['dt'])
             for p, r in zip(passes, d['l_flow'])))
-    if d.get('tau_y') is not None or d.get('beta') is not None:
-        # another material or plug: compare the spread over dt, not the
-        # values
+    other = d.get('tau_y') is not None or d.get('beta') is not None
+    if other or d.get('shift') is not None:
+        # another material or plug (or particles moved otherwise): compare
+        # the spread over dt
         z = [r['l_flow_at'][last] for r in d['l_flow']]
         zb = [base[r['dt']]['l_flow_at'][last] for r in d['l_flow']
               if r['dt'] in base]
@@ -759,7 +761,7 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
                    'the same steps.\n' % (
                        d['l_flow'][0]['dt'], d['l_flow'][-1]['dt'], last,
                        100 * (z[-1] / z[0] - 1), 100 * (zb[-1] / zb[0] - 1)))
-    elif pairs:
+    if pairs and not other:
         out.append('Against the default runs at the same dt, at %s s: %s.%s\n'
                    % (last, '; '.join(
                        '%g s: %.0f against %.0f mm (%+d mm)'
