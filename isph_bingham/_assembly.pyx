@@ -65,6 +65,26 @@ cdef void _transpose_renumbered(int n, int[::1] ip, int[::1] ix,
     tp[0] = 0
 
 
+cdef int _sum_repeats(int n, int[::1] ip, int[::1] ix,
+                      double[::1] a) noexcept nogil:
+    """Sum the repeated columns of each row of a CSR matrix whose rows
+    are sorted, compacting it in place; returns the new entry count."""
+    cdef int r, k, start, last, q = 0
+    for r in range(n):
+        start = ip[r]
+        last = -1
+        ip[r] = q
+        for k in range(start, ip[r + 1]):
+            if ix[k] == last:
+                a[q - 1] += a[k]
+            else:
+                ix[q] = ix[k]
+                a[q] = a[k]
+                last = ix[k]
+                q += 1
+    ip[n] = q
+    return q
+
 def assemble_rows(list blocks, int S, bint reorder=False):
     """CSR of the reduced PPE matrix, its source and the unknowns, straight
     from the strided rows of each particle array (no concatenation).
@@ -97,7 +117,7 @@ def assemble_rows(list blocks, int S, bint reorder=False):
     (p = 0) before assembling again.
     """
     cdef Py_ssize_t nb = len(blocks), a, i, k, N = 0, off, n
-    cdef int r, c, cj, nu = 0, pos, q, start, last
+    cdef int r, c, cj, nu = 0, pos, q
     cdef int[::1] col, nnz
     cdef double[::1] val, diag, rhs, surf
     for a in range(nb):
@@ -203,22 +223,8 @@ def assemble_rows(list blocks, int S, bint reorder=False):
         for r in range(nu + 1):
             ip[r] = 0
         _transpose(nu, nu, tp, tx, ta, ip, ix, dat)
-        # sum a repeated column (a neighbour seen twice, e.g. through a
-        # periodic image), compacting in place
-        q = 0
-        for r in range(nu):
-            start = ip[r]
-            last = -1
-            ip[r] = q
-            for k in range(start, ip[r + 1]):
-                if ix[k] == last:
-                    dat[q - 1] += dat[k]
-                else:
-                    ix[q] = ix[k]
-                    dat[q] = dat[k]
-                    last = ix[k]
-                    q += 1
-        ip[nu] = q
+        # a neighbour seen twice, e.g. through a periodic image
+        q = _sum_repeats(nu, ip, ix, dat)
     rows_np = np.flatnonzero(unknown_np).astype(np.int32)
     if reorder:
         rows_np, b_np = rows_np[order_np], b_np[order_np]
@@ -249,7 +255,7 @@ def viscous_rows(list blocks, int S, double dt, double[:, ::1] ghost,
     none; then nothing is built).
     """
     cdef Py_ssize_t nb = len(blocks), a, i, k, n, off
-    cdef int N = 0, r, c, pos, q, start, last, cap = 0, j, bad = -1
+    cdef int N = 0, r, c, pos, q, cap = 0, j, bad = -1
     cdef int ns = ghost.shape[0]
     cdef int[::1] col, nnz
     cdef double[::1] val, diag
@@ -309,20 +315,7 @@ def viscous_rows(list blocks, int S, double dt, double[:, ::1] ghost,
         for r in range(N + 1):
             ip[r] = 0
         _transpose(N, N, tp, tx, ta, ip, ix, dat)
-        q = 0
-        for r in range(N):
-            start = ip[r]
-            last = -1
-            ip[r] = q
-            for k in range(start, ip[r + 1]):
-                if ix[k] == last:
-                    dat[q - 1] += dat[k]
-                else:
-                    ix[q] = ix[k]
-                    dat[q] = dat[k]
-                    last = ix[k]
-                    q += 1
-        ip[N] = q
+        q = _sum_repeats(N, ip, ix, dat)
     return ip_np, ix_np[:q], a_np[:q], -1
 
 
