@@ -65,6 +65,11 @@ from common import (failure, l_flow_at, run_many, save_figure, scene,
 LFLOW_DT = (2.1e-3, 2e-3, 1.9e-3, 1e-3, 5e-4, 2.5e-4, 1e-4)
 COLLAPSE_DT = (1e-3, 2.5e-4, 1.25e-4)
 TIMES = (1.0, 2.0, 3.0)
+#: scene options passed to every run as given: (flag, attribute, suffix of
+#: the result's name, what it is)
+PASSED = (('--ppe-tol', 'ppe_tol', '_ppetol', 'the PPE\'s tolerance'),
+          ('--beta', 'beta', '_beta%g', 'the plug is eta_p / beta'),
+          ('--shift', 'shift', '_shift%g', 'particle shifting'))
 
 
 def noise(out):
@@ -103,12 +108,9 @@ def main():
     ap.add_argument('--tau-y', type=float, default=None,
                     help='--tau-y of every L-flow run (0: the Newtonian '
                     'control; no collapse runs then)')
-    ap.add_argument('--ppe-tol', type=float, default=None,
-                    help='--ppe-tol of every run')
-    ap.add_argument('--beta', type=float, default=None,
-                    help='--beta of every run (the plug is eta_p / beta)')
-    ap.add_argument('--shift', type=float, default=None,
-                    help='--shift of every run (particle shifting)')
+    for flag, _, _, what in PASSED:
+        ap.add_argument(flag, type=float, default=None,
+                        help='%s of every run (%s)' % (flag, what))
     a = ap.parse_args()
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
@@ -121,15 +123,11 @@ def main():
         extra += ['--tau-y', repr(a.tau_y)]
         name += '_tau%g' % a.tau_y
         a.collapse_dt = []
-    if a.ppe_tol is not None:
-        extra += ['--ppe-tol', repr(a.ppe_tol)]
-        name += '_ppetol'
-    if a.beta is not None:
-        extra += ['--beta', repr(a.beta)]
-        name += '_beta%g' % a.beta
-    if a.shift is not None:
-        extra += ['--shift', repr(a.shift)]
-        name += '_shift%g' % a.shift
+    for flag, key, suffix, _ in PASSED:
+        value = getattr(a, key)
+        if value is not None:
+            extra += [flag, repr(value)]
+            name += suffix % value if '%' in suffix else suffix
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
