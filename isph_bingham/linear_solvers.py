@@ -15,7 +15,7 @@ import scipy.sparse as sp
 
 from ._assembly import permute, rcm_order
 from ._krylov import (FactorizationError, ichol0, lower_triangle, mdic, mic0,
-                      pcg_eisenstat, pcg_ic0)
+                      pcg_eisenstat, pcg_ic0, relative_residual_csr)
 from .errors import PPESolverError
 
 
@@ -32,6 +32,11 @@ class SolveInfo:
 
 def relative_residual(A, x, b):
     """||b - A x|| / ||b|| (0 when b = 0 and x solves it)."""
+    if sp.isspmatrix_csr(A) and A.has_canonical_format:
+        A, arrays = compiled_csr(A)
+        return relative_residual_csr(
+            A.shape[0], *arrays, np.ascontiguousarray(b, dtype=np.float64),
+            np.ascontiguousarray(x, dtype=np.float64))
     nb = np.linalg.norm(b)
     r = np.linalg.norm(b - A @ x)
     return r / nb if nb > 0 else r

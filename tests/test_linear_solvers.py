@@ -7,7 +7,7 @@ import scipy.sparse.linalg  # noqa: F401  (sp.linalg)
 
 from isph_bingham._krylov import ichol0
 from isph_bingham.errors import PPESolverError
-from isph_bingham.linear_solvers import SOLVERS, get_solver
+from isph_bingham.linear_solvers import SOLVERS, get_solver, relative_residual
 
 
 def poisson2d(n):
@@ -15,6 +15,22 @@ def poisson2d(n):
     T = sp.diags([-1.0, 2.0, -1.0], [-1, 0, 1], shape=(n, n))
     I = sp.identity(n)
     return (sp.kron(T, I) + sp.kron(I, T)).tocsr()
+
+
+def test_the_compiled_residual_check_is_scipys():
+    # the solvers' own check of every solution: one compiled sweep on a
+    # canonical CSR matrix, SciPy's product otherwise; the same number
+    A = poisson2d(9)
+    k = np.arange(A.shape[0], dtype=float)
+    x, b = np.cos(k), 1.0 + np.sin(0.7 * k)
+    want = np.linalg.norm(b - A @ x) / np.linalg.norm(b)
+    assert relative_residual(A, x, b) == pytest.approx(want, rel=1e-13)
+    assert relative_residual(A.tocoo(), x, b) == pytest.approx(want,
+                                                               rel=1e-13)
+    zero = np.zeros_like(b)              # b = 0: the residual's norm
+    assert relative_residual(A, x, zero) == pytest.approx(
+        np.linalg.norm(A @ x), rel=1e-13)
+    assert relative_residual(A, zero, zero) == 0.0
 
 
 def test_ic0_of_tridiagonal_matrix_is_the_exact_cholesky_factor():
