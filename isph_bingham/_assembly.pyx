@@ -8,8 +8,9 @@ reordered CSR matrix is written here: :func:`assemble_rows` (strided
 rows -> CSR with sorted columns, Dirichlet rows eliminated, optionally in
 reverse Cuthill-McKee order), :func:`viscous_rows` (the same for the
 implicit viscous matrix), :func:`rcm_order` and :func:`permute`
-(``A[order][:, order]`` by two counting transposes). The factorisations
-and CG loops are in ``_krylov.pyx``.
+(``A[order][:, order]`` by two counting transposes), and the neighbour
+skin's test of how far the particles have moved (:func:`moved_beyond`).
+The factorisations and CG loops are in ``_krylov.pyx``.
 """
 import numpy as np
 cimport numpy as cnp
@@ -450,3 +451,23 @@ def permute(int n, int[::1] ip, int[::1] ix, double[::1] a,
     return pp_np, px_np, pa_np
 
 
+
+
+def moved_beyond(double[::1] x, double[::1] y, double[::1] z,
+                 double[::1] x0, double[::1] y0, double[::1] z0,
+                 double limit2):
+    """True when some particle is farther than sqrt(limit2) from where it
+    was, (x0, y0, z0): the neighbour skin's test, twice a step, in one
+    pass that stops at the first such particle."""
+    cdef Py_ssize_t i, n = x.shape[0]
+    cdef double dx, dy, dz
+    cdef bint far = False
+    with nogil:
+        for i in range(n):
+            dx = x[i] - x0[i]
+            dy = y[i] - y0[i]
+            dz = z[i] - z0[i]
+            if dx * dx + dy * dy + dz * dz > limit2:
+                far = True
+                break
+    return far

@@ -27,6 +27,8 @@ import numpy as np
 from compyle.config import get_config
 from pysph.base.nnps_base import get_number_of_threads, set_number_of_threads
 
+from ._assembly import moved_beyond
+
 
 class NeighbourSkin:
     """Decides, before each neighbour update, whether the lists still hold.
@@ -71,9 +73,8 @@ class NeighbourSkin:
                 return True
             if n == 0:
                 continue
-            d2 = (pa.x[:n] - x) ** 2 + (pa.y[:n] - y) ** 2 + \
-                (pa.z[:n] - z) ** 2
-            if d2.max() > self.limit2:
+            if moved_beyond(pa.x[:n], pa.y[:n], pa.z[:n], x, y, z,
+                            self.limit2):
                 return True
         return False
 
