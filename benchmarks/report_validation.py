@@ -668,6 +668,58 @@ def dt_relax(out):
     out.append(prov(d, 'python benchmarks/lflow_dt_relax.py') + '\n')
 
 
+def late_dt(out):
+    d = section(out, 'lflow_late_dt', 'L-flow: a larger step once the front '
+                'has slowed', 'lflow_late_dt.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_late_dt.py`: the default L-flow run '
+               'to %g s (`%s`, %d steps, the front at %.0f mm), then '
+               'continued from that state (`--restart-file`) at each dt '
+               'ceiling to rest or to --tf. The 2 ms row is the default run '
+               'itself: a restart reproduces it to the bit. L-flow values '
+               'in mm; the band is that of the arrested estimate.\n' % (
+                   d['start'], d['base_command'], d['base_steps'],
+                   1000 * d['l_flow_at_start']))
+    times = [str(t) for t in d['times']]
+    out.append('| dt ceiling after %g s [s] | %s | final (band) | at rest '
+               '| t_final [s] | steps after %g s |'
+               % (d['start'], ' | '.join('t = %s s' % t for t in times),
+                  d['start']))
+    out.append('|---|%s---|---|---|---|' % ('---|' * len(times)))
+    for r in d['rows']:
+        at = ['-' if r['l_flow_at'][t] is None else
+              '%.0f' % (1000 * r['l_flow_at'][t]) for t in times]
+        final = 'none: %s' % r['arrest_law'] if not r['l_flow_band'] \
+            else '%.0f (%.0f-%.0f)' % ((1000 * r['l_flow_final'],) + tuple(
+                1000 * v for v in r['l_flow_band']))
+        cap = '' if r['dt_max'] >= 0.999 * r['ceiling'] else \
+            ' (%.3g: the body-force limit)' % r['dt_max']
+        out.append('| %g%s | %s | %s | %s | %.1f | %d |'
+                   % (r['ceiling'], cap, ' | '.join(at), final,
+                      'yes' if r['stopped'] else 'no',
+                      r['t_final'], r['steps_after']))
+    ref = d['rows'][0]
+    for r in d['rows'][1:]:
+        out.append('\nWith the ceiling at %g ms after %g s the front ends %s '
+                   'the default run\'s (%.0f against %.0f mm), %s.'
+                   % (1000 * r['ceiling'], d['start'],
+                      pct(r['l_flow_last'] / ref['l_flow_last'] - 1, 1)
+                      .replace(' %', ' % beyond') if r['l_flow_last'] >=
+                      ref['l_flow_last'] else pct(
+                          1 - r['l_flow_last'] / ref['l_flow_last'], 1)
+                      .replace(' %', ' % short of'),
+                      1000 * r['l_flow_last'], 1000 * ref['l_flow_last'],
+                      'at rest after %d steps against %d' % (
+                          r['steps_after'], ref['steps_after'])
+                      if r['stopped'] else 'still moving at %.1f s'
+                      % r['t_final']))
+    out.append('')
+    out.append('![L-flow continued at larger steps](figures/'
+               'lflow_late_dt.png)\n')
+    out.append(prov(d, 'python benchmarks/lflow_late_dt.py') + '\n')
+
+
 def small_dt(out):
     d = section(out, 'small_dt', 'L-flow and collapse down to small time '
                 'steps', 'small_dt.py')
@@ -1658,7 +1710,8 @@ def build():
     for part in (tank, rest_state, dam_break, operators, poiseuille,
                  poiseuille_operators, collapse,
                  collapse_references, l_flow,
-                 l_flow_converged, dt_relax, small_dt, openfoam_lflow, outer,
+                 l_flow_converged, dt_relax, late_dt, small_dt,
+                 openfoam_lflow, outer,
                  tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):
