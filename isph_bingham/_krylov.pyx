@@ -245,24 +245,30 @@ def pcg_ic0(int n, int[::1] ip, int[::1] ix, double[::1] a,
         for i in range(n):
             p[i] = z[i]
             rz += r[i] * z[i]
-    for it in range(1, maxiter + 1):
-        with nogil:
+    # the whole iteration without the GIL: the velocity components'
+    # solves run side by side in threads (viscous.py) without handing the
+    # GIL back and forth several times an iteration
+    cdef int status = 0, done = maxiter
+    with nogil:
+        for it in range(1, maxiter + 1):
             _matvec(n, ip, ix, a, p, q)
             pq = 0.0
             for i in range(n):
                 pq += p[i] * q[i]
-        if not pq > 0.0:
-            return it, False
-        alpha = rz / pq
-        rr = 0.0
-        with nogil:
+            if not pq > 0.0:
+                status = 2
+                done = it
+                break
+            alpha = rz / pq
+            rr = 0.0
             for i in range(n):
                 x[i] += alpha * p[i]
                 r[i] -= alpha * q[i]
                 rr += r[i] * r[i]
-        if sqrt(rr) <= target:
-            return it, True
-        with nogil:
+            if sqrt(rr) <= target:
+                status = 1
+                done = it
+                break
             _icsolve(n, lp, lx, L, r, z)
             rz_new = 0.0
             for i in range(n):
@@ -270,8 +276,9 @@ def pcg_ic0(int n, int[::1] ip, int[::1] ix, double[::1] a,
             beta_ = rz_new / rz
             for i in range(n):
                 p[i] = z[i] + beta_ * p[i]
-        rz = rz_new
-    return maxiter, False
+            rz = rz_new
+    # converged, broken down (a non-positive p.Ap) or out of iterations
+    return done, status == 1
 
 
 # ---------------------------------------------------------------------------
@@ -368,8 +375,10 @@ def pcg_eisenstat(int n, int[::1] ip, int[::1] ix, double[::1] a,
             th += rh[i] * rh[i]
             rz += rh[i] * ph[i]
     th = sqrt(th) * target / sqrt(rr)
-    for it in range(1, maxiter + 1):
-        with nogil:
+    # the whole iteration without the GIL (as pcg_ic0's)
+    cdef int status = 0, done = maxiter
+    with nogil:
+        for it in range(1, maxiter + 1):
             # w = P^-T ph, t = ph + K w
             for i in range(n - 1, -1, -1):
                 s = ph[i]
@@ -385,10 +394,11 @@ def pcg_eisenstat(int n, int[::1] ip, int[::1] ix, double[::1] a,
                     s -= a[p] * y[ix[p]]
                 y[i] = s * dinv[i]
                 pq += ph[i] * (y[i] + w[i])
-        if not pq > 0.0:
-            return it, False
-        alpha = rz / pq
-        with nogil:
+            if not pq > 0.0:
+                status = 2
+                done = it
+                break
+            alpha = rz / pq
             rr = 0.0
             rz_new = 0.0
             for i in range(n):
@@ -396,15 +406,16 @@ def pcg_eisenstat(int n, int[::1] ip, int[::1] ix, double[::1] a,
                 rh[i] -= alpha * (y[i] + w[i])
                 rr += rh[i] * rh[i]
                 rz_new += d[i] * rh[i] * rh[i]
-        if sqrt(rr) <= th:
-            with nogil:
+            if sqrt(rr) <= th:
                 rr = _residual(n, ip, ix, a, b, x, t)
-            if sqrt(rr) <= target:
-                return it, True
-            th *= 0.5 * target / sqrt(rr)
-        beta_ = rz_new / rz
-        with nogil:
+                if sqrt(rr) <= target:
+                    status = 1
+                    done = it
+                    break
+                th *= 0.5 * target / sqrt(rr)
+            beta_ = rz_new / rz
             for i in range(n):
                 ph[i] = d[i] * rh[i] + beta_ * ph[i]
-        rz = rz_new
-    return maxiter, False
+            rz = rz_new
+    # converged, broken down (a non-positive p.Ap) or out of iterations
+    return done, status == 1
