@@ -11,8 +11,12 @@
   a time;
 - :func:`write_result` writes a benchmark's JSON with the commit, the
   command and the machine that made it (:func:`provenance`);
-  :func:`save_figure` writes its chart into docs/figures.
+  :func:`save_figure` writes its chart into docs/figures;
+- :func:`commit_tree` gives another commit's code, built, beside this
+  checkout, for the benchmarks that time a change against its base in
+  one run.
 """
+import contextlib
 import json
 import os
 import platform
@@ -77,6 +81,29 @@ def git(*args):
                               capture_output=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return None
+
+
+@contextlib.contextmanager
+def commit_tree(rev, tmp):
+    """``(folder, full commit)``: commit ``rev`` checked out in a
+    temporary git worktree under ``tmp``, its compiled modules built there
+    (run its code with PYTHONPATH=folder); the worktree is removed
+    afterwards. A ``rev`` that names no commit exits with a one-line
+    error."""
+    full = git('rev-parse', '--verify', '--quiet', str(rev) + '^{commit}')
+    if not full:
+        sys.exit('error: %s is not a commit of this repository' % rev)
+    tree = os.path.join(tmp, 'base')
+    subprocess.run(['git', 'worktree', 'add', '-f', '--detach', tree, full],
+                   cwd=ROOT, check=True, capture_output=True)
+    try:
+        subprocess.run([sys.executable, 'setup.py', '-q', 'build_ext',
+                        '--inplace'], cwd=tree, check=True,
+                       capture_output=True)
+        yield tree, full
+    finally:
+        subprocess.run(['git', 'worktree', 'remove', '--force', tree],
+                       cwd=ROOT, capture_output=True)
 
 
 def provenance(command=None):

@@ -2,6 +2,7 @@
 
     python benchmarks/main_job.py [--repeats 3]
     python benchmarks/main_job.py --chart    # redraw from the JSON
+    python benchmarks/main_job.py --baseline REV [--repeats 3]
 
 Runs what `bash run.sh main` runs, `isph-bingham run l_flow --openmp`
 (VTK written, OpenMP on every core), and the same serially, `--repeats`
@@ -12,6 +13,13 @@ the step count are compared for equality. From the last run of each it
 takes the time per step of each part of the step (PySPH's
 profile_info.csv). Writes benchmarks/results/main_job.json and
 docs/figures/main_job.png.
+
+With ``--baseline REV`` it instead runs the main job of commit REV
+(common.commit_tree) and of this checkout, in turns, ``--repeats`` pairs: on a shared machine
+whose speed drifts over minutes, the ratio within each pair is what a
+change's speed-up can be read from. Writes
+benchmarks/results/main_job_baseline.json and
+docs/figures/main_job_baseline.png.
 """
 import argparse
 import csv
@@ -20,7 +28,7 @@ import statistics
 import sys
 import tempfile
 
-from common import run_scene, save_figure, write_result
+from common import commit_tree, run_scene, save_figure, write_result
 
 #: the issue's targets for the main job's time loop [s]
 TARGET, STRETCH = 30.0, 15.0
@@ -49,10 +57,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--repeats', type=int, default=3)
     ap.add_argument('--chart', action='store_true')
+    ap.add_argument('--baseline', metavar='REV',
+                    help='compare with the main job of commit REV, in turns')
     a = ap.parse_args()
     if a.chart:
         from common import read_result
         return chart(read_result('main_job'))
+    if a.baseline:
+        return against_baseline(a.baseline, a.repeats)
     tmp = tempfile.mkdtemp(prefix='isph_main_job_')
     runs = {m: [] for m, _ in MODES}
     last = {}
@@ -97,6 +109,56 @@ def main():
               % (mode, s['median_time_loop'], s['time_loops'], s['steps'],
                  s['ms_per_step']))
     print('identical:', res['identical'], ' target met:', res['target_met'])
+
+
+def against_baseline(rev, repeats):
+    """The main job of commit ``rev`` and of this checkout in turns."""
+    tmp = tempfile.mkdtemp(prefix='isph_main_job_')
+    with commit_tree(rev, tmp) as (path, full):
+        trees = (('baseline', dict(os.environ, PYTHONPATH=path)),
+                 ('current', None))
+        runs = {name: [] for name, _ in trees}
+        for k in range(repeats):
+            for name, env in trees:
+                r = run_scene('l_flow', ['--openmp'], os.path.join(
+                    tmp, '%s_%d' % (name, k)), env=env)[0]
+                runs[name].append(dict(run_time=r['monitor']['run_time'],
+                                       steps=r['steps'],
+                                       l_flow_final=r.get('l_flow_final')))
+    ratios = [c['run_time'] / b['run_time']
+              for b, c in zip(runs['baseline'], runs['current'])]
+    every = runs['baseline'] + runs['current']
+    res = dict(
+        command=' '.join(['python benchmarks/main_job.py'] + sys.argv[1:]),
+        baseline=full, repeats=repeats, cores=os.cpu_count(),
+        run='isph-bingham run l_flow --openmp', runs=runs,
+        ratios=ratios, median_ratio=statistics.median(ratios),
+        medians={name: statistics.median(x['run_time'] for x in runs[name])
+                 for name in runs},
+        identical=all(x['l_flow_final'] == every[0]['l_flow_final'] and
+                      x['steps'] == every[0]['steps'] for x in every))
+    write_result('main_job_baseline', res, command=res['command'])
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    pairs = range(1, repeats + 1)
+    for name, _ in trees:
+        ax.plot(pairs, [x['run_time'] for x in runs[name]], 'o-',
+                label='%s (%s)' % (name, full[:10] if name == 'baseline'
+                                   else 'this commit'))
+    ax.set_xlabel('pair (baseline, then current)')
+    ax.set_ylabel('time loop [s]')
+    ax.set_xticks(list(pairs))
+    ax.set_title('main job against commit %s: median ratio %.3f'
+                 % (full[:10], res['median_ratio']), fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, 'main_job_baseline.png')
+    print('ratios current / baseline:', ' '.join('%.3f' % r for r in ratios),
+          ' median %.3f' % res['median_ratio'], ' identical:',
+          res['identical'])
 
 
 def chart(res):

@@ -562,6 +562,26 @@ def main_job(out):
                              sum(s['parts_ms_per_step'].values()))
                    for m, s in d['summary'].items()))
     out.append('\n![main job](figures/main_job.png)\n')
+    b = load('main_job_baseline')
+    if b:
+        out.append('`%s`: `%s` of commit %s and of the commit named below, '
+                   'in %d pairs, one after the other; the machine\'s speed '
+                   'drifts over minutes, so the ratio within each pair '
+                   'measures the change. Time loops [s]: baseline %s; '
+                   'current %s. Ratios current / baseline: %s, median %.3f '
+                   '(%s).\n' % (
+                       b['command'], b['run'], b['baseline'][:10],
+                       b['repeats'], ', '.join(
+                           '%.1f' % x['run_time'] for x in
+                           b['runs']['baseline']),
+                       ', '.join('%.1f' % x['run_time'] for x in
+                                 b['runs']['current']),
+                       ', '.join('%.3f' % r for r in b['ratios']),
+                       b['median_ratio'],
+                       'the same steps and arrested value to the bit'
+                       if b['identical'] else 'different results'))
+        out.append('![main job against a baseline](figures/'
+                   'main_job_baseline.png)\n')
 
 
 def lflow(out):

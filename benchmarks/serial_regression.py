@@ -23,14 +23,9 @@ import sys
 import tempfile
 
 import numpy as np
-from common import ROOT, git, write_result
+from common import ROOT, commit_tree, write_result
 
 SCENE = 'isph_bingham.examples.water_dam_break'
-
-
-def build(tree):
-    subprocess.run([sys.executable, 'setup.py', '-q', 'build_ext',
-                    '--inplace'], cwd=tree, check=True, capture_output=True)
 
 
 def run(tree, args, out):
@@ -55,28 +50,11 @@ def main():
     ap.add_argument('--repeat', type=int, default=3)
     ap.add_argument('--name', default='serial_regression')
     a = ap.parse_args()
-    base = git('rev-parse', a.base)
     tmp = tempfile.mkdtemp(prefix='isph_serial_regression_')
-    wt = os.path.join(tmp, 'base')
-    subprocess.run(['git', 'worktree', 'add', '-f', '--detach', wt, base],
-                   cwd=ROOT, check=True, capture_output=True)
     try:
-        build(wt)
-        args = ['--dx', repr(a.dx), '--tf', repr(a.tf), '--no-vtk']
-        trees = dict(base=wt, head=ROOT)
-        for name, tree in trees.items():      # compile, untimed
-            run(tree, ['--dx', repr(a.dx), '--max-steps', '2', '--no-vtk'],
-                os.path.join(tmp, 'compile_' + name))
-        rows = {name: [] for name in trees}
-        for k in range(a.repeat):
-            for name, tree in trees.items():
-                r = run(tree, args, os.path.join(tmp, '%s%d' % (name, k)))
-                print('%s run %d: %.2f s, %d steps' % (name, k, r['run_time'],
-                                                       r['steps']))
-                rows[name].append(r)
+        with commit_tree(a.base, tmp) as (wt, base):
+            rows, args = runs(wt, a, tmp)
     finally:
-        subprocess.run(['git', 'worktree', 'remove', '--force', wt],
-                       cwd=ROOT, capture_output=True)
         shutil.rmtree(tmp, ignore_errors=True)
     med = {name: float(np.median([r['run_time'] for r in rs]))
            for name, rs in rows.items()}
@@ -89,6 +67,24 @@ def main():
     print('median time loop: base %.2f s, this tree %.2f s, ratio %.3f'
           % (med['base'], med['head'], out['ratio_head_over_base']))
     write_result(a.name, out)
+
+
+def runs(wt, a, tmp):
+    """The dam break with the base tree ``wt`` and this one in turns:
+    ({'base': [...], 'head': [...]}, the runs' arguments)."""
+    args = ['--dx', repr(a.dx), '--tf', repr(a.tf), '--no-vtk']
+    trees = dict(base=wt, head=ROOT)
+    for name, tree in trees.items():      # compile, untimed
+        run(tree, ['--dx', repr(a.dx), '--max-steps', '2', '--no-vtk'],
+            os.path.join(tmp, 'compile_' + name))
+    rows = {name: [] for name in trees}
+    for k in range(a.repeat):
+        for name, tree in trees.items():
+            r = run(tree, args, os.path.join(tmp, '%s%d' % (name, k)))
+            print('%s run %d: %.2f s, %d steps' % (name, k, r['run_time'],
+                                                   r['steps']))
+            rows[name].append(r)
+    return rows, args
 
 
 if __name__ == '__main__':
