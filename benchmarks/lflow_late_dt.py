@@ -33,6 +33,10 @@ def main():
     ap.add_argument('--ceilings', type=float, nargs='+', default=CEILINGS,
                     help='dt ceilings [s] of the continuations')
     a = ap.parse_args()
+    if not a.start > 0:
+        ap.error('--from = %r s must be > 0' % a.start)
+    if not all(c > 0 for c in a.ceilings):
+        ap.error('--ceilings must all be > 0 s')
     tmp = tempfile.mkdtemp(prefix='isph_late_dt_')
     base_args = ['--tf', repr(a.start), '--no-until-stop', '--no-vtk',
                  '--pfreq', '1000000']

@@ -53,6 +53,14 @@ def parts(out, steps):
     return out
 
 
+def same_history(runs):
+    """True when every run of ``runs`` ({label: [run, ...]}) took the same
+    steps to the same arrested value, to the bit."""
+    every = [x for rs in runs.values() for x in rs]
+    return all(x['l_flow_final'] == every[0]['l_flow_final'] and
+               x['steps'] == every[0]['steps'] for x in every)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--repeats', type=int, default=3)
@@ -92,13 +100,11 @@ def main():
             ms_per_step=1e3 * statistics.median(times) /
             runs[mode][0]['steps'],
             parts_ms_per_step=parts(*last[mode]))
-    every = [x for m, _ in MODES for x in runs[m]]
     res = dict(
         command=' '.join(['python benchmarks/main_job.py'] + sys.argv[1:]),
         repeats=a.repeats, cores=os.cpu_count(), target=TARGET,
         stretch=STRETCH, runs=runs, summary=summary,
-        identical=all(x['l_flow_final'] == every[0]['l_flow_final'] and
-                      x['steps'] == every[0]['steps'] for x in every),
+        identical=same_history(runs),
         openmp_speedup=summary['serial']['median_time_loop'] /
         summary['openmp']['median_time_loop'],
         target_met=summary['openmp']['median_time_loop'] <= TARGET)
@@ -127,7 +133,6 @@ def against_baseline(rev, repeats):
                                        l_flow_final=r.get('l_flow_final')))
     ratios = [c['run_time'] / b['run_time']
               for b, c in zip(runs['baseline'], runs['current'])]
-    every = runs['baseline'] + runs['current']
     res = dict(
         command=' '.join(['python benchmarks/main_job.py'] + sys.argv[1:]),
         baseline=full, repeats=repeats, cores=os.cpu_count(),
@@ -135,8 +140,7 @@ def against_baseline(rev, repeats):
         ratios=ratios, median_ratio=statistics.median(ratios),
         medians={name: statistics.median(x['run_time'] for x in runs[name])
                  for name in runs},
-        identical=all(x['l_flow_final'] == every[0]['l_flow_final'] and
-                      x['steps'] == every[0]['steps'] for x in every))
+        identical=same_history(runs))
     write_result('main_job_baseline', res, command=res['command'])
     import matplotlib
     matplotlib.use('Agg')

@@ -701,14 +701,11 @@ def late_dt(out):
                       r['t_final'], r['steps_after']))
     ref = d['rows'][0]
     for r in d['rows'][1:]:
+        change = r['l_flow_last'] / ref['l_flow_last'] - 1
         out.append('\nWith the ceiling at %g ms after %g s the front ends %s '
-                   'the default run\'s (%.0f against %.0f mm), %s.'
-                   % (1000 * r['ceiling'], d['start'],
-                      pct(r['l_flow_last'] / ref['l_flow_last'] - 1, 1)
-                      .replace(' %', ' % beyond') if r['l_flow_last'] >=
-                      ref['l_flow_last'] else pct(
-                          1 - r['l_flow_last'] / ref['l_flow_last'], 1)
-                      .replace(' %', ' % short of'),
+                   '%s the default run\'s (%.0f against %.0f mm), %s.'
+                   % (1000 * r['ceiling'], d['start'], pct(abs(change), 1),
+                      'beyond' if change >= 0 else 'short of',
                       1000 * r['l_flow_last'], 1000 * ref['l_flow_last'],
                       'at rest after %d steps against %d' % (
                           r['steps_after'], ref['steps_after'])

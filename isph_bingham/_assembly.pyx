@@ -451,8 +451,6 @@ def permute(int n, int[::1] ip, int[::1] ix, double[::1] a,
     return pp_np, px_np, pa_np
 
 
-
-
 def moved_beyond(double[::1] x, double[::1] y, double[::1] z,
                  double[::1] x0, double[::1] y0, double[::1] z0,
                  double limit2):

@@ -182,15 +182,13 @@ def relative_residual_csr(int n, int[::1] ip, int[::1] ix, double[::1] a,
                           double[::1] b, double[::1] x):
     """||b - A x|| / ||b|| for the CSR matrix (ip, ix, a); ||b - A x||
     when b = 0. The solvers' own check of every solution, in one sweep
-    instead of SciPy's product and two norms."""
-    cdef int i, p
-    cdef double s, rr = 0.0, bb = 0.0
+    (:func:`_residual`) instead of SciPy's product and two norms."""
+    cdef double[::1] r = np.empty(n)
+    cdef int i
+    cdef double rr, bb = 0.0
     with nogil:
+        rr = _residual(n, ip, ix, a, b, x, r)
         for i in range(n):
-            s = b[i]
-            for p in range(ip[i], ip[i + 1]):
-                s -= a[p] * x[ix[p]]
-            rr += s * s
             bb += b[i] * b[i]
     if bb > 0.0:
         return sqrt(rr / bb)

@@ -85,15 +85,13 @@ class RunGuard:
             # field makes the sum non-finite (a sum of finite values
             # overflows only near 1e308: then the field-by-field test
             # below finds nothing and the step passes)
-            if np.isfinite(np.sum(fields, axis=0)).all():
-                bad = None
-            else:
+            if not np.isfinite(np.sum(fields, axis=0)).all():
                 bad = ~np.logical_and.reduce([np.isfinite(f) for f in fields])
-            if bad is not None and bad.any():
-                ids = np.where(bad)[0]
-                raise SimulationFault(
-                    'NaN in %s particle(s) %s at step %d (t = %.6g s)'
-                    % (pa.name, list(pa.uid[ids[:5]]), step, t))
+                if bad.any():
+                    ids = np.where(bad)[0]
+                    raise SimulationFault(
+                        'NaN in %s particle(s) %s at step %d (t = %.6g s)'
+                        % (pa.name, list(pa.uid[ids[:5]]), step, t))
             pos = [getattr(pa, AXES[k])[:n] for k in range(self.dim)]
             if all(lo[k] <= c.min() and c.max() <= hi[k]
                    for k, c in enumerate(pos)):
