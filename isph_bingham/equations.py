@@ -100,33 +100,13 @@ class GhostVelocity(Equation):
 # ---------------------------------------------------------------------------
 # 2. Viscous term from first derivatives only (Sakai's two-stage operator)
 # ---------------------------------------------------------------------------
-class StrainRateStress(Equation):
-    r"""**Velocity gradient, strain rate, Pi, effective viscosity and stress**
-
-    Step 1 of the projection (docs/theory.md) and eq. (17):
-
-    .. math::
-        L_i = \sum_j V_j (\mathbf{u}_j - \mathbf{u}_i)\otimes\nabla_i W_{ij},
-        \quad D = \tfrac12 (L + L^T), \quad \Pi = 2 D:D,
-
-    .. math::
-        \tau_i = 2\,\eta_\mathrm{eff}(\Pi_i)\, D_i
-
-    with :math:`\eta_\mathrm{eff}` from :func:`rheology.effective_viscosity`
-    (eqs. (14)-(16)). Writes ``gradv`` (stride 9), ``tau`` (stride 9),
-    ``Pi``, ``eta_eff`` and ``yielded`` (1 yielded, 0 plug).
-
-    With ``skip_dry = 1`` (solid destinations, after :class:`GhostVelocity`
-    has summed ``wsum``) a solid particle with no fluid within its kernel
-    support keeps a zero gradient: no fluid particle has it as a neighbour,
-    so its stress and viscosity enter no fluid equation, and in 3D most of
-    a plate is dry.
-    """
+class StrainRateLaw(Equation):
+    """The part of :class:`StrainRateStress` and :class:`WetStrainRateStress`
+    that is not the neighbour loop: the law and the stress from ``gradv``."""
 
     def __init__(self, dest, sources, tau_y=0.0, eta_p=1e-3, beta=0.5,
-                 law=0, m_reg=1000.0, dim=3, skip_dry=0):
+                 law=0, m_reg=1000.0, dim=3):
         self.dim = dim
-        self.skip_dry = skip_dry
         self.tau_y = tau_y
         self.eta_p = eta_p
         self.beta = beta
@@ -144,20 +124,6 @@ class StrainRateStress(Equation):
         i = declare('int')
         for i in range(9):
             d_gradv[9 * d_idx + i] = 0.0
-
-    def loop(self, d_idx, s_idx, s_m, s_rho, d_u, d_v, d_w, s_u, s_v, s_w,
-             d_gradv, d_wsum, DWIJ):
-        a, b = declare('int', 2)
-        uji = declare('matrix(3)')
-        if self.skip_dry == 0 or d_wsum[d_idx] > 0.0:
-            Vj = s_m[s_idx] / s_rho[s_idx]
-            uji[0] = s_u[s_idx] - d_u[d_idx]
-            uji[1] = s_v[s_idx] - d_v[d_idx]
-            uji[2] = s_w[s_idx] - d_w[d_idx]
-            # the leading dim x dim block only: the rest is zero in 2D
-            for a in range(self.dim):
-                for b in range(self.dim):
-                    d_gradv[9 * d_idx + 3 * a + b] += Vj * uji[a] * DWIJ[b]
 
     def post_loop(self, d_idx, d_gradv, d_tau, d_Pi, d_eta_eff, d_yielded):
         a, b = declare('int', 2)
@@ -179,6 +145,79 @@ class StrainRateStress(Equation):
                 d_tau[9 * d_idx + 3 * a + b] = eta * (
                     d_gradv[9 * d_idx + 3 * a + b] +
                     d_gradv[9 * d_idx + 3 * b + a])
+
+
+class StrainRateStress(StrainRateLaw):
+    r"""**Velocity gradient, strain rate, Pi, effective viscosity and stress**
+
+    Step 1 of the projection (docs/theory.md) and eq. (17):
+
+    .. math::
+        L_i = \sum_j V_j (\mathbf{u}_j - \mathbf{u}_i)\otimes\nabla_i W_{ij},
+        \quad D = \tfrac12 (L + L^T), \quad \Pi = 2 D:D,
+
+    .. math::
+        \tau_i = 2\,\eta_\mathrm{eff}(\Pi_i)\, D_i
+
+    with :math:`\eta_\mathrm{eff}` from :func:`rheology.effective_viscosity`
+    (eqs. (14)-(16)). Writes ``gradv`` (stride 9), ``tau`` (stride 9),
+    ``Pi``, ``eta_eff`` and ``yielded`` (1 yielded, 0 plug).
+    """
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_u, d_v, d_w, s_u, s_v, s_w,
+             d_gradv, DWIJ):
+        a, b = declare('int', 2)
+        uji = declare('matrix(3)')
+        Vj = s_m[s_idx] / s_rho[s_idx]
+        uji[0] = s_u[s_idx] - d_u[d_idx]
+        uji[1] = s_v[s_idx] - d_v[d_idx]
+        uji[2] = s_w[s_idx] - d_w[d_idx]
+        # the leading dim x dim block only: the rest is zero in 2D
+        for a in range(self.dim):
+            for b in range(self.dim):
+                d_gradv[9 * d_idx + 3 * a + b] += Vj * uji[a] * DWIJ[b]
+
+
+class WetStrainRateStress(StrainRateLaw):
+    r"""**:class:`StrainRateStress` of the solid particles that touch fluid**
+
+    A solid particle with no fluid within its kernel support (``wsum`` of
+    :class:`GhostVelocity` zero: a *dry* one) is nobody's neighbour in a
+    fluid equation, so its stress and viscosity are never read; it keeps
+    a zero gradient. In 3D most of a plate is dry, and a pair loop would
+    still visit every one of its neighbours and evaluate the kernel
+    gradient for each. Here the neighbour loop is the equation's own
+    (``loop_all``) and a dry particle leaves at once; a wet one sums the
+    same terms in the same order as :class:`StrainRateStress`, its pair
+    quantities formed as PySPH forms ``XIJ``, ``RIJ``, ``HIJ`` and ``DWIJ``,
+    so the result is the same to the bit.
+    """
+
+    def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_u, d_v, d_w, d_gradv,
+                 d_wsum, s_x, s_y, s_z, s_h, s_m, s_rho, s_u, s_v, s_w,
+                 SPH_KERNEL, NBRS, N_NBRS):
+        a, b, k, s_idx = declare('int', 4)
+        xij = declare('matrix(3)')
+        dwij = declare('matrix(3)')
+        uji = declare('matrix(3)')
+        if d_wsum[d_idx] > 0.0:
+            for k in range(N_NBRS):
+                s_idx = NBRS[k]
+                xij[0] = d_x[d_idx] - s_x[s_idx]
+                xij[1] = d_y[d_idx] - s_y[s_idx]
+                xij[2] = d_z[d_idx] - s_z[s_idx]
+                rij = sqrt(xij[0] * xij[0] + xij[1] * xij[1] +
+                           xij[2] * xij[2])
+                hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
+                SPH_KERNEL.gradient(xij, rij, hij, dwij)
+                Vj = s_m[s_idx] / s_rho[s_idx]
+                uji[0] = s_u[s_idx] - d_u[d_idx]
+                uji[1] = s_v[s_idx] - d_v[d_idx]
+                uji[2] = s_w[s_idx] - d_w[d_idx]
+                for a in range(self.dim):
+                    for b in range(self.dim):
+                        d_gradv[9 * d_idx + 3 * a + b] += \
+                            Vj * uji[a] * dwij[b]
 
 
 class BodyForce(Equation):

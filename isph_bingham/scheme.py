@@ -403,11 +403,12 @@ class ISPHBinghamScheme(Scheme):
                 viscous.append(Group(
                     name='strain_rate_stress', update_nnps=self.periodic,
                     real=not self.parallel,
-                    equations=[eq.StrainRateStress(
-                        dest=d, sources=everything, tau_y=self.tau_y,
-                        eta_p=self.eta_p, beta=self.beta, law=law,
-                        m_reg=self.m_reg, dim=self.dim,
-                        skip_dry=int(d in self.solids))
+                    equations=[
+                        (eq.WetStrainRateStress if d in self.solids else
+                         eq.StrainRateStress)(
+                            dest=d, sources=everything, tau_y=self.tau_y,
+                            eta_p=self.eta_p, beta=self.beta, law=law,
+                            m_reg=self.m_reg, dim=self.dim)
                         for d in everything]))
             if self.viscous_step == 'explicit':
                 viscous.append(Group(name='stress_divergence', equations=[

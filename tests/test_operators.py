@@ -167,3 +167,40 @@ def test_one_pass_laplacian_of_poiseuille_and_couette_fields(block):
     pa.u[:] = 1.5 * pa.y                    # Couette: no net force
     block['laplacian'].evaluate(0.0, 1e-3)
     assert np.abs(pa.au[inner]).max() < 1e-9
+
+
+def test_wet_strain_rate_of_solids_is_the_pair_loop_and_dry_ones_stay_zero():
+    """A wall strip under a fluid block and running far beyond it: the
+    solids' own neighbour loop (eq.WetStrainRateStress) gives each wet
+    solid particle the pair loop's gradient to the bit and leaves the dry
+    ones at zero, where the pair loop gives the dry neighbours of wet
+    particles a gradient (so the test tells the two apart)."""
+    scheme = ISPHBinghamScheme(['fluid'], [], ['pair', 'own'], dim=2, dx=DX,
+                               hdx=HDX, rho0=RHO, tau_y=10.0)
+    x, y = lattice([0.0, 0.0], [8 * DX, 6 * DX], DX)
+    fluid = make_array('fluid', [x, y], DX, RHO, HDX, 2)
+    fluid.u[:] = 0.3 * y + 0.1 * x * x
+    fluid.v[:] = -0.2 * x * y
+    xw, yw = lattice([-4 * DX, -3 * DX], [24 * DX, 0.0], DX)
+    walls = [make_array(name, [xw, yw], DX, RHO, HDX, 2)
+             for name in ('pair', 'own')]
+    arrays = [fluid] + walls
+    scheme.setup_properties(arrays)
+    SPHEvaluator(arrays, [
+        Group(name='t_wet_ghost', equations=[
+            eq.GhostVelocity(w.name, ['fluid']) for w in walls]),
+        Group(name='t_wet_strain', equations=[
+            eq.StrainRateStress('pair', ['fluid', 'pair'], tau_y=10.0,
+                                eta_p=2.0, dim=2),
+            eq.WetStrainRateStress('own', ['fluid', 'own'], tau_y=10.0,
+                                   eta_p=2.0, dim=2)])],
+        dim=2, kernel=CubicSpline(dim=2)).evaluate(0.0, 1e-3)
+    pair, own = walls
+    wet = pair.wsum > 0.0
+    assert 0 < wet.sum() < len(wet)
+    g_pair, g_own = pair.gradv.reshape(-1, 9), own.gradv.reshape(-1, 9)
+    assert np.array_equal(g_own[wet], g_pair[wet])
+    assert np.abs(g_own[wet]).max() > 0.0
+    assert not g_own[~wet].any()
+    assert np.abs(g_pair[~wet]).max() > 0.0
+    assert np.array_equal(own.eta_eff[wet], pair.eta_eff[wet])
