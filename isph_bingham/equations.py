@@ -626,6 +626,71 @@ class PPERows(StridedRows):
             d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]
 
 
+class WetSolidRows(Equation):
+    r"""**The solid sources of a boundary particle's PPE row, where it is
+    wet**
+
+    What :class:`NumberDensity` and, with ``entries = 1``,
+    :class:`PPERows` add for the solid sources of a boundary particle (its
+    fluid sources stay with those equations, which run first), in the
+    equation's own neighbour loop (``loop_all``). A boundary particle that
+    its fluid sources leave dry (``nf < 1e-6 n_ref``, the test of
+    :meth:`PPERows.post_loop`) is a Dirichlet row (p = 0) whatever its
+    solid neighbours add, so it leaves at once: in 3D most of a plate is
+    dry, and a pair loop would visit all its solid neighbours. A wet one
+    gets the same terms in the same order as in the pair loop, its pair
+    quantities formed as PySPH forms ``XIJ``, ``R2IJ``, ``HIJ``, ``WIJ``
+    and ``DWIJ``, so its row is the same to the bit. (A dry particle's
+    ``n`` then holds only its fluid part; nothing reads it.) The velocity
+    divergence of a boundary particle has no solid part: both are at rest.
+    """
+
+    def __init__(self, dest, sources, stride=64, entries=1):
+        self.stride = stride
+        self.entries = entries
+        super().__init__(dest, sources)
+
+    def _get_helpers_(self):
+        return [row_coefficient]
+
+    def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_rho, d_n, d_nf, d_n_ref,
+                 d_n0, d_eta_eff, d_ppe_nnz, d_ppe_diag, d_ppe_col,
+                 d_ppe_val, s_x, s_y, s_z, s_h, s_m, s_rho, s_eta_eff,
+                 s_prow, SPH_KERNEL, NBRS, N_NBRS):
+        i, j, s_idx = declare('int', 3)
+        xij = declare('matrix(3)')
+        dwij = declare('matrix(3)')
+        nref = d_n_ref[d_idx]
+        if nref < 0.0:
+            nref = d_n0[0]      # not recorded yet: PPERows would take n0
+        if d_nf[d_idx] >= 1e-6 * nref:
+            for j in range(N_NBRS):
+                s_idx = NBRS[j]
+                xij[0] = d_x[d_idx] - s_x[s_idx]
+                xij[1] = d_y[d_idx] - s_y[s_idx]
+                xij[2] = d_z[d_idx] - s_z[s_idx]
+                r2ij = xij[0] * xij[0] + xij[1] * xij[1] + xij[2] * xij[2]
+                rij = sqrt(r2ij)
+                hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
+                d_n[d_idx] += SPH_KERNEL.kernel(xij, rij, hij)
+                if self.entries == 1 and r2ij > 1e-24:
+                    SPH_KERNEL.gradient(xij, rij, hij, dwij)
+                    xdw = xij[0] * dwij[0] + xij[1] * dwij[1] + \
+                        xij[2] * dwij[2]
+                    c = row_coefficient(0, d_eta_eff[d_idx],
+                                        s_eta_eff[s_idx], d_rho[d_idx],
+                                        s_m[s_idx], s_rho[s_idx], xdw, r2ij,
+                                        hij)
+                    if c != 0.0:
+                        d_ppe_diag[d_idx] += c
+                        i = d_ppe_nnz[d_idx]
+                        if i < self.stride:
+                            d_ppe_col[d_idx * self.stride + i] = \
+                                s_prow[s_idx]
+                            d_ppe_val[d_idx * self.stride + i] = c
+                        d_ppe_nnz[d_idx] = i + 1
+
+
 # ---------------------------------------------------------------------------
 # 5. Pressure of the dummy walls and the pressure gradient
 # ---------------------------------------------------------------------------

@@ -433,24 +433,31 @@ class ISPHBinghamScheme(Scheme):
         rows = []
         mixed = int(self.ppe_source == 'mixed')
         for d in ppe_members:
-            rows.append(eq.NumberDensity(dest=d, sources=everything))
+            solid = int(d in self.solids)
+            # a solid's solid sources: eq.WetSolidRows, after its fluid ones
+            near = self.fluids if solid else everything
+            rows.append(eq.NumberDensity(dest=d, sources=near))
             rows.append(eq.ZeroDivergence(dest=d, sources=None))
             if mixed:
-                rest = int(d in self.solids)
                 rows.append(eq.VelocityDivergence(
-                    dest=d, sources=self.fluids, rest=rest))
-                if self.solids:
+                    dest=d, sources=self.fluids, rest=solid))
+                if self.solids and not solid:
                     rows.append(eq.VelocityDivergence(
-                        dest=d, sources=self.solids, rest=rest,
-                        solid_source=1))
-            solid = int(d in self.solids)
+                        dest=d, sources=self.solids, solid_source=1))
             if solid:
                 rows.append(eq.FluidNumberDensity(dest=d, sources=self.fluids))
-            rows.append(eq.PPERows(dest=d, sources=ppe_members,
+            rows.append(eq.PPERows(dest=d, sources=(self.fluids if solid else
+                                                    ppe_members),
                                    rho0=self.rho0, beta_s=self.beta_s,
                                    relax=self.ppe_relax, mixed=mixed,
                                    solid=solid, stride=self.stride(),
                                    relax_time=self.ppe_relax_time))
+            if solid:
+                rows.append(eq.WetSolidRows(dest=d, sources=self.boundaries,
+                                            stride=self.stride()))
+                if self.walls:
+                    rows.append(eq.WetSolidRows(dest=d, sources=self.walls,
+                                                entries=0))
         ppe = [Group(name='ppe_rows', equations=rows)]
 
         correct = []

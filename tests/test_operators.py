@@ -169,24 +169,34 @@ def test_one_pass_laplacian_of_poiseuille_and_couette_fields(block):
     assert np.abs(pa.au[inner]).max() < 1e-9
 
 
+
+def strip_under_block(kind, tau_y=10.0):
+    """A fluid block with a velocity field over a strip of solid particles
+    that runs far beyond it, twice (arrays 'pair' and 'own', the same
+    particles), as ``kind`` ('walls' or 'boundaries') of a scheme."""
+    names = ['pair', 'own']
+    scheme = ISPHBinghamScheme(
+        ['fluid'], names if kind == 'boundaries' else [],
+        names if kind == 'walls' else [], dim=2, dx=DX, hdx=HDX, rho0=RHO,
+        tau_y=tau_y)
+    x, y = lattice([0.0, 0.0], [8 * DX, 6 * DX], DX)
+    fluid = make_array('fluid', [x, y], DX, RHO, HDX, 2)
+    fluid.u[:] = 0.3 * y + 0.1 * x * x
+    fluid.v[:] = -0.2 * x * y
+    xw, yw = lattice([-4 * DX, -3 * DX], [24 * DX, 0.0], DX)
+    solids = [make_array(name, [xw, yw], DX, RHO, HDX, 2) for name in names]
+    scheme.setup_properties([fluid] + solids)
+    return scheme, fluid, solids
+
+
 def test_wet_strain_rate_of_solids_is_the_pair_loop_and_dry_ones_stay_zero():
     """A wall strip under a fluid block and running far beyond it: the
     solids' own neighbour loop (eq.WetStrainRateStress) gives each wet
     solid particle the pair loop's gradient to the bit and leaves the dry
     ones at zero, where the pair loop gives the dry neighbours of wet
     particles a gradient (so the test tells the two apart)."""
-    scheme = ISPHBinghamScheme(['fluid'], [], ['pair', 'own'], dim=2, dx=DX,
-                               hdx=HDX, rho0=RHO, tau_y=10.0)
-    x, y = lattice([0.0, 0.0], [8 * DX, 6 * DX], DX)
-    fluid = make_array('fluid', [x, y], DX, RHO, HDX, 2)
-    fluid.u[:] = 0.3 * y + 0.1 * x * x
-    fluid.v[:] = -0.2 * x * y
-    xw, yw = lattice([-4 * DX, -3 * DX], [24 * DX, 0.0], DX)
-    walls = [make_array(name, [xw, yw], DX, RHO, HDX, 2)
-             for name in ('pair', 'own')]
-    arrays = [fluid] + walls
-    scheme.setup_properties(arrays)
-    SPHEvaluator(arrays, [
+    scheme, fluid, walls = strip_under_block('walls')
+    SPHEvaluator([fluid] + walls, [
         Group(name='t_wet_ghost', equations=[
             eq.GhostVelocity(w.name, ['fluid']) for w in walls]),
         Group(name='t_wet_strain', equations=[
@@ -204,3 +214,40 @@ def test_wet_strain_rate_of_solids_is_the_pair_loop_and_dry_ones_stay_zero():
     assert not g_own[~wet].any()
     assert np.abs(g_pair[~wet]).max() > 0.0
     assert np.array_equal(own.eta_eff[wet], pair.eta_eff[wet])
+
+
+def test_wet_solid_rows_are_the_pair_loop_and_dry_boundaries_are_skipped():
+    """The same strip as boundary particles: the PPE rows with the solid
+    sources in their own neighbour loop (eq.WetSolidRows, as the scheme
+    builds them) equal the pair loop's to the bit on every wet boundary
+    particle, with the same free-surface and dry flags everywhere; a dry
+    one is not looped over its solid neighbours (its n keeps only its
+    fluid part, here zero)."""
+    scheme, fluid, (pair, own) = strip_under_block('boundaries')
+    S = scheme.stride()
+    every = ['fluid', 'pair']
+
+    def rows(d, sources, own_loop):
+        near = ['fluid'] if own_loop else sources
+        out = [eq.NumberDensity(d, near), eq.ZeroDivergence(d, None),
+               eq.VelocityDivergence(d, ['fluid'], rest=1),
+               eq.FluidNumberDensity(d, ['fluid']),
+               eq.PPERows(d, near, rho0=RHO, mixed=1, solid=1, stride=S)]
+        if own_loop:
+            out.append(eq.WetSolidRows(d, [d], stride=S))
+        return out
+    SPHEvaluator([fluid, pair, own], [
+        Group(name='t_wet_rows', equations=rows('pair', every, False) +
+              rows('own', ['fluid', 'own'], True))],
+        dim=2, kernel=CubicSpline(dim=2)).evaluate(0.0, 1e-3)
+    wet = pair.nf >= 1e-6 * pair.n_ref
+    assert 0 < wet.sum() < len(wet)
+    assert np.array_equal(own.surf, pair.surf)
+    for name in ('n', 'ppe_nnz', 'ppe_diag', 'ppe_rhs', 'divu', 'n_ref'):
+        assert np.array_equal(own.get(name)[wet], pair.get(name)[wet]), name
+    nnz = pair.ppe_nnz
+    for i in np.flatnonzero(wet):
+        for name in ('ppe_col', 'ppe_val'):
+            a = own.get(name)[i * S:i * S + nnz[i]]
+            assert np.array_equal(a, pair.get(name)[i * S:i * S + nnz[i]])
+    assert not own.n[~wet].any() and pair.n[~wet].min() > 0.0
