@@ -2,6 +2,7 @@
 PySPH's own 3D dam break (WCSPH).
 
     python benchmarks/cost_3d.py [--repeats 2]
+    python benchmarks/cost_3d.py --baseline REV [--repeats 3]
 
 Each case runs a fixed number of steps (`--max-steps`) with output off but
 for the first and last dumps; the time loop is PySPH's (the info file's
@@ -18,6 +19,14 @@ each serial and with `--openmp` (OMP_NUM_THREADS=2), `--repeats` times,
 interleaved; the medians are kept. microseconds per particle and step
 counts every particle (fluid and solid); per fluid particle is given too.
 Writes benchmarks/results/cost_3d.json and docs/figures/cost_3d.png.
+
+With ``--baseline REV`` it runs instead our three cases at commit REV and
+at this checkout in turns (serial and with ``--openmp``, ``--repeats``
+pairs each): the machine's speed drifts over minutes, so the ratio within
+each pair measures a change; it checks that the last dump's fluid
+positions and velocities are the same to the bit at both. Writes
+benchmarks/results/cost_3d_baseline.json and
+docs/figures/cost_3d_baseline.png.
 """
 import argparse
 import glob
@@ -28,7 +37,7 @@ import sys
 import tempfile
 
 import numpy as np
-from common import save_figure, scene, scene_command, write_result
+from common import commit_tree, save_figure, scene, scene_command, write_result
 
 OMP_THREADS = 2
 
@@ -44,8 +53,11 @@ def cases():
     ]
 
 
-def run(name, args, out, openmp):
+def run(name, args, out, openmp, path=None):
+    """One case; ``path``: run the code of that tree instead of this one."""
     env = dict(os.environ, OMP_NUM_THREADS=str(OMP_THREADS))
+    if path:
+        env['PYTHONPATH'] = path
     extra = ['--openmp'] if openmp else []
     if name is None:
         cmd = [sys.executable, '-m', 'pysph.tools.cli', 'run',
@@ -84,8 +96,14 @@ def particle_counts(out, name):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--repeats', type=int, default=2)
+    ap.add_argument('--repeats', type=int, default=None,
+                    help='repeats (pairs with --baseline): 2 (3)')
+    ap.add_argument('--baseline', metavar='REV',
+                    help='our cases at commit REV and here, in turns')
     a = ap.parse_args()
+    if a.baseline:
+        return against_baseline(a.baseline, a.repeats or 3)
+    a.repeats = a.repeats or 2
     tmp = tempfile.mkdtemp(prefix='isph_cost3d_')
     rows = []
     for label, name, args, dim in cases():
@@ -117,6 +135,67 @@ def main():
     write_result('cost_3d', dict(rows=rows, omp_threads=OMP_THREADS),
                  command=command)
     plot(rows)
+
+
+def last_state(out):
+    """The fluid's positions and velocities in the run's last dump."""
+    from pysph.solver.utils import get_files, load
+    fluid = load(get_files(out)[-1])['arrays']['fluid']
+    return np.concatenate([fluid.get(k) for k in 'xyzuvw'])
+
+
+def against_baseline(rev, repeats):
+    """Our cases at commit ``rev`` and at this checkout in turns."""
+    import statistics
+    tmp = tempfile.mkdtemp(prefix='isph_cost3d_base_')
+    ours = [c for c in cases() if c[1] is not None]
+    rows = []
+    with commit_tree(rev, tmp) as (path, full):
+        for label, name, args, dim in ours:
+            for mode in ('serial', 'openmp'):
+                row = dict(label=label, mode=mode, baseline=[], current=[],
+                           identical=True)
+                for k in range(repeats):
+                    states = []
+                    for tree, where in (('baseline', path), ('current', None)):
+                        out = os.path.join(tmp, '%s_%s_%s_%d' % (
+                            name, mode, tree, k))
+                        r = run(name, args, out, mode == 'openmp', where)
+                        row[tree].append(r['time_loop'])
+                        states.append(last_state(out))
+                    row['identical'] &= bool(np.array_equal(*states))
+                row['ratios'] = [c / b for b, c in zip(row['baseline'],
+                                                       row['current'])]
+                row['median_ratio'] = statistics.median(row['ratios'])
+                row['steps'] = int(args[args.index('--max-steps') + 1])
+                rows.append(row)
+    command = ' '.join(['python benchmarks/cost_3d.py'] + sys.argv[1:])
+    write_result('cost_3d_baseline', dict(baseline=full, repeats=repeats,
+                                          rows=rows, omp_threads=OMP_THREADS),
+                 command=command)
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for k, row in enumerate(rows):
+        ax.plot([k] * len(row['ratios']), row['ratios'], 'o', color='C0',
+                alpha=0.6)
+        ax.plot([k - 0.25, k + 0.25], [row['median_ratio']] * 2, '-',
+                color='C3')
+    ax.axhline(1.0, color='k', lw=0.8)
+    ax.set_xticks(range(len(rows)))
+    ax.set_xticklabels(['%s\n%s' % (r['label'].replace('ours ', ''),
+                                     r['mode']) for r in rows], fontsize=7)
+    ax.set_ylabel('time loop, this commit / %s' % full[:10])
+    ax.set_title('each pair (dots) and the median (line)', fontsize=9)
+    ax.grid(alpha=0.3, axis='y')
+    fig.tight_layout()
+    save_figure(fig, 'cost_3d_baseline.png')
+    for row in rows:
+        print('%-20s %-6s ratios %s median %.3f identical %s' % (
+            row['label'], row['mode'],
+            ' '.join('%.3f' % x for x in row['ratios']), row['median_ratio'],
+            row['identical']))
 
 
 def plot(rows):
