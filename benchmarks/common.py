@@ -14,7 +14,7 @@
   :func:`save_figure` writes its chart into docs/figures;
 - :func:`commit_tree` gives another commit's code, built, beside this
   checkout, for the benchmarks that time a change against its base in
-  one run.
+  one run, and :func:`code_of` the way to run a tree's code.
 """
 import contextlib
 import json
@@ -42,12 +42,13 @@ def scene_command(name, args=()):
     return ' '.join(['isph-bingham', 'run', name] + [str(a) for a in args])
 
 
-def run_scene(name, args, out, env=None, check=True):
+def run_scene(name, args, out, env=None, check=True, cwd=None):
     """Run scene ``name`` with ``args`` into ``out``; return (results or
-    None, the CompletedProcess). ``check``: raise on a failed run."""
+    None, the CompletedProcess). ``check``: raise on a failed run; ``env``
+    and ``cwd`` as :func:`code_of` gives them, to run another tree."""
     from isph_bingham.examples import read_results, run_in_subprocess
     print('$', scene_command(name, args), flush=True)
-    p = run_in_subprocess(name, args, out, env=env)
+    p = run_in_subprocess(name, args, out, env=env, cwd=cwd)
     if check and p.returncode != 0:
         raise RuntimeError('%s failed (%d): %s' % (
             scene_command(name, args), p.returncode, p.stderr.strip()))
@@ -83,11 +84,20 @@ def git(*args):
         return None
 
 
+def code_of(tree, **env):
+    """``dict(env=..., cwd=...)`` for a subprocess that is to run the
+    package of the checkout ``tree`` (``env``: more variables). Both are
+    needed: ``python -m`` puts its working directory before PYTHONPATH on
+    the module path, so a benchmark started in one checkout would
+    otherwise run that checkout's code whatever PYTHONPATH says."""
+    return dict(env=dict(os.environ, PYTHONPATH=tree, **env), cwd=tree)
+
+
 @contextlib.contextmanager
 def commit_tree(rev, tmp):
     """``(folder, full commit)``: commit ``rev`` checked out in a
     temporary git worktree under ``tmp``, its compiled modules built there
-    (run its code with PYTHONPATH=folder); the worktree is removed
+    (run its code as :func:`code_of` says); the worktree is removed
     afterwards. A ``rev`` that names no commit exits with a one-line
     error."""
     full = git('rev-parse', '--verify', '--quiet', str(rev) + '^{commit}')

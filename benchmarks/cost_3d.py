@@ -37,7 +37,8 @@ import sys
 import tempfile
 
 import numpy as np
-from common import commit_tree, save_figure, scene, scene_command, write_result
+from common import (ROOT, code_of, commit_tree, save_figure, scene,
+                    scene_command, write_result)
 
 OMP_THREADS = 2
 
@@ -53,11 +54,9 @@ def cases():
     ]
 
 
-def run(name, args, out, openmp, path=None):
-    """One case; ``path``: run the code of that tree instead of this one."""
-    env = dict(os.environ, OMP_NUM_THREADS=str(OMP_THREADS))
-    if path:
-        env['PYTHONPATH'] = path
+def run(name, args, out, openmp, tree=ROOT):
+    """One case, run with the code of the checkout ``tree``."""
+    code = code_of(tree, OMP_NUM_THREADS=str(OMP_THREADS))
     extra = ['--openmp'] if openmp else []
     if name is None:
         cmd = [sys.executable, '-m', 'pysph.tools.cli', 'run',
@@ -69,7 +68,7 @@ def run(name, args, out, openmp, path=None):
             args + extra + ['--no-vtk', '--pfreq', '1000000', '-d', out, '-q']
         shown = scene_command(name, args + extra)
     print('$', shown, flush=True)
-    p = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    p = subprocess.run(cmd, capture_output=True, text=True, **code)
     if p.returncode != 0:
         raise RuntimeError('%s failed: %s' % (shown, p.stderr.strip()[-500:]))
     info = glob.glob(os.path.join(out, '*.info'))[0]
@@ -157,7 +156,7 @@ def against_baseline(rev, repeats):
                            identical=True)
                 for k in range(repeats):
                     states = []
-                    for tree, where in (('baseline', path), ('current', None)):
+                    for tree, where in (('baseline', path), ('current', ROOT)):
                         out = os.path.join(tmp, '%s_%s_%s_%d' % (
                             name, mode, tree, k))
                         r = run(name, args, out, mode == 'openmp', where)

@@ -28,7 +28,8 @@ import statistics
 import sys
 import tempfile
 
-from common import commit_tree, run_scene, save_figure, write_result
+from common import (ROOT, code_of, commit_tree, run_scene, save_figure,
+                    write_result)
 
 #: the issue's targets for the main job's time loop [s]
 TARGET, STRETCH = 30.0, 15.0
@@ -121,13 +122,12 @@ def against_baseline(rev, repeats):
     """The main job of commit ``rev`` and of this checkout in turns."""
     tmp = tempfile.mkdtemp(prefix='isph_main_job_')
     with commit_tree(rev, tmp) as (path, full):
-        trees = (('baseline', dict(os.environ, PYTHONPATH=path)),
-                 ('current', None))
+        trees = (('baseline', code_of(path)), ('current', code_of(ROOT)))
         runs = {name: [] for name, _ in trees}
         for k in range(repeats):
-            for name, env in trees:
+            for name, code in trees:
                 r = run_scene('l_flow', ['--openmp'], os.path.join(
-                    tmp, '%s_%d' % (name, k)), env=env)[0]
+                    tmp, '%s_%d' % (name, k)), **code)[0]
                 runs[name].append(dict(run_time=r['monitor']['run_time'],
                                        steps=r['steps'],
                                        l_flow_final=r.get('l_flow_final')))

@@ -627,6 +627,27 @@ def cost_3d(out):
                        r['openmp_us_per_particle_step'], r['openmp_speedup'],
                        r['over_2d']))
     out.append('\n![cost per particle and step](figures/cost_3d.png)\n')
+    b = load('cost_3d_baseline')
+    if b:
+        out.append('`%s`: our cases at commit %s and at the commit named '
+                   'below, in %d pairs, one after the other (the ratio '
+                   'within each pair measures the change; the machine\'s '
+                   'speed drifts over minutes).\n' % (
+                       b['provenance']['command'], b['baseline'][:10],
+                       b['repeats']))
+        out.append('| case | mode | time loops [s] baseline | current | '
+                   'ratios current / baseline | median ratio | last dump '
+                   'the same to the bit |')
+        out.append('|---|---|---|---|---|---|---|')
+        for r in b['rows']:
+            out.append('| %s | %s | %s | %s | %s | %.3f | %s |' % (
+                r['label'], r['mode'],
+                ', '.join('%.2f' % x for x in r['baseline']),
+                ', '.join('%.2f' % x for x in r['current']),
+                ', '.join('%.3f' % x for x in r['ratios']),
+                r['median_ratio'], 'yes' if r['identical'] else 'no'))
+        out.append('\n![cost against a baseline](figures/'
+                   'cost_3d_baseline.png)\n')
 
 
 def bingham(out):

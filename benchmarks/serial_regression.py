@@ -23,16 +23,15 @@ import sys
 import tempfile
 
 import numpy as np
-from common import ROOT, commit_tree, write_result
+from common import ROOT, code_of, commit_tree, write_result
 
 SCENE = 'isph_bingham.examples.water_dam_break'
 
 
 def run(tree, args, out):
-    env = dict(os.environ, PYTHONPATH=tree, OMP_NUM_THREADS='1')
     cmd = [sys.executable, '-m', SCENE] + args + ['-d', out]
-    q = subprocess.run(cmd, capture_output=True, text=True, env=env,
-                       cwd=tree)
+    q = subprocess.run(cmd, capture_output=True, text=True,
+                       **code_of(tree, OMP_NUM_THREADS='1'))
     if q.returncode != 0:
         raise RuntimeError('%s in %s failed: %s' % (' '.join(cmd), tree,
                                                      q.stderr[-1500:]))

@@ -55,3 +55,20 @@ def test_no_document_refers_to_files_outside_the_repository(path):
             continue
         target = os.path.normpath(os.path.join(os.path.dirname(path), link))
         assert os.path.exists(target), link
+
+
+def test_a_benchmark_runs_the_code_of_the_tree_it_names(tmp_path):
+    """common.code_of: a ``python -m`` subprocess started from this
+    checkout runs the package of the tree it names (the baseline of a
+    timing pair), not this checkout's, which its working directory would
+    otherwise put first on the module path."""
+    from common import code_of
+    pkg = tmp_path / 'isph_bingham'
+    pkg.mkdir()
+    (pkg / '__init__.py').write_text('')
+    (pkg / 'where.py').write_text('print(__file__)\n')
+    code = code_of(str(tmp_path))
+    p = subprocess.run([sys.executable, '-m', 'isph_bingham.where'],
+                       capture_output=True, text=True, **code)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == str(pkg / 'where.py')

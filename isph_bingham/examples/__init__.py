@@ -71,15 +71,17 @@ def run_script(path, argv=None):
     return main(app_class(name), argv, fname=name)
 
 
-def run_in_subprocess(name, args, out, env=None, quiet=True, timeout=None):
+def run_in_subprocess(name, args, out, env=None, quiet=True, timeout=None,
+                      cwd=None):
     """Run ``isph-bingham run NAME ARGS -d OUT`` in a fresh Python (what
     the tests and benchmarks do, so that each run compiles and fails on
-    its own); return the CompletedProcess, output captured."""
+    its own), in the folder ``cwd`` (None: this one); return the
+    CompletedProcess, output captured."""
     import subprocess
     cmd = [sys.executable, '-m', 'isph_bingham.cli', 'run', name,
            '-d', str(out)] + (['-q'] if quiet else []) + [str(a) for a in args]
     return subprocess.run(cmd, capture_output=True, text=True, env=env,
-                          timeout=timeout)
+                          timeout=timeout, cwd=cwd)
 
 
 def read_results(out):
