@@ -22,8 +22,9 @@ Writes benchmarks/results/cost_3d.json and docs/figures/cost_3d.png.
 
 With ``--baseline REV`` it runs instead our three cases at commit REV and
 at this checkout in turns (serial and with ``--openmp``, ``--repeats``
-pairs each): the machine's speed drifts over minutes, so the ratio within
-each pair measures a change; it checks that the last dump's fluid
+pairs each, ``BASELINE_STEPS`` times the steps above, as a run of 1-2 s
+varies by 20 % here): the machine's speed drifts over minutes, so the
+ratio within each pair measures a change; it checks that the last dump's fluid
 positions and velocities are the same to the bit at both. Writes
 benchmarks/results/cost_3d_baseline.json and
 docs/figures/cost_3d_baseline.png.
@@ -41,6 +42,8 @@ from common import (ROOT, code_of, commit_tree, save_figure, scene,
                     scene_command, write_result)
 
 OMP_THREADS = 2
+#: --baseline runs this many times the steps of each case
+BASELINE_STEPS = 3
 
 
 def cases():
@@ -147,7 +150,13 @@ def against_baseline(rev, repeats):
     """Our cases at commit ``rev`` and at this checkout in turns."""
     import statistics
     tmp = tempfile.mkdtemp(prefix='isph_cost3d_base_')
-    ours = [c for c in cases() if c[1] is not None]
+    ours = []
+    for label, name, args, dim in cases():
+        if name is not None:
+            k = args.index('--max-steps') + 1
+            args = args[:k] + [str(BASELINE_STEPS * int(args[k]))] + \
+                args[k + 1:]
+            ours.append((label, name, args, dim))
     rows = []
     with commit_tree(rev, tmp) as (path, full):
         for label, name, args, dim in ours:
