@@ -706,7 +706,9 @@ class WallPressure(Equation):
         p_w = \frac{\sum_f p_f W_{wf} + \mathbf{g}\cdot\sum_f \rho_f
         \mathbf{x}_{wf} W_{wf}}{\sum_f W_{wf}}
 
-    clamped at zero (a wall pushes, it does not pull).
+    clamped at zero (a wall pushes, it does not pull). The scheme gives it
+    the fluid sources and :class:`WetWallSources` the boundary ones, so a
+    wall with no fluid in its support keeps p = 0.
     """
 
     def __init__(self, dest, sources, gx=0.0, gy=0.0, gz=0.0):
@@ -731,6 +733,47 @@ class WallPressure(Equation):
         # hydrostatic correction would give p_w < 0 and suck fluid in.
         if d_p[d_idx] < 0.0:
             d_p[d_idx] = 0.0
+
+
+class WetWallSources(Equation):
+    r"""**The boundary sources of :class:`WallPressure`, for wet walls**
+
+    What :class:`WallPressure` adds for the boundary particles, in the
+    equation's own neighbour loop (``loop_all``), after its fluid sources
+    (which it sums first, in the same group). A wall particle whose fluid
+    sum is zero (``wsum`` at that point holds only it) has no fluid within
+    its kernel support, so no fluid particle reads its pressure in the
+    gradient that follows; it keeps p = 0 and leaves at once, where a pair
+    loop would visit all its boundary neighbours (in 3D most of a plate's
+    walls are dry). A wet one gets the same terms in the same order, its
+    pair quantities formed as PySPH forms ``XIJ``, ``RIJ``, ``HIJ`` and
+    ``WIJ``, so its pressure is the same to the bit.
+    """
+
+    def __init__(self, dest, sources, gx=0.0, gy=0.0, gz=0.0):
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super().__init__(dest, sources)
+
+    def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_p, d_wsum, s_x, s_y, s_z,
+                 s_h, s_p, s_rho, SPH_KERNEL, NBRS, N_NBRS):
+        j, s_idx = declare('int', 2)
+        xij = declare('matrix(3)')
+        if d_wsum[d_idx] > 0.0:
+            for j in range(N_NBRS):
+                s_idx = NBRS[j]
+                xij[0] = d_x[d_idx] - s_x[s_idx]
+                xij[1] = d_y[d_idx] - s_y[s_idx]
+                xij[2] = d_z[d_idx] - s_z[s_idx]
+                rij = sqrt(xij[0] * xij[0] + xij[1] * xij[1] +
+                           xij[2] * xij[2])
+                hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
+                wij = SPH_KERNEL.kernel(xij, rij, hij)
+                gdotx = self.gx * xij[0] + self.gy * xij[1] + \
+                    self.gz * xij[2]
+                d_p[d_idx] += (s_p[s_idx] + s_rho[s_idx] * gdotx) * wij
+                d_wsum[d_idx] += wij
 
 
 class PressureGradient(Equation):

@@ -462,10 +462,15 @@ class ISPHBinghamScheme(Scheme):
 
         correct = []
         if self.walls:
+            # a wall's boundary sources: eq.WetWallSources, after its fluid
+            # ones
+            walls = [eq.WallPressure(dest=w, sources=self.fluids, **g)
+                     for w in self.walls]
+            if self.boundaries:
+                walls += [eq.WetWallSources(dest=w, sources=self.boundaries,
+                                            **g) for w in self.walls]
             correct.append(Group(name='wall_pressure',
-                                 real=not self.copies, equations=[
-                eq.WallPressure(dest=w, sources=ppe_members, **g)
-                for w in self.walls]))
+                                 real=not self.copies, equations=walls))
         correct.append(Group(name='pressure_gradient', equations=[
             eq.PressureGradient(dest=f, sources=everything,
                                 surface_correction=int(

@@ -251,3 +251,37 @@ def test_wet_solid_rows_are_the_pair_loop_and_dry_boundaries_are_skipped():
             a = own.get(name)[i * S:i * S + nnz[i]]
             assert np.array_equal(a, pair.get(name)[i * S:i * S + nnz[i]])
     assert not own.n[~wet].any() and pair.n[~wet].min() > 0.0
+
+
+def test_wet_wall_pressure_is_the_pair_loop_and_dry_walls_keep_zero():
+    """Dummy walls under a boundary strip under a fluid block: the walls'
+    boundary sources in their own neighbour loop (eq.WetWallSources after
+    eq.WallPressure's fluid sources, as the scheme builds them) give every
+    wall particle with fluid in its support the pair loop's pressure to
+    the bit, and the others p = 0, where the pair loop gives some of them
+    a pressure from their wet boundary neighbours."""
+    names = ['b', 'pair', 'own']
+    scheme = ISPHBinghamScheme(['fluid'], ['b'], ['pair', 'own'], dim=2,
+                               dx=DX, hdx=HDX, rho0=RHO, tau_y=10.0)
+    x, y = lattice([0.0, 0.0], [8 * DX, 6 * DX], DX)
+    fluid = make_array('fluid', [x, y], DX, RHO, HDX, 2)
+    fluid.p[:] = RHO * 9.81 * (6 * DX - y)
+    xb, yb = lattice([-4 * DX, -DX], [24 * DX, 0.0], DX)
+    xw, yw = lattice([-4 * DX, -3 * DX], [24 * DX, -DX], DX)
+    solids = [make_array('b', [xb, yb], DX, RHO, HDX, 2)] + [
+        make_array(name, [xw, yw], DX, RHO, HDX, 2) for name in names[1:]]
+    solids[0].p[:] = 100.0 + 50.0 * xb
+    scheme.setup_properties([fluid] + solids)
+    g = dict(gy=-9.81)
+    SPHEvaluator([fluid] + solids, [Group(name='t_wet_walls', equations=[
+        eq.WallPressure('pair', ['fluid', 'b'], **g),
+        eq.WallPressure('own', ['fluid'], **g),
+        eq.WetWallSources('own', ['b'], **g)])],
+        dim=2, kernel=CubicSpline(dim=2)).evaluate(0.0, 1e-3)
+    pair, own = solids[1:]
+    r2 = (xw[:, None] - x[None, :]) ** 2 + (yw[:, None] - y[None, :]) ** 2
+    wet = (r2 < (2 * HDX * DX) ** 2).any(axis=1)
+    assert 0 < wet.sum() < len(wet)
+    assert np.array_equal(own.p[wet], pair.p[wet])
+    assert own.p[wet].max() > 0.0
+    assert not own.p[~wet].any() and pair.p[~wet].max() > 0.0
