@@ -100,6 +100,18 @@ class GhostVelocity(Equation):
 # ---------------------------------------------------------------------------
 # 2. Viscous term from first derivatives only (Sakai's two-stage operator)
 # ---------------------------------------------------------------------------
+def separation(xi=0.0, yi=0.0, zi=0.0, xj=0.0, yj=0.0, zj=0.0,
+               xij=[0.0, 0.0, 0.0]):
+    """x_i - x_j into ``xij`` and |x_i - x_j|^2 returned, formed as PySPH
+    forms ``XIJ`` and ``R2IJ`` in its pair loops, so that the equations
+    with their own neighbour loop (``loop_all``) give the pair loop's sums
+    to the bit; the defaults only type the arguments."""
+    xij[0] = xi - xj
+    xij[1] = yi - yj
+    xij[2] = zi - zj
+    return xij[0] * xij[0] + xij[1] * xij[1] + xij[2] * xij[2]
+
+
 class StrainRateLaw(Equation):
     """The part of :class:`StrainRateStress` and :class:`WetStrainRateStress`
     that is not the neighbour loop: the law and the stress from ``gradv``."""
@@ -193,6 +205,9 @@ class WetStrainRateStress(StrainRateLaw):
     so the result is the same to the bit.
     """
 
+    def _get_helpers_(self):
+        return StrainRateLaw._get_helpers_(self) + [separation]
+
     def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_u, d_v, d_w, d_gradv,
                  d_wsum, s_x, s_y, s_z, s_h, s_m, s_rho, s_u, s_v, s_w,
                  SPH_KERNEL, NBRS, N_NBRS):
@@ -203,11 +218,9 @@ class WetStrainRateStress(StrainRateLaw):
         if d_wsum[d_idx] > 0.0:
             for k in range(N_NBRS):
                 s_idx = NBRS[k]
-                xij[0] = d_x[d_idx] - s_x[s_idx]
-                xij[1] = d_y[d_idx] - s_y[s_idx]
-                xij[2] = d_z[d_idx] - s_z[s_idx]
-                rij = sqrt(xij[0] * xij[0] + xij[1] * xij[1] +
-                           xij[2] * xij[2])
+                rij = sqrt(separation(d_x[d_idx], d_y[d_idx], d_z[d_idx],
+                                      s_x[s_idx], s_y[s_idx], s_z[s_idx],
+                                      xij))
                 hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
                 SPH_KERNEL.gradient(xij, rij, hij, dwij)
                 Vj = s_m[s_idx] / s_rho[s_idx]
@@ -651,7 +664,7 @@ class WetSolidRows(Equation):
         super().__init__(dest, sources)
 
     def _get_helpers_(self):
-        return [row_coefficient]
+        return [row_coefficient, separation]
 
     def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_rho, d_n, d_nf, d_n_ref,
                  d_n0, d_eta_eff, d_ppe_nnz, d_ppe_diag, d_ppe_col,
@@ -666,10 +679,8 @@ class WetSolidRows(Equation):
         if d_nf[d_idx] >= 1e-6 * nref:
             for j in range(N_NBRS):
                 s_idx = NBRS[j]
-                xij[0] = d_x[d_idx] - s_x[s_idx]
-                xij[1] = d_y[d_idx] - s_y[s_idx]
-                xij[2] = d_z[d_idx] - s_z[s_idx]
-                r2ij = xij[0] * xij[0] + xij[1] * xij[1] + xij[2] * xij[2]
+                r2ij = separation(d_x[d_idx], d_y[d_idx], d_z[d_idx],
+                                  s_x[s_idx], s_y[s_idx], s_z[s_idx], xij)
                 rij = sqrt(r2ij)
                 hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
                 d_n[d_idx] += SPH_KERNEL.kernel(xij, rij, hij)
@@ -756,6 +767,9 @@ class WetWallSources(Equation):
         self.gz = gz
         super().__init__(dest, sources)
 
+    def _get_helpers_(self):
+        return [separation]
+
     def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_p, d_wsum, s_x, s_y, s_z,
                  s_h, s_p, s_rho, SPH_KERNEL, NBRS, N_NBRS):
         j, s_idx = declare('int', 2)
@@ -763,11 +777,9 @@ class WetWallSources(Equation):
         if d_wsum[d_idx] > 0.0:
             for j in range(N_NBRS):
                 s_idx = NBRS[j]
-                xij[0] = d_x[d_idx] - s_x[s_idx]
-                xij[1] = d_y[d_idx] - s_y[s_idx]
-                xij[2] = d_z[d_idx] - s_z[s_idx]
-                rij = sqrt(xij[0] * xij[0] + xij[1] * xij[1] +
-                           xij[2] * xij[2])
+                rij = sqrt(separation(d_x[d_idx], d_y[d_idx], d_z[d_idx],
+                                      s_x[s_idx], s_y[s_idx], s_z[s_idx],
+                                      xij))
                 hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
                 wij = SPH_KERNEL.kernel(xij, rij, hij)
                 gdotx = self.gx * xij[0] + self.gy * xij[1] + \
