@@ -48,7 +48,13 @@ small_dt_betaB.json: whether the dependence belongs to a stiff plug, and
     python benchmarks/small_dt.py --shift A [--lflow-dt ...]
 
 the same with particle shifting of coefficient A (`--shift A`) into
-small_dt_shiftA.json: whether the particles' disorder carries it.
+small_dt_shiftA.json: whether the particles' disorder carries it, and
+
+    python benchmarks/small_dt.py --surface-test cut [--lflow-dt ...]
+
+the same with the free-surface test that keeps dilated interior particles
+interior (docs/theory.md, "Free-surface test") into
+small_dt_surfacecut.json.
 """
 import argparse
 import glob
@@ -111,6 +117,8 @@ def main():
     for flag, _, _, what in PASSED:
         ap.add_argument(flag, type=float, default=None,
                         help='%s of every run (%s)' % (flag, what))
+    ap.add_argument('--surface-test', default=None, choices=('cut',),
+                    help='--surface-test of every run')
     a = ap.parse_args()
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
@@ -128,6 +136,9 @@ def main():
         if value is not None:
             extra += [flag, repr(value)]
             name += suffix % value if '%' in suffix else suffix
+    if a.surface_test is not None:
+        extra += ['--surface-test', a.surface_test]
+        name += '_surface' + a.surface_test
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
@@ -165,7 +176,7 @@ def main():
                             times=list(TIMES), operator=a.operator,
                             viscosity_iterations=a.picard, tau_y=a.tau_y,
                             ppe_tol=a.ppe_tol, beta=a.beta,
-                            shift=a.shift),
+                            shift=a.shift, surface_test=a.surface_test),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -188,7 +199,9 @@ def main():
                  'step, implicit operator %s, %d viscosity pass(es), PPE tol %g'
                  % (lf.tau_y if a.tau_y is None else a.tau_y, lf.eta_p,
                     ('' if a.beta is None else ', beta %g' % a.beta) +
-                    ('' if a.shift is None else ', shift %g' % a.shift),
+                    ('' if a.shift is None else ', shift %g' % a.shift) +
+                    ('' if a.surface_test is None else
+                     ', surface test ' + a.surface_test),
                     a.operator, a.picard,
                     lf.ppe_tol if a.ppe_tol is None else a.ppe_tol),
                  fontsize=10)

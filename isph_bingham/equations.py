@@ -527,6 +527,31 @@ class NumberDensity(Equation):
         d_n[d_idx] += WIJ
 
 
+class SupportCut(Equation):
+    r"""**How far the kernel support is cut**, for the free-surface test
+
+    .. math:: \mathbf{g}_i = \sum_j V_j \nabla_i W_{ij}
+
+    over fluid, boundary and wall particles, into ``gcs`` (stride 3). It
+    vanishes where the support is full, whatever the spacing (a uniformly
+    dilated neighbourhood reads as a number-density deficit, not as a
+    cut), and reaches about 0.6 / h on a flat free surface.
+    :class:`PPERows` reads :math:`|\mathbf{g}_i| h` when the scheme's
+    ``surface_test`` is ``cut`` (docs/theory.md, "Free-surface test").
+    """
+
+    def initialize(self, d_idx, d_gcs):
+        d_gcs[3 * d_idx] = 0.0
+        d_gcs[3 * d_idx + 1] = 0.0
+        d_gcs[3 * d_idx + 2] = 0.0
+
+    def loop(self, d_idx, s_idx, d_gcs, s_m, s_rho, DWIJ):
+        Vj = s_m[s_idx] / s_rho[s_idx]
+        d_gcs[3 * d_idx] += Vj * DWIJ[0]
+        d_gcs[3 * d_idx + 1] += Vj * DWIJ[1]
+        d_gcs[3 * d_idx + 2] += Vj * DWIJ[2]
+
+
 class VelocityDivergence(Equation):
     r"""**Divergence of the predicted velocity** (for the mixed PPE source)
 
@@ -589,7 +614,12 @@ class PPERows(StridedRows):
     :math:`b_i = -(\rho_0/\Delta t)(\nabla\cdot\mathbf{u}^*)_i +
     \gamma(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0` (divergence-free projection
     plus a relaxed density correction, as in Asai et al. 2012). A particle with :math:`n^*_i < \beta_s n_0` is on the free surface
-    (``surf = 1``, Dirichlet p = 0).
+    (``surf = 1``, Dirichlet p = 0). With ``surface_cut`` > 0 (the
+    scheme's ``surface_test = 'cut'``) a fluid particle so flagged stays
+    interior when its support is cut less than that, :math:`|g_i| h <`
+    ``surface_cut`` (``gcs`` of :class:`SupportCut`), unless
+    :math:`n^*_i <` ``n_top`` :math:`n_0`: its deficit is a dilation, not
+    a surface.
 
     Off-diagonal entries go to the strided properties ``ppe_col`` (global
     column: the source's ``prow``, :func:`ppe.number_rows`) and
@@ -599,7 +629,10 @@ class PPERows(StridedRows):
     """
 
     def __init__(self, dest, sources, rho0=1000.0, beta_s=0.97, relax=1.0,
-                 mixed=0, solid=0, stride=64, relax_time=0.0):
+                 mixed=0, solid=0, stride=64, relax_time=0.0,
+                 surface_cut=0.0, n_top=0.0):
+        self.surface_cut = surface_cut
+        self.n_top = n_top
         self.solid = solid
         self.rho0 = rho0
         self.beta_s = beta_s
@@ -609,7 +642,7 @@ class PPERows(StridedRows):
         super().__init__(dest, sources, stride)
 
     def post_loop(self, d_idx, d_n, d_n0, d_n_ref, d_nf, d_surf, d_ppe_rhs,
-                  d_divu, dt):
+                  d_divu, d_gcs, d_h, dt):
         # Reference number density: n0 for fluid (set at start). A solid
         # particle records it at the first evaluation (d_n_ref < 0 until
         # then): its own value if the fluid touches it at the start (its
@@ -624,6 +657,13 @@ class PPERows(StridedRows):
         d_surf[d_idx] = 0.0
         if d_n[d_idx] < self.beta_s * nref:
             d_surf[d_idx] = 1.0
+            if self.surface_cut > 0.0 and self.solid == 0 and \
+                    d_n[d_idx] >= self.n_top * nref:
+                cut = sqrt(d_gcs[3 * d_idx] * d_gcs[3 * d_idx] +
+                           d_gcs[3 * d_idx + 1] * d_gcs[3 * d_idx + 1] +
+                           d_gcs[3 * d_idx + 2] * d_gcs[3 * d_idx + 2])
+                if cut * d_h[d_idx] < self.surface_cut:
+                    d_surf[d_idx] = 0.0
         if self.solid == 1 and d_nf[d_idx] < 1e-6 * nref:
             d_surf[d_idx] = 1.0      # a dry solid particle: p = 0
         # Eq. (12): <lap p> = -(rho0/dt^2)(n* - n0)/n0, and A = -<lap>;

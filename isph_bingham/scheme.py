@@ -88,6 +88,13 @@ PARAMETERS = {
                       ('mirror', 'extrapolate')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
+    'surface_test': (str, 'density', '-',
+                     'free-surface test: density (n* < beta_s n0, the '
+                     "paper's) or cut (that, and a kernel support cut at "
+                     'least as much as that of a particle at the depth '
+                     'where a flat free surface gives n* = beta_s n0, so '
+                     'that a dilated interior particle stays interior; '
+                     'docs/theory.md)', ('density', 'cut')),
     'ppe_solver': (str, 'auto', '-', 'PPE solver (auto: mdiccg below 5e4 '
                    'unknowns in 2D and 1e6 in 3D, amg above)', None),
     'ppe_order': (str, 'rcm', '-',
@@ -343,6 +350,8 @@ class ISPHBinghamScheme(Scheme):
         scales (for results.json)."""
         out = {name: getattr(self, name) for name in PARAMETERS}
         out.update(regularisation=self.regularisation())
+        if self.surface_test == 'cut':
+            out.update(surface_cut=self.surface_cut_thresholds())
         out.update(dim=self.dim, h=self.h, eta_max=self.eta_max,
                    viscous_dt_limit=self.viscous_dt_limit(),
                    body_force_dt_limit=self.body_force_dt_limit(),
@@ -432,11 +441,15 @@ class ISPHBinghamScheme(Scheme):
         ppe_members = self.fluids + self.boundaries
         rows = []
         mixed = int(self.ppe_source == 'mixed')
+        cut = self.surface_cut_thresholds() if self.surface_test == 'cut' \
+            else dict(cut=0.0, n_top=0.0)
         for d in ppe_members:
             solid = int(d in self.solids)
             # a solid's solid sources: eq.WetSolidRows, after its fluid ones
             near = self.fluids if solid else everything
             rows.append(eq.NumberDensity(dest=d, sources=near))
+            if cut['cut'] > 0 and not solid:
+                rows.append(eq.SupportCut(dest=d, sources=near))
             rows.append(eq.ZeroDivergence(dest=d, sources=None))
             if mixed:
                 rows.append(eq.VelocityDivergence(
@@ -451,7 +464,9 @@ class ISPHBinghamScheme(Scheme):
                                    rho0=self.rho0, beta_s=self.beta_s,
                                    relax=self.ppe_relax, mixed=mixed,
                                    solid=solid, stride=self.stride(),
-                                   relax_time=self.ppe_relax_time))
+                                   relax_time=self.ppe_relax_time,
+                                   surface_cut=cut['cut'],
+                                   n_top=cut['n_top']))
             if solid:
                 rows.append(eq.WetSolidRows(dest=d, sources=self.boundaries,
                                             stride=self.stride()))
@@ -499,6 +514,57 @@ class ISPHBinghamScheme(Scheme):
             total += kernel.kernel(xij, rij, h)
         return total
 
+    def surface_cut_thresholds(self, kernel=None, points=201):
+        """The two numbers of the ``cut`` free-surface test, from the
+        kernel, ``hdx`` and ``beta_s`` alone (docs/theory.md, "Free-surface
+        test"):
+
+        - ``cut``: |sum_j V_j grad W_ij| h of a particle at the depth d_s
+          below a flat free surface where the half-space leaves it exactly
+          the deficit n* = beta_s n0 (continuum sums): no particle that
+          the density test flags under a flat surface has a support cut
+          less than this;
+        - ``n_top``: n* / n0 of the top row of the initial lattice under a
+          flat free surface (its particles lie dx/2 below it): a particle
+          with less is on the surface whatever its support's symmetry
+          (drops, films, jets);
+        - ``depth``: d_s / h.
+        """
+        from pysph.base.kernels import CubicSpline
+        kernel = kernel or CubicSpline(dim=self.dim)
+        h = self.h
+        R = kernel.radius_scale * h
+        t = np.linspace(0.0, R, points)
+
+        def w(r):
+            return kernel.kernel([float(r), 0.0, 0.0], float(r), h)
+
+        # the kernel integrated over the (dim-1)-plane at distance s
+        def plane(s):
+            if self.dim == 2:
+                return 2.0 * np.trapezoid([w(np.hypot(s, y)) for y in t], t)
+            return np.trapezoid([2.0 * np.pi * r * w(np.hypot(s, r))
+                             for r in t], t)
+        m = np.array([plane(s) for s in t])
+        # deficit of a particle at depth d: the part of the support above
+        # the surface, the integral of m from d to R (m is even in s)
+        tail = np.concatenate([[0.0], np.cumsum(
+            0.5 * (m[1:] + m[:-1])[::-1] * np.diff(t)[::-1])])[::-1]
+        tail /= 2.0 * tail[0]
+        d = float(np.interp(1.0 - self.beta_s, tail[::-1], t[::-1]))
+        k = int(np.ceil(kernel.radius_scale * self.hdx)) + 1
+        r1 = np.arange(-k, k + 1) * self.dx
+        grids = np.meshgrid(*([r1] * self.dim), indexing='ij')
+        top = 0.0
+        for pt in zip(*[gr.ravel() for gr in grids]):
+            if pt[-1] <= 0.0:        # the rows at and below the top row
+                xij = list(pt) + [0.0] * (3 - self.dim)
+                top += kernel.kernel(xij, float(np.sqrt(sum(
+                    c * c for c in xij))), h)
+        return dict(cut=float(h * np.interp(d, t, m)),
+                    n_top=float(top / self.lattice_n0(kernel)),
+                    depth=d / h)
+
     def setup_properties(self, particles, clean=False):
         n0 = self.lattice_n0()
         S = self.stride()
@@ -512,6 +578,7 @@ class ISPHBinghamScheme(Scheme):
              'Pi', 'eta_eff', 'yielded', 'wsum'] if strain else
             ['eta_eff', 'wsum'])
         ppe_props = ['surf', 'ppe_diag', 'ppe_rhs', 'divu', 'n_ref', 'nf',
+                     {'name': 'gcs', 'stride': 3},
                      {'name': 'ppe_nnz', 'type': 'int'},
                      {'name': 'ppe_col', 'stride': S, 'type': 'int'},
                      {'name': 'ppe_val', 'stride': S}]

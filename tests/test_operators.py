@@ -285,3 +285,89 @@ def test_wet_wall_pressure_is_the_pair_loop_and_dry_walls_keep_zero():
     assert np.array_equal(own.p[wet], pair.p[wet])
     assert own.p[wet].max() > 0.0
     assert not own.p[~wet].any() and pair.p[~wet].max() > 0.0
+
+
+def flagged_surface(pa, scheme, cut):
+    """surf of every particle of ``pa`` after the PPE rows, with the
+    ``cut`` free-surface test's thresholds or (None) the density test."""
+    thresholds = scheme.surface_cut_thresholds() if cut else \
+        dict(cut=0.0, n_top=0.0)
+    SPHEvaluator([pa], [
+        Group(name='t_surface_cut' if cut else 't_surface_density',
+              equations=[
+                  eq.NumberDensity('fluid', ['fluid']),
+                  eq.SupportCut('fluid', ['fluid']),
+                  eq.ZeroDivergence('fluid', None),
+                  eq.PPERows('fluid', ['fluid'], rho0=RHO,
+                             stride=scheme.stride(),
+                             surface_cut=thresholds['cut'],
+                             n_top=thresholds['n_top'])])],
+        dim=2, kernel=CubicSpline(dim=2)).evaluate(0.0, 1e-3)
+    return pa.surf.copy()
+
+
+def test_cut_surface_test_keeps_a_dilated_interior_particle_interior():
+    """A lattice block whose neighbours of one central particle are moved
+    2.5 % outwards: the density test reads that particle's deficit as a
+    free surface (a p = 0 row inside the fluid), the cut test keeps it
+    interior, as its support is still full; both flag the top row and
+    nothing else far from the edges and the dilation."""
+    scheme = ISPHBinghamScheme(['fluid'], [], [], dim=2, dx=DX, hdx=HDX,
+                               rho0=RHO, surface_test='cut')
+    x, y = lattice([0.0, 0.0], [N * DX, N * DX], DX)
+    c = int(np.argmin(np.hypot(x - N * DX / 2, y - N * DX / 2)))
+    h = HDX * DX
+    r = np.hypot(x - x[c], y - y[c])
+    near = (r > 0) & (r < 2 * h)
+    x[near] = x[c] + 1.025 * (x[near] - x[c])
+    y[near] = y[c] + 1.025 * (y[near] - y[c])
+    pa = make_array('fluid', [x, y], DX, RHO, HDX, 2)
+    scheme.setup_properties([pa])
+    by_density = flagged_surface(pa, scheme, cut=False)
+    assert pa.n[c] < 0.97 * pa.n0[0]
+    by_cut = flagged_surface(pa, scheme, cut=True)
+    cut = np.hypot(*pa.gcs.reshape(-1, 3)[c, :2]) * h
+    assert cut < 1e-9
+    assert by_density[c] == 1.0 and by_cut[c] == 0.0
+    top = y > N * DX - DX
+    assert by_density[top].all() and by_cut[top].all()
+    far = ((x > 3 * h) & (x < N * DX - 3 * h) & (y > 3 * h) &
+           (y < N * DX - 3 * h) & (r > 3 * h))
+    assert far.sum() > 100
+    assert not by_density[far].any() and not by_cut[far].any()
+
+
+@pytest.mark.parametrize('dim', [2, 3])
+def test_surface_cut_thresholds_follow_from_the_kernel_and_beta_s(dim):
+    """The cut test's numbers, from an independent integration of the
+    cubic spline written out here (SciPy's quad): the depth below a flat
+    free surface where the half-space leaves n = beta_s n0, the support's
+    cut |sum V grad W| h there, and the lattice's top row n / n0."""
+    from scipy.integrate import quad
+    from scipy.optimize import brentq
+    h = HDX * DX
+    sigma = 10 / (7 * np.pi * h ** 2) if dim == 2 else 1 / (np.pi * h ** 3)
+
+    def w(r):
+        q = r / h
+        return sigma * (1 - 1.5 * q * q + 0.75 * q ** 3 if q < 1 else
+                        0.25 * (2 - q) ** 3 if q < 2 else 0.0)
+
+    def plane(s):
+        if dim == 2:
+            return 2 * quad(lambda t: w(np.hypot(s, t)), 0, 2 * h)[0]
+        return quad(lambda t: 2 * np.pi * t * w(np.hypot(s, t)), 0, 2 * h)[0]
+    beta_s = 0.97
+    depth = brentq(lambda d: quad(plane, d, 2 * h)[0] - (1 - beta_s),
+                   0.0, 2 * h)
+    k = np.arange(-3, 4) * DX
+    grid = np.meshgrid(*([k] * dim), indexing='ij')
+    r = np.sqrt(sum(g ** 2 for g in grid))
+    weights = np.vectorize(w)(r)
+    n_top = weights[grid[-1] <= 0].sum() / weights.sum()
+    scheme = ISPHBinghamScheme(['fluid'], [], [], dim=dim, dx=DX, hdx=HDX,
+                               rho0=RHO, beta_s=beta_s, surface_test='cut')
+    got = scheme.surface_cut_thresholds()
+    assert got['depth'] == pytest.approx(depth / h, rel=2e-3)
+    assert got['cut'] == pytest.approx(plane(depth) * h, rel=2e-3)
+    assert got['n_top'] == pytest.approx(n_top, rel=1e-12)
