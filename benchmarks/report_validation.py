@@ -776,10 +776,92 @@ SMALL_DT_VARIANTS = (
      'about as it was and cuts it at 3 s to less than half, and sends the '
      'collapse far beyond its arrested state: it is no fix, but the '
      'particles\' arrangement takes part in the dependence.'),
+    ('small_dt_surfacecut', 'The same with the cut free-surface test',
+     '--surface-test cut', '`--surface-test cut` (a particle whose kernel '
+     'support is not cut stays interior, docs/theory.md "Free-surface '
+     'test")', None),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
 )
+
+
+def surface_test(out):
+    d = section(out, 'surface_test', 'Free-surface test: density against '
+                'cut', 'surface_test.py')
+    if not d:
+        return
+    out.append('`python benchmarks/surface_test.py`: each scene with the '
+               'paper\'s free-surface test (`--surface-test density`, the '
+               'default: n* < beta_s n0) and with the cut test '
+               '(`--surface-test cut`: a particle so flagged stays interior '
+               'when its kernel support is cut less than c_s, unless n* < '
+               'n_top n0; docs/theory.md, S16).\n')
+    lf = d['l_flow']
+    th = lf['cut'].get('thresholds')
+    if th:
+        out.append('The L-flow\'s thresholds (its h/dx and beta_s, from the '
+                   'kernel alone): the density test flags particles down to '
+                   'a depth %.3f h under a flat surface, where the support\'s '
+                   'cut is c_s = %.4f; n_top = %.4f.\n'
+                   % (th['depth'], th['cut'], th['n_top']))
+    times = [str(t) for t in d['times']]
+    out.append('The default L-flow to rest (`isph-bingham run l_flow --tf 40'
+               '`), L-flow values in mm:\n')
+    out.append('| test | %s | comes to rest at [mm] (band) | run ends [s] | '
+               'time to 500 mm [s] | steps | time loop [s] | yielded '
+               'fraction at the end | median sqrt(Pi) at the end [1/s] | '
+               'particles outside |' % ' | '.join('t = %s s' % t
+                                                    for t in times))
+    out.append('|---' * (len(times) + 9) + '|')
+    for t in ('density', 'cut'):
+        r = lf[t]
+        at = r['l_flow_at']
+        final = '-' if r['l_flow_final'] is None else '%.0f (%.0f-%.0f)' % (
+            1000 * r['l_flow_final'], 1000 * r['l_flow_final_band'][0],
+            1000 * r['l_flow_final_band'][1])
+        out.append('| %s | %s | %s | %.3g | %s | %d | %.0f | %.2f | %.3g | '
+                   '%d |' % (t, ' | '.join(
+                       '-' if at.get(k) is None else '%.0f' % (1000 * at[k])
+                       for k in times), final, r['t_final'],
+                       g3(r['time_to_500']), r['steps'], r['run_time'],
+                       r['yielded_fraction'], r['strain_rate_median'],
+                       r['escaped']))
+    out.append('')
+    out.append('The 2D arrested estimate for the same area (lubrication) is '
+               '%.0f mm.\n' % (1000 * lf['density']['lubrication_l_flow']))
+    c, w, t0 = d['bingham_collapse'], d['water_dam_break'], \
+        d['water_at_rest']
+    out.append('The other scenes, with their defaults:\n')
+    out.append('| test | collapse runout against lubrication | dam-break '
+               'front RMS against the converged reference (limit 0.05) | '
+               'water at rest: pressure error (limit 1 %) | water at rest: '
+               'max \\|u\\| / sqrt(gH) (limit 1 %) |')
+    out.append('|---|---|---|---|---|')
+    for t in ('density', 'cut'):
+        out.append('| %s | %s | %.4f | %s | %s |' % (
+            t, pct(c[t]['runout_error'], 1), w[t]['front_rms'],
+            pct(t0[t]['p_rms_error']), pct(t0[t]['u_max_over_sqrt_gH'])))
+    out.append('')
+    m = d['mechanism']
+    out.append('The mechanism: the density-test L-flow\'s state at t = %.3g '
+               's continued for %.3g s under each test, every step written. '
+               'A pressure drop is a fluid particle whose p falls below half '
+               'its value of the step before, from above rho0 |g| dx = %.0f '
+               'Pa.\n' % (m['start'], m['duration'], m['p_min']))
+    out.append('| test | steps | pressure drops | steps with a drop | '
+               'largest fluid speed [mm/s] | 99 %% of the fluid speeds below '
+               '[mm/s] | surface particles, mean |')
+    out.append('|---|---|---|---|---|---|---|')
+    for t in ('density', 'cut'):
+        r = m['runs'][t]
+        out.append('| %s | %d | %d | %d | %.3g | %.3g | %.0f |' % (
+            t, r['steps'], r['pressure_drops'], r['steps_with_drops'],
+            1000 * r['speed_max'], 1000 * r['speed_p99'],
+            r['surface_mean']))
+    out.append('')
+    out.append('![free-surface tests](figures/surface_test.png)\n')
+    out.append(prov(d, 'python benchmarks/surface_test.py') + '\n')
 
 
 def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
@@ -799,7 +881,7 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
             '%.1f at dt %g s' % (p, r['dt'])
             for p, r in zip(passes, d['l_flow'])))
     other = d.get('tau_y') is not None or d.get('beta') is not None
-    if other or d.get('shift') is not None:
+    if other or d.get('shift') is not None or d.get('surface_test'):
         # another material or plug (or particles moved otherwise): compare
         # the spread over dt
         z = [r['l_flow_at'][last] for r in d['l_flow']]
@@ -1708,7 +1790,7 @@ def build():
                  poiseuille_operators, collapse,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, small_dt,
-                 openfoam_lflow, outer,
+                 surface_test, openfoam_lflow, outer,
                  tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):
