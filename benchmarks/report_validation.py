@@ -850,7 +850,7 @@ def surface_test(out):
                'its value of the step before, from above rho0 |g| dx = %.0f '
                'Pa.\n' % (m['start'], m['duration'], m['p_min']))
     out.append('| test | steps | pressure drops | steps with a drop | '
-               'largest fluid speed [mm/s] | 99 %% of the fluid speeds below '
+               'largest fluid speed [mm/s] | 99 % of the fluid speeds below '
                '[mm/s] | surface particles, mean |')
     out.append('|---|---|---|---|---|---|---|')
     for t in ('density', 'cut'):
@@ -860,6 +860,17 @@ def surface_test(out):
             1000 * r['speed_max'], 1000 * r['speed_p99'],
             r['surface_mean']))
     out.append('')
+    a, b = m['runs']['density'], m['runs']['cut']
+    out.append('Over the same %d steps the cut test leaves %d of the density '
+               'test\'s %d pressure drops (%d of its %d steps with one). At '
+               'rest, the default L-flow ends at %.0f mm with the cut test '
+               'and %.0f mm with the density test.\n' % (
+                   a['steps'], b['pressure_drops'], a['pressure_drops'],
+                   b['steps_with_drops'], a['steps_with_drops'],
+                   1000 * (lf['cut']['l_flow_final'] or
+                           lf['cut']['l_flow_last']),
+                   1000 * (lf['density']['l_flow_final'] or
+                           lf['density']['l_flow_last'])))
     out.append('![free-surface tests](figures/surface_test.png)\n')
     out.append(prov(d, 'python benchmarks/surface_test.py') + '\n')
 
