@@ -501,6 +501,12 @@ class ISPHBinghamScheme(Scheme):
         self term included -- exactly what NumberDensity gives a particle
         whose support is full.
         """
+        return self._lattice_sum(kernel)
+
+    def _lattice_sum(self, kernel=None, top_only=False):
+        """The sum of W over the square (cubic) lattice points x_j - x_i
+        within the support, or (``top_only``) over those not above x_i in
+        the last axis: a particle of the top row under a flat surface."""
         from pysph.base.kernels import CubicSpline
         kernel = kernel or CubicSpline(dim=self.dim)
         h = self.h
@@ -509,6 +515,8 @@ class ISPHBinghamScheme(Scheme):
         grids = np.meshgrid(*([r1] * self.dim), indexing='ij')
         total = 0.0
         for pt in zip(*[gr.ravel() for gr in grids]):
+            if top_only and pt[-1] > 0.0:
+                continue
             xij = list(pt) + [0.0] * (3 - self.dim)
             rij = float(np.sqrt(sum(c * c for c in xij)))
             total += kernel.kernel(xij, rij, h)
@@ -552,17 +560,9 @@ class ISPHBinghamScheme(Scheme):
             0.5 * (m[1:] + m[:-1])[::-1] * np.diff(t)[::-1])])[::-1]
         tail /= 2.0 * tail[0]
         d = float(np.interp(1.0 - self.beta_s, tail[::-1], t[::-1]))
-        k = int(np.ceil(kernel.radius_scale * self.hdx)) + 1
-        r1 = np.arange(-k, k + 1) * self.dx
-        grids = np.meshgrid(*([r1] * self.dim), indexing='ij')
-        top = 0.0
-        for pt in zip(*[gr.ravel() for gr in grids]):
-            if pt[-1] <= 0.0:        # the rows at and below the top row
-                xij = list(pt) + [0.0] * (3 - self.dim)
-                top += kernel.kernel(xij, float(np.sqrt(sum(
-                    c * c for c in xij))), h)
         return dict(cut=float(h * np.interp(d, t, m)),
-                    n_top=float(top / self.lattice_n0(kernel)),
+                    n_top=float(self._lattice_sum(kernel, top_only=True) /
+                                self.lattice_n0(kernel)),
                     depth=d / h)
 
     def setup_properties(self, particles, clean=False):
