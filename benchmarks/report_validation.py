@@ -341,6 +341,70 @@ def collapse(out):
                     'validation_bingham.py') + '\n')
 
 
+def collapse_dx_dt(out):
+    d = section(out, 'collapse_dx_dt', 'Collapse in dx and dt together',
+                'collapse_dx_dt.py')
+    if not d:
+        return
+    out.append('`python benchmarks/collapse_dx_dt.py`: `isph-bingham run '
+               'bingham_collapse --dx DX --timestep DT --surface-test T` '
+               '(the collapse above, to the stop rule) at each dx, dt ceiling '
+               'and free-surface test (docs/theory.md, "Free-surface test"); '
+               'the rest position against the lubrication arrested state '
+               'x_N.\n')
+    runs = d['runs']
+    out.append('| test | dx [mm] | %s | surface RMS vs h(x) at the smallest '
+               'dt [mm] |' % ' | '.join('dt %g s' % t for t in d['dt']))
+    out.append('|---' * (len(d['dt']) + 3) + '|')
+
+    def at(t, dx, dt):
+        return next(r for r in runs if r['surface_test'] == t and
+                    r['dx'] == dx and r['dt'] == dt)
+    for t in d['tests']:
+        for dx in d['dx']:
+            out.append('| %s | %g | %s | %.1f |' % (
+                t, 1000 * dx, ' | '.join(
+                    pct(at(t, dx, dt)['runout_error'], 1) +
+                    ('' if at(t, dx, dt)['stopped'] else ' (not stopped)')
+                    for dt in d['dt']),
+                1000 * at(t, dx, d['dt'][-1])['shape_rms']))
+    out.append('')
+    lines = []
+    for t in d['tests']:
+        for dt in d['dt']:
+            v = [at(t, dx, dt)['runout'] for dx in d['dx']]
+            p = three_point_order(d['dx'], v)
+            lines.append('%s test, dt %g s: %s; the two finest dx differ by '
+                         '%.1f %% of x_N' % (
+                             t, dt, 'order %.2f in dx' % p if p else
+                             'no order in dx (not monotone)',
+                             100 * abs(at(t, d['dx'][-1], dt)['runout_error'] -
+                                       at(t, d['dx'][-2], dt)['runout_error'])))
+        finest = [at(t, d['dx'][-1], q)['runout_error'] for q in d['dt']]
+        lines.append('%s test at dx %g mm: the dt ceilings span %.1f %% of x_N'
+                     % (t, 1000 * d['dx'][-1],
+                        100 * (max(finest) - min(finest))))
+    out.append('. '.join(lines) + '.\n')
+    small, large = d['dt'][-1], d['dt'][0]
+    out.append('At the smallest dt ceiling (%g s) the runout at dx = %g mm '
+               'differs from x_N by %s with the density test and %s with the '
+               'cut test; '
+               'at the largest (%g s) the error goes from %s to %s (density) '
+               'and from %s to %s (cut) as dx falls from %g to %g mm: a dt '
+               'that serves a coarse dx is too large for a fine one.\n' % (
+                   small, 1000 * d['dx'][-1],
+                   pct(at('density', d['dx'][-1], small)['runout_error'], 1),
+                   pct(at('cut', d['dx'][-1], small)['runout_error'], 1),
+                   large,
+                   pct(at('density', d['dx'][0], large)['runout_error'], 1),
+                   pct(at('density', d['dx'][-1], large)['runout_error'], 1),
+                   pct(at('cut', d['dx'][0], large)['runout_error'], 1),
+                   pct(at('cut', d['dx'][-1], large)['runout_error'], 1),
+                   1000 * d['dx'][0], 1000 * d['dx'][-1]))
+    out.append('![collapse in dx and dt](figures/collapse_dx_dt.png)\n')
+    out.append(prov(d, 'python benchmarks/collapse_dx_dt.py') + '\n')
+
+
 def collapse_references(out):
     d = section(out, 'collapse_references',
                 'Collapse against references it was not tuned to',
@@ -1798,7 +1862,7 @@ def build():
            'that made it. All runs are serial but those of the section on '
            'MPI ranks.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille,
-                 poiseuille_operators, collapse,
+                 poiseuille_operators, collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, small_dt,
                  surface_test, openfoam_lflow, outer,
