@@ -3,6 +3,10 @@ answer against dx, the regularisation and the dt ceiling, and its cost
 against the paper's settings, in one run of the cases.
 
     python benchmarks/lflow_convergence.py [--tf TF] [--no-paper] [--jobs 2]
+    python benchmarks/lflow_convergence.py --surface-test cut --no-paper
+
+(the second: every case with that free-surface test, docs/theory.md,
+into lflow_convergence_surfacecut.json and .png)
 
 Cases (each `isph-bingham run l_flow ... --no-vtk`, to rest or to --tf,
 by default the scene's):
@@ -37,13 +41,13 @@ CEILINGS = (2.5e-4, 5e-4, 1e-3, 5e-3, 1e-2)
 SHORT_TF = 10.05
 
 
-def cases(tf, paper):
+def cases(tf, paper, extra=()):
     app = scene('l_flow')
     # the default beta at the paper's material (rheology.scale_rate, S15)
     beta = app.scheme.beta
     tf = app.solver_defaults['tf'] if tf is None else tf
     ceiling = app.solver_defaults['dt']
-    base = ['--tf', str(tf), '--no-vtk', '--pfreq', '100000']
+    base = ['--tf', str(tf), '--no-vtk', '--pfreq', '100000'] + list(extra)
     out = [('dx %.3g mm' % (1000 * dx), dict(dx=dx, kind='dx'),
             base + ['--dx', repr(dx)]) for dx in DX]
     for label, factor in (('stiffer x10', 0.1), ('softer x10', 10.0)):
@@ -58,7 +62,8 @@ def cases(tf, paper):
                                                 ceiling=c), args))
     if paper:
         out.append(('paper settings', dict(dx=0.00625, kind='paper'),
-                    ['--paper', '--no-vtk', '--pfreq', '100000']))
+                    ['--paper', '--no-vtk', '--pfreq', '100000'] +
+                    list(extra)))
     return out
 
 
@@ -85,9 +90,15 @@ def main():
     ap.add_argument('--tf', type=float, default=None)
     ap.add_argument('--no-paper', action='store_false', dest='paper')
     ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--surface-test', default=None, choices=('cut',),
+                    help='--surface-test of every case')
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='isph_lflow_conv_')
-    todo = cases(a.tf, a.paper)
+    extra = [] if a.surface_test is None else ['--surface-test',
+                                               a.surface_test]
+    name = 'lflow_convergence' + ('' if a.surface_test is None else
+                                  '_surface' + a.surface_test)
+    todo = cases(a.tf, a.paper, extra)
     # the longest (the paper's) first, so the others share the other core
     order = sorted(range(len(todo)), key=lambda k: todo[k][1]['kind'] !=
                    'paper')
@@ -97,7 +108,8 @@ def main():
     default = [r for r in rows if r['kind'] == 'dx' and
                r['dx'] == DX_DEFAULT][0]
     res = dict(rows=rows, cases={r['label']: r for r in rows},
-               times=list(TIMES), beta_default_at_paper=default['beta'])
+               times=list(TIMES), beta_default_at_paper=default['beta'],
+               surface_test=a.surface_test)
     finest = [r for r in rows if r['kind'] == 'dx'][-1]
     dts = [r for r in rows if r['kind'] == 'dt'] + [default]
     smallest = min(dts, key=lambda r: r['dt_max'])
@@ -119,11 +131,11 @@ def main():
             d['steps'] / d['t_final'])
     command = ' '.join(['python benchmarks/lflow_convergence.py'] +
                        sys.argv[1:])
-    write_result('lflow_convergence', res, command=command)
-    plot(rows)
+    write_result(name, res, command=command)
+    plot(rows, name)
 
 
-def plot(rows):
+def plot(rows, name):
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -144,7 +156,7 @@ def plot(rows):
     ax[1].set_title('cost of each case', fontsize=10)
     ax[1].grid(alpha=0.3, which='both')
     fig.tight_layout()
-    save_figure(fig, 'lflow_convergence.png')
+    save_figure(fig, name + '.png')
 
 
 if __name__ == '__main__':

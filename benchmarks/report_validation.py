@@ -640,6 +640,36 @@ def l_flow_converged(out):
                 'lflow_convergence.py')
     if not d:
         return
+    convergence_table(out, d)
+    out.append('\nThe time to 500 mm converges worst: the front passes 500 '
+               'mm slowly, so a small change of its position is a large '
+               'change of that time. Early front positions of single runs '
+               'scatter by about a percent (a change of p within the solver '
+               'tolerance moves them), so differences of that size at 2 s '
+               'are not a trend. The dt ceilings below the default run for '
+               '%s s only, for their cost.\n'
+               % g3(min(r['t_final'] for r in d['rows']
+                        if r['kind'] == 'dt')))
+    creep(out)
+    out.append('![L-flow convergence](figures/lflow_convergence.png)\n')
+    out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
+    c = read_result('lflow_convergence_surfacecut')
+    if c:
+        out.append('### The same with the cut free-surface test\n')
+        out.append('`python benchmarks/lflow_convergence.py --surface-test '
+                   'cut --no-paper`: every case above with `--surface-test '
+                   'cut` (docs/theory.md, "Free-surface test").\n')
+        convergence_table(out, c)
+        out.append('')
+        out.append('![L-flow convergence, cut test](figures/'
+                   'lflow_convergence_surfacecut.png)\n')
+        out.append(prov(c, 'python benchmarks/lflow_convergence.py '
+                        '--surface-test cut') + '\n')
+
+
+def convergence_table(out, d):
+    """The table of an lflow_convergence result, and the orders it
+    gives."""
     out.append('The default run (`isph-bingham run l_flow`: implicit viscous '
                'step, the regularisation from the fill height (docs/'
                'theory.md, S15), dt adaptive up to a ceiling) at the paper\'s '
@@ -679,18 +709,6 @@ def l_flow_converged(out):
     orders = l_flow_orders(d)
     if orders:
         out.append('\n' + orders)
-    out.append('\nThe time to 500 mm converges worst: the front passes 500 '
-               'mm slowly, so a small change of its position is a large '
-               'change of that time. Early front positions of single runs '
-               'scatter by about a percent (a change of p within the solver '
-               'tolerance moves them), so differences of that size at 2 s '
-               'are not a trend. The dt ceilings below the default run for '
-               '%s s only, for their cost.\n'
-               % g3(min(r['t_final'] for r in d['rows']
-                        if r['kind'] == 'dt')))
-    creep(out)
-    out.append('![L-flow convergence](figures/lflow_convergence.png)\n')
-    out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
 
 
 def rest(r):
