@@ -655,16 +655,41 @@ def l_flow_converged(out):
     out.append(prov(d, 'python benchmarks/lflow_convergence.py') + '\n')
     c = read_result('lflow_convergence_surfacecut')
     if c:
-        out.append('### The same with the cut free-surface test\n')
+        out.append('### Convergence with the cut free-surface test\n')
         out.append('`python benchmarks/lflow_convergence.py --surface-test '
                    'cut --no-paper`: every case above with `--surface-test '
                    'cut` (docs/theory.md, "Free-surface test").\n')
         convergence_table(out, c)
         out.append('')
+        out.append(rest_comparison(d, 'the density test') + ' ' +
+                   rest_comparison(c, 'the cut test') + '\n')
         out.append('![L-flow convergence, cut test](figures/'
                    'lflow_convergence_surfacecut.png)\n')
         out.append(prov(c, 'python benchmarks/lflow_convergence.py '
                         '--surface-test cut') + '\n')
+
+
+def rest_comparison(d, name):
+    """One sentence: which of an lflow_convergence result's dx and
+    regularisation runs came to rest, and how far apart those at rest are
+    (the targets: 2 % between the two finest dx and the two stiffest
+    regularisations)."""
+    rows = d['rows']
+    dx = [r for r in rows if r['kind'] == 'dx']
+    stiff = [r for r in rows if r['kind'] == 'regularisation' and
+             r['factor'] < 1]
+    at_rest = [r['label'] for r in dx + stiff if r['stopped']]
+    out = 'With %s, at rest by the end: %s' % (
+        name, ', '.join(at_rest) if at_rest else 'none of these')
+    default = next(r for r in dx if r['label'] == d['default'])
+    pairs = [(dx[-1], 'the two finest dx'), (stiff[0] if stiff else None,
+                                              'the two stiffest gamma_c')]
+    parts = []
+    for other, what in pairs:
+        if other is not None and other['stopped'] and default['stopped']:
+            parts.append('%s differ by %.1f %%' % (what, 100 * abs(
+                default['l_flow_final'] / other['l_flow_final'] - 1)))
+    return out + ('; ' + ', '.join(parts) if parts else '') + '.'
 
 
 def convergence_table(out, d):
