@@ -528,28 +528,31 @@ class NumberDensity(Equation):
 
 
 class SupportCut(Equation):
-    r"""**How far the kernel support is cut**, for the free-surface test
+    r"""**How far the kernel support is cut**: the concentration gradient
 
     .. math:: \mathbf{g}_i = \sum_j V_j \nabla_i W_{ij}
 
-    over fluid, boundary and wall particles, into ``gcs`` (stride 3). It
-    vanishes where the support is full, whatever the spacing (a uniformly
-    dilated neighbourhood reads as a number-density deficit, not as a
-    cut), and reaches about 0.6 / h on a flat free surface.
-    :class:`PPERows` reads :math:`|\mathbf{g}_i| h` when the scheme's
-    ``surface_test`` is ``cut`` (docs/theory.md, "Free-surface test").
+    over fluid, boundary and wall particles at the predicted positions,
+    into ``gc`` (stride 3). It vanishes where the support is full,
+    whatever the spacing (a uniformly dilated neighbourhood reads as a
+    number-density deficit, not as a cut), and reaches about 0.6 / h on a
+    flat free surface. :class:`PPERows` reads :math:`|\mathbf{g}_i| h`
+    when the scheme's ``surface_test`` is ``cut`` (docs/theory.md,
+    "Free-surface test"), and :class:`integrator.ProjectionStep` shifts
+    the particles along it (``--shift``); the scheme adds it only where
+    one of them reads it.
     """
 
-    def initialize(self, d_idx, d_gcs):
-        d_gcs[3 * d_idx] = 0.0
-        d_gcs[3 * d_idx + 1] = 0.0
-        d_gcs[3 * d_idx + 2] = 0.0
+    def initialize(self, d_idx, d_gc):
+        d_gc[3 * d_idx] = 0.0
+        d_gc[3 * d_idx + 1] = 0.0
+        d_gc[3 * d_idx + 2] = 0.0
 
-    def loop(self, d_idx, s_idx, d_gcs, s_m, s_rho, DWIJ):
+    def loop(self, d_idx, s_idx, d_gc, s_m, s_rho, DWIJ):
         Vj = s_m[s_idx] / s_rho[s_idx]
-        d_gcs[3 * d_idx] += Vj * DWIJ[0]
-        d_gcs[3 * d_idx + 1] += Vj * DWIJ[1]
-        d_gcs[3 * d_idx + 2] += Vj * DWIJ[2]
+        d_gc[3 * d_idx] += Vj * DWIJ[0]
+        d_gc[3 * d_idx + 1] += Vj * DWIJ[1]
+        d_gc[3 * d_idx + 2] += Vj * DWIJ[2]
 
 
 class VelocityDivergence(Equation):
@@ -617,7 +620,7 @@ class PPERows(StridedRows):
     (``surf = 1``, Dirichlet p = 0). With ``surface_cut`` > 0 (the
     scheme's ``surface_test = 'cut'``) a fluid particle so flagged stays
     interior when its support is cut less than that, :math:`|g_i| h <`
-    ``surface_cut`` (``gcs`` of :class:`SupportCut`), unless
+    ``surface_cut`` (``gc`` of :class:`SupportCut`), unless
     :math:`n^*_i <` ``n_top`` :math:`n_0`: its deficit is a dilation, not
     a surface.
 
@@ -642,7 +645,7 @@ class PPERows(StridedRows):
         super().__init__(dest, sources, stride)
 
     def post_loop(self, d_idx, d_n, d_n0, d_n_ref, d_nf, d_surf, d_ppe_rhs,
-                  d_divu, d_gcs, d_h, dt):
+                  d_divu, d_gc, d_h, dt):
         # Reference number density: n0 for fluid (set at start). A solid
         # particle records it at the first evaluation (d_n_ref < 0 until
         # then): its own value if the fluid touches it at the start (its
@@ -659,9 +662,9 @@ class PPERows(StridedRows):
             d_surf[d_idx] = 1.0
             if self.surface_cut > 0.0 and self.solid == 0 and \
                     d_n[d_idx] >= self.n_top * nref:
-                cut = sqrt(d_gcs[3 * d_idx] * d_gcs[3 * d_idx] +
-                           d_gcs[3 * d_idx + 1] * d_gcs[3 * d_idx + 1] +
-                           d_gcs[3 * d_idx + 2] * d_gcs[3 * d_idx + 2])
+                cut = sqrt(d_gc[3 * d_idx] * d_gc[3 * d_idx] +
+                           d_gc[3 * d_idx + 1] * d_gc[3 * d_idx + 1] +
+                           d_gc[3 * d_idx + 2] * d_gc[3 * d_idx + 2])
                 if cut * d_h[d_idx] < self.surface_cut:
                     d_surf[d_idx] = 0.0
         if self.solid == 1 and d_nf[d_idx] < 1e-6 * nref:
@@ -858,9 +861,7 @@ class PressureGradient(Equation):
     particle with too few neighbours for an invertible block keeps the
     uncorrected sum.
 
-    Sets ``au, av, aw`` to :math:`-(\nabla p/\rho)_i`, and ``gc`` (stride 3)
-    to :math:`\sum_j V_j\nabla_i W_{ij}`, the gradient of the particle
-    concentration that :class:`integrator.ProjectionStep` shifts along.
+    Sets ``au, av, aw`` to :math:`-(\nabla p/\rho)_i`.
     """
 
     def __init__(self, dest, sources, surface_correction=0, dim=3):
@@ -868,24 +869,18 @@ class PressureGradient(Equation):
         self.dim = dim
         super().__init__(dest, sources)
 
-    def initialize(self, d_idx, d_au, d_av, d_aw, d_gc, d_gcm):
+    def initialize(self, d_idx, d_au, d_av, d_aw, d_gcm):
         i = declare('int')
         d_au[d_idx] = 0.0
         d_av[d_idx] = 0.0
         d_aw[d_idx] = 0.0
-        for i in range(3):
-            d_gc[3 * d_idx + i] = 0.0
         for i in range(9):
             d_gcm[9 * d_idx + i] = 0.0
 
     def loop(self, d_idx, s_idx, d_p, s_p, d_rho, s_rho, s_m, d_au, d_av,
-             d_aw, d_surf, d_gc, d_gcm, XIJ, DWIJ):
+             d_aw, d_surf, d_gcm, XIJ, DWIJ):
         a, b = declare('int', 2)
         Vj = s_m[s_idx] / s_rho[s_idx]
-        # concentration gradient sum_j V_j grad W_ij, for particle shifting
-        d_gc[3 * d_idx] += Vj * DWIJ[0]
-        d_gc[3 * d_idx + 1] += Vj * DWIJ[1]
-        d_gc[3 * d_idx + 2] += Vj * DWIJ[2]
         if self.surface_correction == 1 and d_surf[d_idx] > 0.5:
             fac = -s_m[s_idx] / s_rho[s_idx] * (s_p[s_idx] - d_p[d_idx]) / \
                 d_rho[d_idx]

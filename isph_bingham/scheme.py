@@ -448,7 +448,9 @@ class ISPHBinghamScheme(Scheme):
             # a solid's solid sources: eq.WetSolidRows, after its fluid ones
             near = self.fluids if solid else everything
             rows.append(eq.NumberDensity(dest=d, sources=near))
-            if cut['cut'] > 0 and not solid:
+            # the concentration gradient, where the cut test or shifting
+            # reads it
+            if (cut['cut'] > 0 or self.shift > 0) and not solid:
                 rows.append(eq.SupportCut(dest=d, sources=near))
             rows.append(eq.ZeroDivergence(dest=d, sources=None))
             if mixed:
@@ -578,7 +580,7 @@ class ISPHBinghamScheme(Scheme):
              'Pi', 'eta_eff', 'yielded', 'wsum'] if strain else
             ['eta_eff', 'wsum'])
         ppe_props = ['surf', 'ppe_diag', 'ppe_rhs', 'divu', 'n_ref', 'nf',
-                     {'name': 'gcs', 'stride': 3},
+                     {'name': 'gc', 'stride': 3},
                      {'name': 'ppe_nnz', 'type': 'int'},
                      {'name': 'ppe_col', 'stride': S, 'type': 'int'},
                      {'name': 'ppe_val', 'stride': S}]
@@ -586,7 +588,6 @@ class ISPHBinghamScheme(Scheme):
             props = list(common)
             if pa.name in self.fluids:
                 props += ['au', 'av', 'aw', {'name': 'gcm', 'stride': 9},
-                          {'name': 'gc', 'stride': 3},
                           {'name': 'ap', 'stride': 3}]
                 if self.coupled:
                     props += [{'name': 'ppe_grad', 'stride': 3 * S}, 'eta_t']

@@ -326,7 +326,7 @@ def test_cut_surface_test_keeps_a_dilated_interior_particle_interior():
     by_density = flagged_surface(pa, scheme, cut=False)
     assert pa.n[c] < 0.97 * pa.n0[0]
     by_cut = flagged_surface(pa, scheme, cut=True)
-    cut = np.hypot(*pa.gcs.reshape(-1, 3)[c, :2]) * h
+    cut = np.hypot(*pa.gc.reshape(-1, 3)[c, :2]) * h
     assert cut < 1e-9
     assert by_density[c] == 1.0 and by_cut[c] == 0.0
     top = y > N * DX - DX
