@@ -22,7 +22,9 @@ eta_p 2 Pa s, rho 2000, column 0.1 x 0.2 m, front stops at 0.570 +/-
 mesh-converged there) to 15 s, each at dx = 10, 5 and 2.5 mm with the
 scene's defaults and `--back-wall no-slip --tank-width 0.8`.
 
-Writes benchmarks/results/collapse_references.json and
+Writes benchmarks/results/collapse_lubrication.json (the lubrication
+sets) and collapse_references.json (the OpenFOAM cases), each only for the
+family that ran, so that one family can be rerun alone; and
 docs/figures/collapse_references.png.
 """
 import argparse
@@ -32,8 +34,8 @@ import sys
 import tempfile
 
 import numpy as np
-from common import (HERE, failure, run_many, save_figure, scene, series_at,
-                    write_result)
+from common import (HERE, failure, read_result, run_many, save_figure,
+                    scene, series_at, write_result)
 
 from isph_bingham.exact import lubrication_profile, lubrication_runout
 
@@ -149,11 +151,20 @@ def main():
                 for name, v in ref.items()}
     command = ' '.join(['python benchmarks/collapse_references.py'] +
                        sys.argv[1:])
-    write_result('collapse_references', dict(
-        rows=rows, openfoam=openfoam, openfoam_stop_A=[0.565, 0.575],
-        lubrication_sets={k: dict(zip(('tau_y', 'eta_p', 'rho0', 'a', 'b'),
-                                      v)) for k, v in LUBRICATION.items()},
-        openfoam_sets=OPENFOAM), command=command)
+    lub = [r for r in rows if r['family'] == 'lubrication']
+    if lub:
+        write_result('collapse_lubrication', dict(
+            rows=lub, lubrication_sets={
+                k: dict(zip(('tau_y', 'eta_p', 'rho0', 'a', 'b'), v))
+                for k, v in LUBRICATION.items()}), command=command)
+    foam = [r for r in rows if r['family'] == 'openfoam']
+    if foam:
+        write_result('collapse_references', dict(
+            rows=foam, openfoam=openfoam, openfoam_stop_A=[0.565, 0.575],
+            openfoam_sets=OPENFOAM), command=command)
+    # the figure shows both families, the one not rerun from its JSON
+    rows = [r for name in ('collapse_lubrication', 'collapse_references')
+            for r in (read_result(name) or {}).get('rows', [])]
     plot(rows, openfoam)
 
 

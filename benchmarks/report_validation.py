@@ -406,10 +406,12 @@ def collapse_dx_dt(out):
 
 
 def collapse_references(out):
-    d = section(out, 'collapse_references',
-                'Collapse against references it was not tuned to',
-                'collapse_references.py')
-    if not d:
+    # two JSONs, so that either family can be rerun alone
+    out.append('## Collapse against references it was not tuned to\n')
+    lubd = read_result('collapse_lubrication')
+    d = read_result('collapse_references')
+    if not (lubd or d):
+        out.append(STALE % 'python benchmarks/collapse_references.py')
         return
     out.append('`python benchmarks/collapse_references.py`. **Shallow '
                'viscous collapses against lubrication theory**: three '
@@ -420,14 +422,14 @@ def collapse_references(out):
                'three dx. "rest" is the rest position of the stop rule; '
                '"shape" the RMS of the final surface against sqrt(2 B (x_f '
                '- x)) over h_N(0).\n')
-    lub = [r for r in d['rows'] if r['family'] == 'lubrication']
+    lub = lubd['rows'] if lubd else []
     if lub:
         out.append('| set | tau_y, eta_p, rho0 | column a x b [m] | Re | h_N(0)/'
                    'x_N | dx [mm] | h_N(0)/dx | particles | rest / x_N - 1 | '
                    'band [mm] | shape | at rest at [s] | steps | time loop [s] |')
         out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
     for r in lub:
-        p = d['lubrication_sets'][r['set']]
+        p = lubd['lubrication_sets'][r['set']]
         if r['returncode'] != 0:
             out.append('| %s | | | | | %.3g | | | failed: %s | | | | | |'
                        % (r['set'], 1000 * r['dx'], r['error']))
@@ -446,10 +448,14 @@ def collapse_references(out):
                                                     if r['stopped'] else None),
                        r['steps'], r['run_time']))
     if not lub:
-        out.append('(Not in this JSON: it was made with `--only openfoam`.)'
-                   '\n')
+        out.append('(Not run yet: `python benchmarks/collapse_references.py '
+                   '--only lubrication`.)\n')
+    else:
+        out.append('')
+        out.append(prov(lubd, 'python benchmarks/collapse_references.py')
+                   + '\n')
     text = []
-    for name in d['lubrication_sets']:
+    for name in (lubd or {}).get('lubrication_sets', ()):
         rs = sorted((r for r in lub if r['set'] == name and
                      r.get('rest_error') is not None), key=lambda r: -r['dx'])
         if len(rs) == 3:
@@ -461,7 +467,11 @@ def collapse_references(out):
                 if p is not None else ' (the three rest positions are not '
                 'monotone in dx: no order)'))
     if text:
-        out.append('\n' + '; '.join(text) + '.\n')
+        out.append('; '.join(text) + '.\n')
+    if not d:
+        out.append(STALE % 'python benchmarks/collapse_references.py '
+                   '--only openfoam')
+        return
     out.append('**Where inertia matters: OpenFOAM interFoam** '
                '(benchmarks/reference/openfoam_collapse: Herschel-Bulkley n '
                '= 1, no-slip back wall, rho 2000, tau_y 100 Pa; case A eta_p '
