@@ -14,7 +14,7 @@ volume is ``V_j = m_j / rho_j``. Solid (``boundary`` and ``wall``) arrays hold
 their no-slip *ghost* velocity in ``u, v, w``; the walls themselves are at
 rest.
 """
-from math import fabs, sqrt  # noqa: F401 (compiled code uses libc's)
+from math import acos, cos, fabs, sqrt  # noqa: F401 (compiled: libc's)
 
 from compyle.api import declare
 from pysph.sph.equation import Equation
@@ -857,16 +857,29 @@ class PressureGradient(Equation):
     exact for a linear pressure even where the support is cut. Both sums
     are taken in the same neighbour loop (the sum of :math:`M_i^{-1}` goes
     to ``gcm``, stride 9); only the leading ``dim`` x ``dim`` block of
-    :math:`M_i^{-1}` is inverted (the rest is the identity), and a
-    particle with too few neighbours for an invertible block keeps the
-    uncorrected sum.
+    :math:`M_i^{-1}` is inverted (the rest is the identity).
+
+    :math:`M_i^{-1} = L_i` is symmetric (a radial kernel's gradient lies
+    along :math:`\mathbf{x}_{ij}`), and where the support is one-sided in
+    some direction -- a filament one particle wide, a particle ahead of the
+    front -- its eigenvalue in that direction goes to zero and the inverse
+    multiplies the sum's noise without bound. With ``floor`` > 0 an
+    eigenvalue below ``floor`` is raised to it (:math:`L_i = V \Lambda
+    V^T`, :math:`M_i = V \max(\Lambda, \lambda_c)^{-1} V^T`): directions
+    supported at least as well as that keep the exact correction, the
+    others are amplified at most ``1 / floor`` times. The scheme's floor
+    is the smallest eigenvalue of :math:`L` at a right-angle corner of the
+    initial lattice (docs/theory.md, S6b). With ``floor`` = 0 a block whose
+    determinant is below 1e-6 keeps the uncorrected sum.
 
     Sets ``au, av, aw`` to :math:`-(\nabla p/\rho)_i`.
     """
 
-    def __init__(self, dest, sources, surface_correction=0, dim=3):
+    def __init__(self, dest, sources, surface_correction=0, dim=3,
+                 floor=0.0):
         self.surface_correction = surface_correction
         self.dim = dim
+        self.floor = floor
         super().__init__(dest, sources)
 
     def initialize(self, d_idx, d_au, d_av, d_aw, d_gcm):
@@ -896,9 +909,11 @@ class PressureGradient(Equation):
         d_aw[d_idx] += fac * DWIJ[2]
 
     def post_loop(self, d_idx, d_au, d_av, d_aw, d_surf, d_gcm):
-        a, b = declare('int', 2)
+        a, b, k, sweep, p, q, ok = declare('int', 7)
         m = declare('matrix(9)')
         inv = declare('matrix(9)')
+        sym = declare('matrix(9)')
+        vec = declare('matrix(9)')
         g = declare('matrix(3)')
         if self.surface_correction == 1 and d_surf[d_idx] > 0.5:
             for a in range(3):
@@ -910,8 +925,73 @@ class PressureGradient(Equation):
             det = (m[0] * (m[4] * m[8] - m[5] * m[7]) -
                    m[1] * (m[3] * m[8] - m[5] * m[6]) +
                    m[2] * (m[3] * m[7] - m[4] * m[6]))
-            # too few neighbours to correct: keep the uncorrected sum
-            if fabs(det) >= 1e-6:
+            ok = 0
+            lo = 1.0
+            if self.floor > 0.0:
+                # smallest eigenvalue of the symmetric part, in closed form
+                s01 = 0.5 * (m[1] + m[3])
+                s02 = 0.5 * (m[2] + m[6])
+                s12 = 0.5 * (m[5] + m[7])
+                off = s01 * s01 + s02 * s02 + s12 * s12
+                tr = (m[0] + m[4] + m[8]) / 3.0
+                if off == 0.0:
+                    lo = min(m[0], min(m[4], m[8]))
+                else:
+                    b0 = m[0] - tr
+                    b4 = m[4] - tr
+                    b8 = m[8] - tr
+                    pp = sqrt((b0 * b0 + b4 * b4 + b8 * b8 + 2.0 * off) / 6.0)
+                    r = (b0 * (b4 * b8 - s12 * s12) -
+                         s01 * (s01 * b8 - s12 * s02) +
+                         s02 * (s01 * s12 - b4 * s02)) / (2.0 * pp * pp * pp)
+                    r = max(-1.0, min(1.0, r))
+                    lo = tr + 2.0 * pp * cos(acos(r) / 3.0 +
+                                             2.0943951023931957)
+            if self.floor > 0.0 and lo < self.floor:
+                # L = V diag(lambda) V^T by Jacobi rotations, then the
+                # inverse with each eigenvalue raised to the floor
+                for a in range(9):
+                    sym[a] = 0.5 * (m[a] + m[3 * (a % 3) + a // 3])
+                    vec[a] = 1.0 if a % 4 == 0 else 0.0
+                for sweep in range(16):
+                    for k in range(3):
+                        p = 0 if k < 2 else 1
+                        q = 1 if k == 0 else 2
+                        apq = sym[3 * p + q]
+                        if fabs(apq) <= 1e-15 * (fabs(sym[4 * p]) +
+                                                 fabs(sym[4 * q])):
+                            continue
+                        theta = (sym[4 * q] - sym[4 * p]) / (2.0 * apq)
+                        t = 1.0 / (fabs(theta) + sqrt(theta * theta + 1.0))
+                        if theta < 0.0:
+                            t = -t
+                        c = 1.0 / sqrt(t * t + 1.0)
+                        sn = t * c
+                        for a in range(3):
+                            x1 = sym[3 * a + p]
+                            x2 = sym[3 * a + q]
+                            sym[3 * a + p] = c * x1 - sn * x2
+                            sym[3 * a + q] = sn * x1 + c * x2
+                        for a in range(3):
+                            x1 = sym[3 * p + a]
+                            x2 = sym[3 * q + a]
+                            sym[3 * p + a] = c * x1 - sn * x2
+                            sym[3 * q + a] = sn * x1 + c * x2
+                        for a in range(3):
+                            x1 = vec[3 * a + p]
+                            x2 = vec[3 * a + q]
+                            vec[3 * a + p] = c * x1 - sn * x2
+                            vec[3 * a + q] = sn * x1 + c * x2
+                for a in range(3):
+                    for b in range(3):
+                        inv[3 * a + b] = 0.0
+                        for k in range(3):
+                            inv[3 * a + b] += vec[3 * a + k] * vec[
+                                3 * b + k] / max(sym[4 * k], self.floor)
+                ok = 1
+            elif fabs(det) >= 1e-6:
+                # (with no floor: too few neighbours to correct below this,
+                # and the uncorrected sum is kept)
                 inv[0] = (m[4] * m[8] - m[5] * m[7]) / det
                 inv[1] = (m[2] * m[7] - m[1] * m[8]) / det
                 inv[2] = (m[1] * m[5] - m[2] * m[4]) / det
@@ -921,6 +1001,8 @@ class PressureGradient(Equation):
                 inv[6] = (m[3] * m[7] - m[4] * m[6]) / det
                 inv[7] = (m[1] * m[6] - m[0] * m[7]) / det
                 inv[8] = (m[0] * m[4] - m[1] * m[3]) / det
+                ok = 1
+            if ok == 1:
                 g[0] = d_au[d_idx]
                 g[1] = d_av[d_idx]
                 g[2] = d_aw[d_idx]

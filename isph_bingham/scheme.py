@@ -124,6 +124,13 @@ PARAMETERS = {
     'surface_correction': (bool, True, '-',
                            'kernel-corrected pressure gradient on free-'
                            'surface particles (symmetric elsewhere)', None),
+    'correction_floor': (float, -1.0, '-',
+                         'smallest eigenvalue of the corrected gradient\'s '
+                         'matrix L = sum_j V_j x_ji (x) grad W_ij used in its '
+                         'inverse, smaller ones raised to it (negative: that '
+                         'of a right-angle corner of the initial lattice, '
+                         'docs/theory.md S6b; 0: none, L inverted as it is)',
+                         (-1, 1, False)),
     'shift': (float, 0.0, '-',
               'particle shifting coefficient A (0: off), dr = -A h |u| dt '
               'grad C', (0, None, False)),
@@ -352,6 +359,7 @@ class ISPHBinghamScheme(Scheme):
         out.update(regularisation=self.regularisation())
         if self.surface_test == 'cut':
             out.update(surface_cut=self.surface_cut_thresholds())
+        out.update(correction_floor_used=self.correction_floor_used())
         out.update(dim=self.dim, h=self.h, eta_max=self.eta_max,
                    viscous_dt_limit=self.viscous_dt_limit(),
                    body_force_dt_limit=self.body_force_dt_limit(),
@@ -478,6 +486,7 @@ class ISPHBinghamScheme(Scheme):
         ppe = [Group(name='ppe_rows', equations=rows)]
 
         correct = []
+        floor = self.correction_floor_used()
         if self.walls:
             # a wall's boundary sources: eq.WetWallSources, after its fluid
             # ones
@@ -491,7 +500,8 @@ class ISPHBinghamScheme(Scheme):
         correct.append(Group(name='pressure_gradient', equations=[
             eq.PressureGradient(dest=f, sources=everything,
                                 surface_correction=int(
-                                    self.surface_correction), dim=self.dim)
+                                    self.surface_correction), dim=self.dim,
+                                floor=floor)
             for f in self.fluids]))
         return MultiStageEquations([viscous, ppe, correct])
 
@@ -505,24 +515,59 @@ class ISPHBinghamScheme(Scheme):
         """
         return self._lattice_sum(kernel)
 
+    def _lattice_offsets(self, kernel):
+        """The square (cubic) lattice points x_j - x_i of spacing dx, a
+        box two supports wide around x_i, as tuples (dim components)."""
+        k = int(np.ceil(kernel.radius_scale * self.hdx)) + 1
+        r1 = np.arange(-k, k + 1) * self.dx
+        grids = np.meshgrid(*([r1] * self.dim), indexing='ij')
+        return zip(*[gr.ravel() for gr in grids])
+
     def _lattice_sum(self, kernel=None, top_only=False):
         """The sum of W over the square (cubic) lattice points x_j - x_i
         within the support, or (``top_only``) over those not above x_i in
         the last axis: a particle of the top row under a flat surface."""
         from pysph.base.kernels import CubicSpline
         kernel = kernel or CubicSpline(dim=self.dim)
-        h = self.h
-        k = int(np.ceil(kernel.radius_scale * self.hdx)) + 1
-        r1 = np.arange(-k, k + 1) * self.dx
-        grids = np.meshgrid(*([r1] * self.dim), indexing='ij')
         total = 0.0
-        for pt in zip(*[gr.ravel() for gr in grids]):
+        for pt in self._lattice_offsets(kernel):
             if top_only and pt[-1] > 0.0:
                 continue
             xij = list(pt) + [0.0] * (3 - self.dim)
             rij = float(np.sqrt(sum(c * c for c in xij)))
-            total += kernel.kernel(xij, rij, h)
+            total += kernel.kernel(xij, rij, self.h)
         return total
+
+    def lattice_corner_floor(self, kernel=None):
+        """The smallest eigenvalue of L = sum_j V_j (x_j - x_i) (x)
+        grad_i W_ij (the matrix the corrected pressure gradient inverts,
+        eq.PressureGradient) at a right-angle corner (2D) or vertex (3D)
+        of the initial lattice: the particle whose lattice neighbours are
+        those with no coordinate above its own."""
+        from pysph.base.kernels import CubicSpline
+        kernel = kernel or CubicSpline(dim=self.dim)
+        L = np.zeros((self.dim, self.dim))
+        grad = np.zeros(3)
+        for pt in self._lattice_offsets(kernel):
+            if max(pt) > 0.0:
+                continue
+            xij = [-c for c in pt] + [0.0] * (3 - self.dim)   # x_i - x_j
+            rij = float(np.sqrt(sum(c * c for c in xij)))
+            if rij == 0.0:
+                continue
+            kernel.gradient(xij, rij, self.h, grad)
+            L -= self.dx ** self.dim * np.outer(xij[:self.dim],
+                                                grad[:self.dim])
+        return float(np.linalg.eigvalsh(0.5 * (L + L.T))[0])
+
+    def correction_floor_used(self):
+        """The floor of eq.PressureGradient's eigenvalues: the option's, or
+        (negative) :meth:`lattice_corner_floor`; 0 without the correction."""
+        if not self.surface_correction:
+            return 0.0
+        if self.correction_floor < 0:
+            return self.lattice_corner_floor()
+        return float(self.correction_floor)
 
     def surface_cut_thresholds(self, kernel=None, points=201):
         """The two numbers of the ``cut`` free-surface test, from the

@@ -64,8 +64,8 @@ def test_l_flow_start_is_clean_and_led_by_the_lower_layer(tmp_path):
 def test_l_flow_comes_to_rest_short_of_the_end_wall(tmp_path):
     # the defaults (implicit step, regularisation from the scene's depth,
     # adaptive dt, until the front rests) at dx = 12.5 mm and tau_y = 300
-    # Pa, a concrete that stops in the channel. Measured: at rest at 440
-    # mm (band 439.6-443.7 mm) at t = 14.6 s, 7301 steps; the 2D arrested
+    # Pa, a concrete that stops in the channel. Measured: at rest at 438
+    # mm (band 437.6-442.9 mm) at t = 16.4 s, 8201 steps; the 2D arrested
     # estimate is 496 mm. With --no-viscous-pressure it creeps on to 30 s
     run_example('l_flow', tmp_path, '--dx', 0.0125, '--tau-y', 300,
                 '--no-vtk', '--pfreq', 100000)
@@ -80,7 +80,9 @@ def test_l_flow_comes_to_rest_short_of_the_end_wall(tmp_path):
     assert r['t_final'] < 29.0 and r['arrest_law'] != 'creeping'
     lo, hi = r['l_flow_final_band']
     assert lo == r['l_flow_last'] and lo <= r['l_flow_final'] <= hi
-    assert hi - lo <= 0.01 * r['l_flow_final']
+    # the stop rule's tolerance is relative to the front's position (the
+    # L-flow value plus the hopper's width)
+    assert hi - lo <= 0.01 * r['front_tracker']['arrest']['final']
     assert 0.8 * r['lubrication_l_flow'] < r['l_flow_final'] < \
         r['lubrication_l_flow']
 

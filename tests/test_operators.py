@@ -129,6 +129,62 @@ def test_corrected_gradient_is_exact_for_linear_field_at_cut_support(block):
     assert np.allclose(pa.au, -50.0 / RHO, rtol=1e-9)
 
 
+def test_corrected_gradient_with_the_lattice_floor_stays_exact_on_it():
+    """The scheme's floor of the correction's eigenvalues is that of the
+    lattice's own right-angle corner: on the block, corners included, the
+    corrected gradient of a linear field stays exact with it."""
+    scheme = ISPHBinghamScheme(['fluid'], [], [], dim=2, dx=DX, hdx=HDX,
+                               rho0=RHO)
+    floor = scheme.correction_floor_used()
+    assert 0.25 < floor < 0.35
+    x, y = lattice([0.0, 0.0], [N * DX, N * DX], DX)
+    pa = make_array('fluid', [x, y], DX, RHO, HDX, 2)
+    scheme.setup_properties([pa])
+    g, H = 9.81, 3.0
+    pa.p[:] = RHO * g * (H - pa.y) + 50.0 * pa.x
+    pa.surf[:] = 1.0
+    SPHEvaluator([pa], [Group(name='t_gradp_floor', equations=[
+        eq.PressureGradient('fluid', ['fluid'], surface_correction=1, dim=2,
+                            floor=floor)])],
+        dim=2, kernel=CubicSpline(dim=2)).evaluate(0.0, 1e-3)
+    assert np.allclose(pa.av, g, rtol=1e-9)
+    assert np.allclose(pa.au, -50.0 / RHO, rtol=1e-9)
+
+
+@pytest.mark.parametrize('floor', [None, 0.0])
+def test_corrected_gradient_of_a_filament_is_bounded_by_the_floor(floor):
+    """A filament one particle wide (a column whose particles sit dx / 200
+    left and right of its axis, in turn), all on the surface, in a
+    hydrostatic pressure (linear: the correction gets it exactly) plus 1 %
+    of rho g dx, in turn up and down the column, where the exact lateral
+    acceleration is zero. L's lateral eigenvalue is nearly zero, so its plain inverse
+    (floor 0) multiplies the lateral part of that departure into
+    accelerations above g; with the scheme's floor they stay a small
+    fraction of g, and the supported, vertical direction keeps its
+    correction."""
+    scheme = ISPHBinghamScheme(['fluid'], [], [], dim=2, dx=DX, hdx=HDX,
+                               rho0=RHO)
+    floor = scheme.correction_floor_used() if floor is None else floor
+    k = np.arange(16)
+    x = DX * 0.005 * (-1.0) ** k
+    y = DX * (k + 0.5)
+    pa = make_array('fluid', [x, y], DX, RHO, HDX, 2)
+    scheme.setup_properties([pa])
+    g, H = 9.81, 2.0
+    pa.p[:] = RHO * g * (H - pa.y) + 0.01 * RHO * g * DX * (-1.0) ** k
+    pa.surf[:] = 1.0
+    SPHEvaluator([pa], [Group(name='t_gradp_filament', equations=[
+        eq.PressureGradient('fluid', ['fluid'], surface_correction=1, dim=2,
+                            floor=floor)])],
+        dim=2, kernel=CubicSpline(dim=2)).evaluate(0.0, 1e-3)
+    middle = (k > 2) & (k < 13)          # a full support along the column
+    if floor > 0:
+        assert np.abs(pa.au).max() < 0.05 * g
+        assert np.allclose(pa.av[middle], g, rtol=0.01)
+    else:
+        assert np.abs(pa.au).max() > g
+
+
 def test_stress_divergence_of_couette_field_vanishes(block):
     pa, inner = block['pa'], block['inner']
     pa.u[:] = 1.5 * pa.y
