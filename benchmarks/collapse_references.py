@@ -6,14 +6,21 @@ interFoam where inertia matters.
 
 Lubrication (`isph-bingham run bingham_collapse`, symmetric back wall, as
 the theory has it): three materials and columns picked by the theory's
-own conditions alone -- a viscous slump (Re = rho U H / eta_p < 1 with the
+own conditions -- a viscous slump (Re = rho U H / eta_p < 1 with the
 gravity-current speed U = rho g H^2 / (3 eta_p)) that ends shallow
-(h_N(0) / x_N < 0.1) -- with concrete-like rho (2000-2500 kg/m^3), each at
-about dx = h_N(0) / 4, / 6 and / 9 (h_N(0) = sqrt(2 B x_N), the arrested
-height at the wall; rounded so that the particles fill the column
-exactly), run to rest. Compared: the rest position (runout_final)
-with x_N, and the RMS of the final surface against the arrested profile
-for the computed front, over h_N(0).
+(h_N(0) / x_N < 0.1) -- with concrete-like rho (2000-2500 kg/m^3), and one
+of cost: that it comes to rest within the run. A viscous current of
+thickness h_N spreads to x_N in about t_N = 3 eta_p x_N^2 / (2 rho g h_N^3);
+with h_N(0) / x_N just under 0.1 that is about 7.5 eta_p / tau_y, so the
+materials have eta_p / tau_y of 1.5-2 s, the columns are 30 mm high (Re <
+1) and as wide as makes h_N(0) / x_N just under 0.1 (to 10 mm). Each runs
+at about dx = h_N(0) / 4, / 6 and / 9 (h_N(0) = sqrt(2 B x_N), the
+arrested height at the wall; rounded so that the particles fill the
+column exactly), to rest. Compared: the rest position (runout_final) with
+x_N, and the RMS of the final surface against the arrested profile for the
+computed front, over h_N(0). (Taller columns of more viscous materials,
+eta_p / tau_y of 7-15 s, were still spreading at 60 s, 12-26 % short of
+x_N.)
 
 OpenFOAM (benchmarks/reference/openfoam_collapse: interFoam,
 Herschel-Bulkley n = 1, no-slip back wall): its case A (tau_y 100 Pa,
@@ -42,13 +49,13 @@ from isph_bingham.exact import lubrication_profile, lubrication_runout
 G = scene('bingham_collapse').g
 # name: tau_y [Pa], eta_p [Pa s], rho0 [kg/m^3], half-width a, height b [m]
 LUBRICATION = {
-    'L1': (20.0, 200.0, 2000.0, 0.05, 0.08),
-    'L2': (10.0, 150.0, 2300.0, 0.04, 0.06),
-    'L3': (30.0, 200.0, 2500.0, 0.06, 0.09),
+    'L1': (20.0, 40.0, 2000.0, 0.10, 0.03),
+    'L2': (30.0, 50.0, 2300.0, 0.16, 0.03),
+    'L3': (20.0, 30.0, 2400.0, 0.07, 0.03),
 }
 #: a length that divides both a and b of each set: dx is a whole fraction
 #: of it, so that the particles fill the column's area exactly
-UNIT = {'L1': 0.01, 'L2': 0.02, 'L3': 0.03}
+UNIT = {'L1': 0.01, 'L2': 0.01, 'L3': 0.01}
 DIVISIONS = (4, 6, 9)
 OPENFOAM = {
     'A': dict(tau_y=100.0, eta_p=2.0, rho0=2000.0, a=0.1, b=0.2, tf=4.0),
@@ -66,7 +73,8 @@ def lubrication_scales(tau_y, eta_p, rho, a, b):
     xN = lubrication_runout(a * b, tau_y, rho, G)
     h0 = float(lubrication_profile(0.0, xN, tau_y, rho, G))
     U = rho * G * b ** 2 / (3 * eta_p)
-    return dict(x_N=xN, h_N0=h0, Re=rho * U * b / eta_p, aspect=h0 / xN)
+    return dict(x_N=xN, h_N0=h0, Re=rho * U * b / eta_p, aspect=h0 / xN,
+                t_N=3 * eta_p * xN ** 2 / (2 * rho * G * h0 ** 3))
 
 
 def base(tau_y, eta_p, rho, a, b):
@@ -122,7 +130,8 @@ def summarise(meta, args, r, p):
                x_N=r['runout_exact'], shape_rms=r['shape_rms'],
                height_at_wall=r['height_at_wall'],
                height_at_wall_exact=r['height_at_wall_exact'],
-               n_fluid=r.get('n_fluid'), time=list(t), front=list(z))
+               n_fluid=r.get('particles', {}).get('fluid'), time=list(t),
+               front=list(z))
     rest = r['runout_final'] if r['stopped'] and r['runout_final'] else None
     row['runout_rest'] = rest
     row['rest_error'] = rest / r['runout_exact'] - 1 if rest else None

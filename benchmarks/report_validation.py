@@ -416,29 +416,34 @@ def collapse_references(out):
     out.append('`python benchmarks/collapse_references.py`. **Shallow '
                'viscous collapses against lubrication theory**: three '
                'materials and columns picked by the theory\'s conditions '
-               'alone (Re = rho U H / eta_p < 1 with U = rho g H^2 / (3 '
-               'eta_p); arrested height over runout h_N(0) / x_N < 0.1), the '
-               'scene\'s defaults (symmetric back wall), each run to rest at '
-               'three dx. "rest" is the rest position of the stop rule; '
-               '"shape" the RMS of the final surface against sqrt(2 B (x_f '
-               '- x)) over h_N(0).\n')
+               '(Re = rho U H / eta_p < 1 with U = rho g H^2 / (3 eta_p); '
+               'arrested height over runout h_N(0) / x_N < 0.1) and by one of '
+               'cost, that they come to rest within the run (t_N = 3 eta_p '
+               'x_N^2 / (2 rho g h_N(0)^3), the time a viscous current of the '
+               'arrested thickness takes to spread to x_N, of some seconds: '
+               'the script\'s docstring), the scene\'s defaults (symmetric '
+               'back wall), each run to rest at three dx. "rest" is the rest '
+               'position of the stop rule; "shape" the RMS of the final '
+               'surface against sqrt(2 B (x_f - x)) over h_N(0).\n')
     lub = lubd['rows'] if lubd else []
     if lub:
         out.append('| set | tau_y, eta_p, rho0 | column a x b [m] | Re | h_N(0)/'
-                   'x_N | dx [mm] | h_N(0)/dx | particles | rest / x_N - 1 | '
-                   'band [mm] | shape | at rest at [s] | steps | time loop [s] |')
-        out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+                   'x_N | t_N [s] | dx [mm] | h_N(0)/dx | particles | rest / '
+                   'x_N - 1 | band [mm] | shape | at rest at [s] | steps | '
+                   'time loop [s] |')
+        out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|'
+                   '---|')
     for r in lub:
         p = lubd['lubrication_sets'][r['set']]
         if r['returncode'] != 0:
-            out.append('| %s | | | | | %.3g | | | failed: %s | | | | | |'
+            out.append('| %s | | | | | | %.3g | | | failed: %s | | | | | |'
                        % (r['set'], 1000 * r['dx'], r['error']))
             continue
         band = r['runout_band']
         out.append('| %s | %g Pa, %g Pa s, %g | %g x %g | %.2f | %.3f | '
-                   '%.3g | %.1f | %s | %s | %s | %s | %s | %d | %.0f |' % (
-                       r['set'], p['tau_y'], p['eta_p'], p['rho0'], p['a'],
-                       p['b'], r['Re'], r['aspect'], 1000 * r['dx'],
+                   '%.3g | %.3g | %.1f | %s | %s | %s | %s | %s | %d | %.0f |'
+                   % (r['set'], p['tau_y'], p['eta_p'], p['rho0'], p['a'],
+                       p['b'], r['Re'], r['aspect'], r['t_N'], 1000 * r['dx'],
                        r['h_N0'] / r['dx'], r.get('n_fluid') or '-',
                        pct(r['rest_error']) if r['rest_error'] is not None
                        else 'moving at %.3g s' % r['t_final'],
