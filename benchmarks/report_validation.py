@@ -428,24 +428,26 @@ def collapse_references(out):
     lub = lubd['rows'] if lubd else []
     if lub:
         out.append('| set | tau_y, eta_p, rho0 | column a x b [m] | Re | h_N(0)/'
-                   'x_N | t_N [s] | dx [mm] | h_N(0)/dx | particles | rest / '
-                   'x_N - 1 | band [mm] | shape | at rest at [s] | steps | '
-                   'time loop [s] |')
+                   'x_N | t_N [s] | dx [mm] | h_N(0)/dx | particles | front at '
+                   'the end / x_N - 1 | rest / x_N - 1 | band [mm] | shape | '
+                   'at rest at [s] | steps | time loop [s] |')
         out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|'
-                   '---|')
+                   '---|---|')
     for r in lub:
         p = lubd['lubrication_sets'][r['set']]
         if r['returncode'] != 0:
-            out.append('| %s | | | | | | %.3g | | | failed: %s | | | | | |'
+            out.append('| %s | | | | | | %.3g | | | | failed: %s | | | | | |'
                        % (r['set'], 1000 * r['dx'], r['error']))
             continue
         band = r['runout_band']
         out.append('| %s | %g Pa, %g Pa s, %g | %g x %g | %.2f | %.3f | '
-                   '%.3g | %.3g | %.1f | %s | %s | %s | %s | %s | %d | %.0f |'
+                   '%.3g | %.3g | %.1f | %s | %s | %s | %s | %s | %s | %d | '
+                   '%.0f |'
                    % (r['set'], p['tau_y'], p['eta_p'], p['rho0'], p['a'],
                        p['b'], r['Re'], r['aspect'], r['t_N'], 1000 * r['dx'],
                        r['h_N0'] / r['dx'], r.get('n_fluid') or '-',
-                       pct(r['rest_error']) if r['rest_error'] is not None
+                       pct(r['runout_last'] / r['x_N'] - 1, 1),
+                       pct(r['rest_error'], 1) if r['rest_error'] is not None
                        else 'moving at %.3g s' % r['t_final'],
                        '%.1f-%.1f' % (1000 * band[0], 1000 * band[1])
                        if band and r['stopped'] else '-',
@@ -906,6 +908,59 @@ SMALL_DT_VARIANTS = (
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
 )
+
+
+def step_increments(out):
+    d = section(out, 'step_increments',
+                'L-flow: the strain rate one step adds',
+                'step_increments.py')
+    if not d:
+        return
+    out.append('`python benchmarks/step_increments.py`: the default L-flow at '
+               'each dt from t = %g to %g s, and at dt = %g s with other '
+               'yield stresses and a coarser dx. At about 40 steps of that '
+               'window: the strain rate sqrt(2 D:D) of the velocities at the '
+               'step\'s start u^n (what eta_eff is taken from), of what the '
+               'implicit viscous solve adds (w - u^n), of what the projection '
+               'adds (u^{n+1} - w: dt times the change of the pressure '
+               'acceleration) and of the whole step, D from a least-squares '
+               'velocity gradient over the fluid within 2h (not the '
+               'scheme\'s operator); medians over the particles, in 1/s (10 '
+               'and 90 %% in the JSON). "scale" is dt tau_y / (rho0 h^2).\n'
+               % (d['t0'], d['t0'] + d['window'],
+                  [r for r in d['rows'] if r['options']][0]['dt']))
+    out.append('| dt [s] | options | u^n | viscous solve adds | projection '
+               'adds | the whole step adds | scale [1/s] | projection / '
+               'scale |')
+    out.append('|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %g | %s | %.3g | %.3g | %.3g | %.3g | %.3g | %.2f |' % (
+            r['dt'], '`%s`' % r['options'] if r['options'] else 'default',
+            r['u^n']['p50'], r['viscous increment']['p50'],
+            r['projection increment']['p50'], r['step']['p50'], r['scale'],
+            r['ratio']))
+    sl = d['slopes_p50']
+    sweep = [r for r in d['rows'] if not r['options']]
+    big = max(sweep, key=lambda r: r['dt'])
+    ratios = [r['ratio'] for r in d['rows']]
+    out.append('\nOver the dt sweep the median strain rate of what the '
+               'projection adds goes as dt^%.2f, that of what the viscous '
+               'solve adds as dt^%.2f, and that of u^n itself as dt^%.2f. At '
+               'dt = %g s a single step\'s projection adds a median strain '
+               'rate of %.3g 1/s to a flow whose own is %.3g 1/s. Over every '
+               'run here, with tau_y and h varied too, the projection\'s '
+               'median over dt tau_y / (rho0 h^2) lies between %.2f and '
+               '%.2f.\n' % (sl['projection increment'],
+                             sl['viscous increment'], sl['u^n'], big['dt'],
+                             big['projection increment']['p50'],
+                             big['u^n']['p50'], min(ratios), max(ratios)))
+    out.append('Below gamma_c = %.2g 1/s (the default regularisation), where a '
+               'plug could form, the projection\'s median would fall only at '
+               'dt = %.2g s (from the smallest dt run, linearly).\n' % (
+                   sweep[-1]['gamma_c'], min(sweep, key=lambda r: r['dt'])[
+                       'dt_at_gamma_c']))
+    out.append('![step increments](figures/step_increments.png)\n')
+    out.append(prov(d, 'python benchmarks/step_increments.py') + '\n')
 
 
 def surface_test(out):
@@ -1923,7 +1978,7 @@ def build():
                  poiseuille_operators, collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, small_dt,
-                 surface_test, openfoam_lflow, outer,
+                 step_increments, surface_test, openfoam_lflow, outer,
                  tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):
