@@ -461,6 +461,30 @@ def collapse_references(out):
         out.append('')
         out.append(prov(lubd, 'python benchmarks/collapse_references.py')
                    + '\n')
+    finest = []
+    for name in (lubd or {}).get('lubrication_sets', ()):
+        rs = sorted((r for r in lub if r['set'] == name and
+                     r['returncode'] == 0), key=lambda r: -r['dx'])
+        if not rs:
+            continue
+        f = rs[-1]
+        t, z = np.array(f['time']), np.array(f['front'])
+        late = t >= t[-1] - 5.0
+        speed = (z[-1] - z[late][0]) / max(t[-1] - t[late][0], 1e-12)
+        order = three_point_order([r['dx'] for r in rs],
+                                  [r['runout_last'] for r in rs]) \
+            if len(rs) == 3 else None
+        finest.append('%s %s (%s, %s; %s)' % (
+            name, pct(f['runout_last'] / f['x_N'] - 1, 1),
+            'at rest' if f['stopped'] else 'moving at %.2g mm/s over its '
+            'last 5 s' % (1000 * speed),
+            'h_N(0)/dx = %.1f' % (f['h_N0'] / f['dx']),
+            'the last positions of the three dx converging at order %.2f'
+            % order if order is not None else 'no power law of dx, of order '
+            '0.1 to 8, through the last positions of the three dx'))
+    if finest:
+        out.append('At the finest dx the fronts end at ' + '; '.join(finest)
+                   + ' of x_N.\n')
     text = []
     for name in (lubd or {}).get('lubrication_sets', ()):
         rs = sorted((r for r in lub if r['set'] == name and
