@@ -185,6 +185,32 @@ def test_corrected_gradient_of_a_filament_is_bounded_by_the_floor(floor):
         assert np.abs(pa.au).max() > g
 
 
+@pytest.mark.parametrize('dim', [2, 3])
+def test_floored_inverse_is_the_clipped_eigendecomposition(dim):
+    """PressureGradient.post_loop, run as Python (the source PySPH
+    compiles), against NumPy's eigendecomposition with the eigenvalues
+    raised to the floor: matrices above it, straddling it, and one with a
+    near-zero eigenvalue, in 2D and 3D."""
+    floor = 0.292
+    mats = {2: [[[0.5, 0.1], [0.1, 0.45]], [[0.2, 0.05], [0.05, 0.6]],
+                [[0.00197, -0.0311], [-0.0311, 0.4937]]],
+            3: [[[0.5, 0.1, 0.0], [0.1, 0.45, 0.05], [0.0, 0.05, 0.6]],
+                [[0.29, 0.01, 0.02], [0.01, 0.5, 0.03], [0.02, 0.03, 0.1]],
+                [[1e-5, 0.0, 0.002], [0.0, 0.49, 0.0], [0.002, 0.0, 0.3]]]}
+    g = np.array([0.3, -0.7, 0.2])
+    for L in map(np.array, mats[dim]):
+        lam, V = np.linalg.eigh(L)
+        want = V @ np.diag(1.0 / np.maximum(lam, floor)) @ V.T @ g[:dim]
+        gcm = np.zeros(9)
+        gcm.reshape(3, 3)[:dim, :dim] = L
+        a = [np.array([c]) for c in g]
+        eq.PressureGradient('fluid', ['fluid'], surface_correction=1,
+                            dim=dim, floor=floor).post_loop(
+            0, a[0], a[1], a[2], np.array([1.0]), gcm)
+        got = np.array([c[0] for c in a])
+        assert np.allclose(got[:dim], want, rtol=1e-10, atol=1e-12)
+
+
 def test_stress_divergence_of_couette_field_vanishes(block):
     pa, inner = block['pa'], block['inner']
     pa.u[:] = 1.5 * pa.y
