@@ -950,39 +950,55 @@ def step_increments(out):
                'acceleration) and of the whole step, D from a least-squares '
                'velocity gradient over the fluid within 2h (not the '
                'scheme\'s operator); medians over the particles, in 1/s (10 '
-               'and 90 %% in the JSON). "scale" is dt tau_y / (rho0 h^2).\n'
+               'and 90 %% in the JSON). "scale" is dt tau_y / (rho0 h^2); D = '
+               'dt eta / (rho0 h^2) is the viscous diffusion number of one '
+               'step at eta = eta_p + tau_y / (the median strain rate of '
+               'u^n).\n'
                % (d['t0'], d['t0'] + d['window'],
                   [r for r in d['rows'] if r['options']][0]['dt']))
     out.append('| dt [s] | options | u^n | viscous solve adds | projection '
                'adds | the whole step adds | scale [1/s] | projection / '
-               'scale |')
-    out.append('|---|---|---|---|---|---|---|---|')
+               'scale | D |')
+    out.append('|---|---|---|---|---|---|---|---|---|')
     for r in d['rows']:
-        out.append('| %g | %s | %.3g | %.3g | %.3g | %.3g | %.3g | %.2f |' % (
-            r['dt'], '`%s`' % r['options'] if r['options'] else 'default',
-            r['u^n']['p50'], r['viscous increment']['p50'],
-            r['projection increment']['p50'], r['step']['p50'], r['scale'],
-            r['ratio']))
-    sl = d['slopes_p50']
-    sweep = [r for r in d['rows'] if not r['options']]
-    big = max(sweep, key=lambda r: r['dt'])
-    ratios = [r['ratio'] for r in d['rows']]
-    out.append('\nOver the dt sweep the median strain rate of what the '
-               'projection adds goes as dt^%.2f, that of what the viscous '
-               'solve adds as dt^%.2f, and that of u^n itself as dt^%.2f. At '
-               'dt = %g s a single step\'s projection adds a median strain '
-               'rate of %.3g 1/s to a flow whose own is %.3g 1/s. Over every '
-               'run here, with tau_y and h varied too, the projection\'s '
-               'median over dt tau_y / (rho0 h^2) lies between %.2f and '
-               '%.2f.\n' % (sl['projection increment'],
-                             sl['viscous increment'], sl['u^n'], big['dt'],
-                             big['projection increment']['p50'],
-                             big['u^n']['p50'], min(ratios), max(ratios)))
-    out.append('Below gamma_c = %.2g 1/s (the default regularisation), where a '
-               'plug could form, the projection\'s median would fall only at '
-               'dt = %.2g s (from the smallest dt run, linearly).\n' % (
-                   sweep[-1]['gamma_c'], min(sweep, key=lambda r: r['dt'])[
-                       'dt_at_gamma_c']))
+        out.append('| %g | %s | %.3g | %.3g | %.3g | %.3g | %.3g | %.2g | '
+                   '%.2f |' % (
+                       r['dt'], '`%s`' % r['options'] if r['options']
+                       else 'default', r['u^n']['p50'],
+                       r['viscous increment']['p50'],
+                       r['projection increment']['p50'], r['step']['p50'],
+                       r['scale'], r['ratio'], r['diffusion_number']))
+    sweep = sorted((r for r in d['rows'] if not r['options']),
+                   key=lambda r: -r['dt'])
+    proj = [r['projection increment']['p50'] for r in sweep]
+    dts = [r['dt'] for r in sweep]
+    # the steepest fall between neighbouring dt, and the slope above it
+    local = [np.log(proj[k] / proj[k + 1]) / np.log(dts[k] / dts[k + 1])
+             for k in range(len(sweep) - 1)]
+    k = int(np.argmax(local))
+    above = sweep[:k + 1]
+    big = sweep[0]
+    slope = np.polyfit(np.log(dts[:k + 1]), np.log(proj[:k + 1]), 1)[0] \
+        if k >= 1 else None
+    ratios = [r['ratio'] for r in above] + \
+        [r['ratio'] for r in d['rows'] if r['options']]
+    out.append('\nAt dt = %g s a single step\'s projection adds a median '
+               'strain rate of %.3g 1/s to a flow whose own is %.3g 1/s.%s '
+               'The steepest fall is between dt = %g and %g s: there the '
+               'projection\'s median falls %.0f-fold for a %.2g-fold smaller '
+               'step, and below it the whole step adds %.2g 1/s, %.2g of '
+               'the strain rate of u^n there. Over the runs '
+               'above that fall, with tau_y and h varied too, the '
+               'projection\'s median over dt tau_y / (rho0 h^2) lies between '
+               '%.2f and %.2f.\n' % (
+                   big['dt'], big['projection increment']['p50'],
+                   big['u^n']['p50'],
+                   ' From dt = %g to %g s it goes as dt^%.2f.' % (
+                       dts[0], dts[k], slope) if slope is not None else '',
+                   dts[k], dts[k + 1], proj[k] / proj[k + 1],
+                   dts[k] / dts[k + 1], sweep[k + 1]['step']['p50'],
+                   sweep[k + 1]['step']['p50'] / sweep[k + 1]['u^n']['p50'],
+                   min(ratios), max(ratios)))
     out.append('![step increments](figures/step_increments.png)\n')
     out.append(prov(d, 'python benchmarks/step_increments.py') + '\n')
 

@@ -1,7 +1,8 @@
 """Where the L-flow's strain-rate floor comes from: the strain rate that one
 step's viscous solve and one step's projection each add, against dt.
 
-    python benchmarks/step_increments.py [--dt 2e-3 1e-3 5e-4 2.5e-4 1e-4]
+    python benchmarks/step_increments.py [--dt 2e-3 1e-3 5e-4 2.5e-4 2e-4
+        1.5e-4 1e-4]
         [--t0 2.9] [--window 0.1] [--variant-dt 1e-3]
 
 The default L-flow runs at each dt (`isph-bingham run l_flow --timestep DT
@@ -111,14 +112,15 @@ def one(dt, t0, window, out, extra):
     with open(out, 'w') as f:
         json.dump(dict(dt=dt, every=every, samples=samples,
                        tau_y=par['tau_y'], rho0=par['rho0'], h=par['h'],
-                       dx=par['dx'], gamma_c=par['regularisation'][
-                           'critical_shear_rate']), f)
+                       dx=par['dx'], eta_p=par['eta_p'],
+                       gamma_c=par['regularisation']['critical_shear_rate']),
+                  f)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--dt', type=float, nargs='+',
-                    default=[2e-3, 1e-3, 5e-4, 2.5e-4, 1e-4])
+                    default=[2e-3, 1e-3, 5e-4, 2.5e-4, 2e-4, 1.5e-4, 1e-4])
     ap.add_argument('--t0', type=float, default=2.9)
     ap.add_argument('--window', type=float, default=0.1)
     ap.add_argument('--variant-dt', type=float, default=1e-3)
@@ -158,6 +160,10 @@ def main():
                              for k, name in enumerate(FIELDS)}))
         r = rows[-1]
         r['ratio'] = r['projection increment']['p50'] / scale
+        # the viscous diffusion number of a step at the median strain rate's
+        # viscosity, eta_p + tau_y / sqrt(Pi)
+        eta = d['eta_p'] + d['tau_y'] / r['u^n']['p50']
+        r['diffusion_number'] = dt * eta / (d['rho0'] * d['h'] ** 2)
         # the step at which what the projection adds would fall to gamma_c
         r['dt_at_gamma_c'] = dt * r['gamma_c'] / \
             r['projection increment']['p50']
