@@ -859,9 +859,10 @@ def readme_blocks():
     rows.append('\n(Serial, on the machine and at the commit that '
                 'docs/validation.md names for each run; the first run of a '
                 'new equation set also compiles it.)')
-    cases = (read_result('lflow_convergence') or {}).get('cases') or {}
-    default = (read_result('lflow_convergence') or {}).get('default')
-    lf, pp = cases.get(default), cases.get('paper settings')
+    # the default run and the paper's settings of validation.md's L-flow
+    # section (validation_bingham.py l_flow, l_flow_paper)
+    vb = read_result('validation_bingham') or {}
+    lf, pp = vb.get('l_flow'), vb.get('l_flow_paper')
     text = []
     mj = read_result('main_job')
     if lf:
@@ -880,7 +881,7 @@ def readme_blocks():
         # the main job's own benchmark gives its time loop, when there is one
         text.append('At tau_y = 150 Pa, eta_p = 50 Pa s and dx = %.3g mm it '
                     '%s, %d steps%s%s (docs/validation.md).'
-                    % (1000 * lf['dx'], where,
+                    % (1000 * lf['parameters']['dx'], where,
                        lf['steps'],
                        '' if mj else ' in a %s time loop'
                        % duration(lf.get('run_time')),
