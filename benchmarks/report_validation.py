@@ -999,6 +999,17 @@ def step_increments(out):
                    dts[k] / dts[k + 1], sweep[k + 1]['step']['p50'],
                    sweep[k + 1]['step']['p50'] / sweep[k + 1]['u^n']['p50'],
                    min(ratios), max(ratios)))
+    var = [r for r in d['rows'] if r['options']]
+    if var:
+        base = [r for r in sweep if r['dt'] == var[0]['dt']]
+        out.append('At dt = %g s the projection adds %s%s.\n' % (
+            var[0]['dt'], '; '.join(
+                '%.3g 1/s with `%s` (tau_y %g Pa, h %g mm)' % (
+                    r['projection increment']['p50'], r['options'],
+                    r['tau_y'], 1000 * r['h']) for r in var),
+            ', against %.3g 1/s with the defaults (tau_y %g Pa, h %g mm)' % (
+                base[0]['projection increment']['p50'], base[0]['tau_y'],
+                1000 * base[0]['h']) if base else ''))
     out.append('![step increments](figures/step_increments.png)\n')
     out.append(prov(d, 'python benchmarks/step_increments.py') + '\n')
 

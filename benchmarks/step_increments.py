@@ -18,10 +18,11 @@ fluid:
 - u^{n+1} - u^n, the whole step.
 
 Then, at ``--variant-dt``, the same with the yield stress halved and
-doubled (`--tau-y 75`, `--tau-y 300`) and at a coarser dx (`--dx 0.0125`):
-whether what the projection adds scales as dt tau_y / (rho0 h^2), the
-change of the viscous acceleration that a step's new eta_eff makes, which
-the last step's pressure does not balance (docs/theory.md).
+doubled (`--tau-y 75`, `--tau-y 300`) and at a coarser dx (`--dx 0.0125`),
+each compared with dt tau_y / (rho0 h^2): the strain rate the projection
+would add if the pressure's change between steps were that of a viscous
+stress of tau_y changing by its own size over h. (It is not: what the
+projection adds depends little on tau_y; docs/theory.md.)
 
 D is the symmetric part of a least-squares velocity gradient over the
 fluid neighbours within 2h (weights (1 - r / 2h)^2), an operator
