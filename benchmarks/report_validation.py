@@ -885,6 +885,37 @@ def small_dt(out):
         if v:
             small_dt_variant(out, v, base, name, title, flag, what,
                              conclusion)
+    below = read_result('small_dt_below')
+    if below:
+        small_dt_below(out, below)
+
+
+def small_dt_below(out, d):
+    """The default L-flow at the steps below the one where the projection
+    stops feeding the strain-rate floor (section "L-flow: the strain rate
+    one step adds"): its spread over those dt at each time."""
+    out.append('### Below the step where the projection stops feeding the '
+               'floor\n')
+    dts = [r['dt'] for r in d['l_flow']]
+    out.append('`python benchmarks/small_dt.py --label below`: the default '
+               'L-flow at dt = %s s, all below the steepest fall of what the '
+               'projection adds in "L-flow: the strain rate one step adds".'
+               '\n' % ', '.join('%g' % t for t in dts))
+    small_dt_tables(d, out)
+    text = []
+    for T in d['times']:
+        z = np.array([r['l_flow_at'][str(T)] for r in d['l_flow']])
+        steps = np.diff(z)
+        trend = 'falling at every smaller dt' if (steps < 0).all() else \
+            'rising at every smaller dt' if (steps > 0).all() else \
+            'with no monotone trend'
+        text.append('at %s s %.0f-%.0f mm, a spread of %.1f %% of their mean, '
+                    '%s' % (T, 1000 * z.min(), 1000 * z.max(),
+                            100 * (z.max() - z.min()) / z.mean(), trend))
+    out.append('Over these dt the L-flow value lies ' + '; '.join(text) +
+               '.\n')
+    out.append('![below](figures/small_dt_below.png)\n')
+    out.append(prov(d, 'python benchmarks/small_dt.py --label below') + '\n')
 
 
 #: the small_dt runs repeated with one option added: (result, title, the

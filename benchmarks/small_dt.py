@@ -54,7 +54,14 @@ small_dt_shiftA.json: whether the particles' disorder carries it, and
 
 the same with the free-surface test that keeps dilated interior particles
 interior (docs/theory.md, "Free-surface test") into
-small_dt_surfacecut.json.
+small_dt_surfacecut.json, and
+
+    python benchmarks/small_dt.py --label below --lflow-dt 1.5e-4 1e-4
+        7.5e-5 5e-5 --collapse-dt
+
+the default settings at steps below the one where the projection stops
+feeding the strain-rate floor (benchmarks/step_increments.py) into
+small_dt_below.json.
 """
 import argparse
 import glob
@@ -107,8 +114,12 @@ def main():
                     choices=('laplacian', 'stress'),
                     help='the implicit step\'s --viscous-operator')
     ap.add_argument('--lflow-dt', type=float, nargs='+', default=LFLOW_DT)
-    ap.add_argument('--collapse-dt', type=float, nargs='+',
+    ap.add_argument('--collapse-dt', type=float, nargs='*',
                     default=COLLAPSE_DT)
+    ap.add_argument('--label', default=None,
+                    help='the default settings at the dt given, into '
+                    'small_dt_LABEL.json (a range of dt apart from the '
+                    'default chart)')
     ap.add_argument('--picard', type=int, default=1,
                     help='--viscosity-iterations of every run')
     ap.add_argument('--tau-y', type=float, default=None,
@@ -139,6 +150,8 @@ def main():
     if a.surface_test is not None:
         extra += ['--surface-test', a.surface_test]
         name += '_surface' + a.surface_test
+    if a.label:
+        name += '_' + a.label
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
     largs = [['--timestep', repr(dt), '--tf', '3', '--no-until-stop',
               '--no-vtk', '--pfreq', '1000000'] + extra for dt in a.lflow_dt]
