@@ -17,8 +17,11 @@ import pytest
 pytestmark = pytest.mark.mpi
 
 SCENE = 'isph_bingham.examples.water_dam_break'
-#: a quarter of the default L-flow's dx [m]
-LFLOW_TOL = 0.25 * 0.1 / 12
+#: the default L-flow's dx [m]: the front moves by whole particles
+LFLOW_DX = 0.1 / 12
+#: the first seconds of the L-flow, before tolerance-sized differences grow
+#: (two ranks: the serial front within 3e-9 m to 3 s, 1e-4 m at 5 s)
+LFLOW_EARLY = 3.0
 
 
 def run(out, *args, ranks=2, scene=SCENE):
@@ -125,16 +128,19 @@ def test_a_rank_that_fails_stops_every_rank_in_one_line(tmp_path):
 def test_two_ranks_give_the_serial_l_flow_and_its_arrested_value(
         tmp_path):
     """The default L-flow (Bingham, implicit viscous step) run to rest on
-    two ranks, its viscous system on PETSc too: the front's history is the
-    serial one within a quarter of dx (the front moves by whole particles;
-    measured 1.1e-3 m, as much as two serial runs whose PPE solvers differ
-    at the same tolerance: benchmarks/mpi_agreement.py) at every common
-    step, and so is the arrested value (the rest position from the fit of
-    the late history). When each run stops is left out: the stop rule
-    reads a threshold on a speed decaying to zero, which a tolerance-sized
-    change moves by a second. Without the walls' ghost velocities in the
-    viscous load on ranks the front is 4.6 cm off after 1 s; without the
-    copies' positions sent again after the predictor, 4.1 mm."""
+    two ranks, its viscous system on PETSc too: over the first 3 s the
+    front's history is the serial one within 1e-6 m (measured 3e-9 m);
+    over the whole run, and in the arrested value (the rest position from
+    the fit of the late history), within one dx, the step by which the
+    front moves. The late creep amplifies solver-tolerance differences:
+    two serial runs whose solvers differ within the same tolerance drift
+    3.2 mm apart by rest, two ranks 5.4 mm from the serial run
+    (benchmarks/mpi_agreement.py). When each run stops is left out: the
+    stop rule reads a threshold on a speed decaying to zero, which a
+    tolerance-sized change moves by a second. Without the walls' ghost
+    velocities in the viscous load on ranks the front is 4.6 cm off after
+    1 s; without the copies' positions sent again after the predictor,
+    4.5 mm by 3 s."""
     out = {}
     for ranks in (1, 2):
         out[ranks] = tmp_path / str(ranks)
@@ -145,11 +151,14 @@ def test_two_ranks_give_the_serial_l_flow_and_its_arrested_value(
     n = min(len(a), len(b))
     assert n > 1000
     assert np.abs(a[:n, 0] - b[:n, 0]).max() < 1e-9
-    assert np.abs(a[:n, 1] - b[:n, 1]).max() < LFLOW_TOL
+    early = a[:n, 0] <= LFLOW_EARLY
+    assert early.sum() > 1000
+    assert np.abs(a[:n, 1] - b[:n, 1])[early].max() < 1e-6
+    assert np.abs(a[:n, 1] - b[:n, 1]).max() < LFLOW_DX
     ra, rb = (json.load(open(out[k] / 'results.json')) for k in (1, 2))
     assert rb['viscous']['solver'].startswith('petsc-cg')
     assert ra['stopped'] and rb['stopped']
-    assert abs(ra['l_flow_final'] - rb['l_flow_final']) < LFLOW_TOL
+    assert abs(ra['l_flow_final'] - rb['l_flow_final']) < LFLOW_DX
 
 
 def test_an_l_flow_restarted_on_two_ranks_ends_where_the_run_ends(tmp_path):
