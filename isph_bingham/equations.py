@@ -967,21 +967,21 @@ class PressureGradient(Equation):
                             t = -t
                         c = 1.0 / sqrt(t * t + 1.0)
                         sn = t * c
+                        # L J and V J (columns p, q), then J^T (L J) (rows)
                         for a in range(3):
                             x1 = sym[3 * a + p]
                             x2 = sym[3 * a + q]
                             sym[3 * a + p] = c * x1 - sn * x2
                             sym[3 * a + q] = sn * x1 + c * x2
+                            x1 = vec[3 * a + p]
+                            x2 = vec[3 * a + q]
+                            vec[3 * a + p] = c * x1 - sn * x2
+                            vec[3 * a + q] = sn * x1 + c * x2
                         for a in range(3):
                             x1 = sym[3 * p + a]
                             x2 = sym[3 * q + a]
                             sym[3 * p + a] = c * x1 - sn * x2
                             sym[3 * q + a] = sn * x1 + c * x2
-                        for a in range(3):
-                            x1 = vec[3 * a + p]
-                            x2 = vec[3 * a + q]
-                            vec[3 * a + p] = c * x1 - sn * x2
-                            vec[3 * a + q] = sn * x1 + c * x2
                 for a in range(3):
                     for b in range(3):
                         inv[3 * a + b] = 0.0
