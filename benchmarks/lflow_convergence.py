@@ -31,7 +31,8 @@ import argparse
 import sys
 import tempfile
 
-from common import l_flow_at, run_many, save_figure, scene, write_result
+from common import (failure, l_flow_at, run_many, save_figure, scene,
+                    write_result)
 
 DX = (0.0125, 0.1 / 12, 0.00625)
 DX_DEFAULT = 0.1 / 12
@@ -67,7 +68,13 @@ def cases(tf, paper, extra=()):
     return out
 
 
-def summarise(label, meta, args, r):
+def summarise(label, meta, args, r, p):
+    """A case's row; a run that failed keeps its error line and no
+    values (its partial results are not an answer)."""
+    if p.returncode != 0:
+        return dict(label=label, command='isph-bingham run l_flow ' +
+                    ' '.join(args), **meta, returncode=p.returncode,
+                    error=failure(p))
     at = l_flow_at(r, TIMES)
     m = r['monitor']
     return dict(label=label, command='isph-bingham run l_flow ' +
@@ -82,7 +89,8 @@ def summarise(label, meta, args, r):
                 arrest=r['front_tracker']['arrest'], stopped=r['stopped'],
                 escaped=r['escaped'], beta=r['parameters']['beta'],
                 regularisation=r['parameters']['regularisation'],
-                dt_max=r['ppe']['dt_max'], dt_min=r['ppe']['dt_min'])
+                dt_max=r['ppe']['dt_max'], dt_min=r['ppe']['dt_min'],
+                returncode=0)
 
 
 def main():
@@ -102,12 +110,15 @@ def main():
     # the longest (the paper's) first, so the others share the other core
     order = sorted(range(len(todo)), key=lambda k: todo[k][1]['kind'] !=
                    'paper')
-    runs = run_many('l_flow', [todo[k][2] for k in order], tmp, a.jobs)
-    done = {k: summarise(*todo[k], r) for k, (r, _) in zip(order, runs)}
-    rows = [done[k] for k in range(len(todo))]
+    runs = run_many('l_flow', [todo[k][2] for k in order], tmp, a.jobs,
+                    check=False)
+    done = {k: summarise(*todo[k], r, p) for k, (r, p) in zip(order, runs)}
+    every = [done[k] for k in range(len(todo))]
+    rows = [r for r in every if r['returncode'] == 0]
     default = [r for r in rows if r['kind'] == 'dx' and
                r['dx'] == DX_DEFAULT][0]
-    res = dict(rows=rows, cases={r['label']: r for r in rows},
+    res = dict(rows=rows, failed=[r for r in every if r['returncode']],
+               cases={r['label']: r for r in rows},
                times=list(TIMES), beta_default_at_paper=default['beta'],
                surface_test=a.surface_test)
     finest = [r for r in rows if r['kind'] == 'dx'][-1]

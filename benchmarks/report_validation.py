@@ -768,6 +768,11 @@ def convergence_table(out, d):
                           not own else '-' for t in times),
                       pct(r['diff_final']) if r.get('diff_final') is not None
                       and not own else '-'))
+    for r in d.get('failed', ()):
+        cells = ([r['label'], '', ''] + [''] * len(times) +
+                 ['', '', 'failed: ' + r['error']] + [''] * 4 +
+                 [''] * len(times) + [''])
+        out.append('| ' + ' | '.join(cells) + ' |')
     if 'steps_per_second_ratio' in d:
         out.append('\nThe paper\'s settings take %.1fx more steps per '
                    'simulated second than the default.'
