@@ -1,11 +1,14 @@
 """The state of the material late in the L-flow, at the default
-regularisation and ten times stiffer.
+regularisation, ten times stiffer, and without the pressure load.
 
     python benchmarks/lflow_creep.py [--tf 30] [--dx 0.0125]
 
 Runs `isph-bingham run l_flow --dx DX --tf TF --no-until-stop --no-vtk
---pfreq 500` (and
-the same with beta ten times smaller) and, on every dump after TF/2,
+--pfreq 500`, the same with beta ten times smaller, and the same without
+the last pressure acceleration in the viscous solve's load
+(`--no-viscous-pressure`; benchmarks/step_increments.py measures how the
+pressure alternates from step to step with and without it) and, on every
+dump after TF/2,
 measures the fraction of yielded particles, the median equivalent strain
 rate sqrt(Pi) against the critical rate gamma_c, and the median particle
 speed; with the front speed over the last quarter of the run. A material
@@ -50,7 +53,9 @@ def main():
     cases = []
     for label, extra in (('default regularisation', []),
                          ('gamma_c ten times smaller',
-                          ['--beta', repr(beta / 10)])):
+                          ['--beta', repr(beta / 10)]),
+                         ('without the pressure load',
+                          ['--no-viscous-pressure'])):
         args = ['--dx', repr(a.dx), '--tf', repr(a.tf), '--no-until-stop',
                 '--no-vtk', '--pfreq', '500'] + extra
         out = os.path.join(tmp, 'c%d' % len(cases))

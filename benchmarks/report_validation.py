@@ -992,18 +992,26 @@ def step_increments(out):
                'u^n).\n'
                % (d['t0'], d['t0'] + d['window'],
                   [r for r in d['rows'] if r['options']][0]['dt']))
+    alt = 'alternation' in d['rows'][0]
     out.append('| dt [s] | options | u^n | viscous solve adds | projection '
                'adds | the whole step adds | scale [1/s] | projection / '
-               'scale | D |')
-    out.append('|---|---|---|---|---|---|---|---|---|')
+               'scale | D |%s' % (
+                   ' corr. of successive du | corr. of successive dp | '
+                   'rms dp / rms p | L-flow at the end [mm] |' if alt else ''))
+    out.append('|---|---|---|---|---|---|---|---|---|%s' % (
+        '---|---|---|---|' if alt else ''))
     for r in d['rows']:
+        a = r.get('alternation')
         out.append('| %g | %s | %.3g | %.3g | %.3g | %.3g | %.3g | %.2g | '
-                   '%.2f |' % (
+                   '%.2f |%s' % (
                        r['dt'], '`%s`' % r['options'] if r['options']
                        else 'default', r['u^n']['p50'],
                        r['viscous increment']['p50'],
                        r['projection increment']['p50'], r['step']['p50'],
-                       r['scale'], r['ratio'], r['diffusion_number']))
+                       r['scale'], r['ratio'], r['diffusion_number'],
+                       ' %.2f | %.2f | %.3f | %.0f |' % (
+                           a['corr_du'], a['corr_dp'], a['dp_over_p'],
+                           1000 * r['l_flow_end']) if a else ''))
     sweep = sorted((r for r in d['rows'] if not r['options']),
                    key=lambda r: -r['dt'])
     proj = [r['projection increment']['p50'] for r in sweep]
@@ -1016,8 +1024,9 @@ def step_increments(out):
     big = sweep[0]
     slope = np.polyfit(np.log(dts[:k + 1]), np.log(proj[:k + 1]), 1)[0] \
         if k >= 1 else None
-    ratios = [r['ratio'] for r in above] + \
-        [r['ratio'] for r in d['rows'] if r['options']]
+    var = [r for r in d['rows'] if r['options'] and
+           'viscous-pressure' not in r['options']]
+    ratios = [r['ratio'] for r in above] + [r['ratio'] for r in var]
     out.append('\nAt dt = %g s a single step\'s projection adds a median '
                'strain rate of %.3g 1/s to a flow whose own is %.3g 1/s.%s '
                'The steepest fall is between dt = %g and %g s: there the '
@@ -1035,7 +1044,6 @@ def step_increments(out):
                    dts[k] / dts[k + 1], sweep[k + 1]['step']['p50'],
                    sweep[k + 1]['step']['p50'] / sweep[k + 1]['u^n']['p50'],
                    min(ratios), max(ratios)))
-    var = [r for r in d['rows'] if r['options']]
     if var:
         base = [r for r in sweep if r['dt'] == var[0]['dt']]
         out.append('At dt = %g s the projection adds %s%s.\n' % (
@@ -1046,8 +1054,43 @@ def step_increments(out):
             ', against %.3g 1/s with the defaults (tau_y %g Pa, h %g mm)' % (
                 base[0]['projection increment']['p50'], base[0]['tau_y'],
                 1000 * base[0]['h']) if base else ''))
+    load_off(out, d['rows'], sweep)
     out.append('![step increments](figures/step_increments.png)\n')
     out.append(prov(d, 'python benchmarks/step_increments.py') + '\n')
+
+
+def load_off(out, rows, sweep):
+    """Sentences on the runs without the pressure load against the
+    default ones at the same dt: how the pressure alternates from step to
+    step, and how the L-flow at the window's end moves with dt."""
+    off = sorted((r for r in rows if 'viscous-pressure' in r['options']
+                  and r.get('alternation')), key=lambda r: -r['dt'])
+    on = {r['dt']: r for r in sweep if r.get('alternation')}
+    pairs = [(on[r['dt']], r) for r in off if r['dt'] in on]
+    if not pairs:
+        return
+    parts = ['at dt = %g s the change of p over one step is %.2f of the '
+             'RMS of p with the load and %.3f without it (the correlation '
+             'of successive changes %.2f and %.2f; of successive velocity '
+             'changes %.2f and %.2f)' % (
+                 a['dt'], a['alternation']['dp_over_p'],
+                 b['alternation']['dp_over_p'], a['alternation']['corr_dp'],
+                 b['alternation']['corr_dp'], a['alternation']['corr_du'],
+                 b['alternation']['corr_du']) for a, b in pairs]
+    text = ('With the last pressure acceleration in the viscous load (the '
+            'default) and without it (`--no-viscous-pressure`): %s.'
+            % '; '.join(parts))
+    if len(pairs) >= 2:
+        (a1, b1), (a2, b2) = pairs[0], pairs[-1]
+        text += (' The L-flow at %.3g s changes from dt = %g to %g s by '
+                   '%s with the load and by %s without it (%.0f to %.0f mm '
+                   'and %.0f to %.0f mm).' % (
+                       a1['t_end'], a1['dt'], a2['dt'],
+                       pct(a2['l_flow_end'] / a1['l_flow_end'] - 1, 1),
+                       pct(b2['l_flow_end'] / b1['l_flow_end'] - 1, 1),
+                       1000 * a1['l_flow_end'], 1000 * a2['l_flow_end'],
+                       1000 * b1['l_flow_end'], 1000 * b2['l_flow_end']))
+    out.append(text + '\n')
 
 
 def surface_test(out):

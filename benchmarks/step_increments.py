@@ -17,8 +17,18 @@ fluid:
   less the last one, times dt);
 - u^{n+1} - u^n, the whole step.
 
+At every step of the window it also measures how the step's changes
+alternate: the correlation over the particles of the change of velocity
+over one step with that over the step before, and the same for the
+pressure (each particle's p at the step's start, that is the pressure the
+last step solved for), with the RMS of those changes over the RMS of the
+field. A correlation near -1 is an oscillation from step to step; near 0,
+changes unrelated from one step to the next; near 1, a smooth evolution.
+
 Then, at ``--variant-dt``, the same with the yield stress halved and
 doubled (`--tau-y 75`, `--tau-y 300`) and at a coarser dx (`--dx 0.0125`),
+and, at each of ``--load-dt``, without the last pressure acceleration in
+the viscous solve's load (`--no-viscous-pressure`, docs/theory.md S8),
 each compared with dt tau_y / (rho0 h^2): the strain rate the projection
 would add if the pressure's change between steps were that of a viscous
 stress of tau_y changing by its own size over h. (It is not: what the
@@ -62,6 +72,19 @@ def strain_rates(X, U, h):
     return np.sqrt(2.0 * (D ** 2).sum(axis=(1, 2)))
 
 
+def correlation(a, b):
+    """sum(a b) / sqrt(sum(a^2) sum(b^2)) over every entry (0 for a zero
+    field)."""
+    den = np.sqrt(np.sum(a * a) * np.sum(b * b))
+    return float(np.sum(a * b) / den) if den > 0 else 0.0
+
+
+def rms(a):
+    """Root mean square over the particles of a field (n,) or (n, d)."""
+    a = a.reshape(len(a), -1)
+    return float(np.sqrt(np.mean(np.sum(a * a, axis=1))))
+
+
 def one(dt, t0, window, out, extra):
     """Run the L-flow at ``dt`` (and the options ``extra``) with the hooks;
     write the samples and the run's parameters to ``out``."""
@@ -70,6 +93,9 @@ def one(dt, t0, window, out, extra):
     from isph_bingham.cli import main as cli
     every = max(1, int(round(window / dt / 40)))
     state, samples, calls = {}, [], [0]
+    # consecutive step starts in the window: (uid-ordered U, p), the last
+    # changes, and per step (corr u, corr p, rms du / rms u, rms dp / rms p)
+    chain, alternation = {}, []
 
     solve = visc.ViscousSystem.solve
 
@@ -87,6 +113,19 @@ def one(dt, t0, window, out, extra):
         X = np.column_stack([f.x[:n], f.y[:n]])
         U = np.column_stack([f.u[:n], f.v[:n]])
         calls[0] += 1
+        if calls[0] * dt > t0:
+            order = np.argsort(f.uid[:n])
+            Uo, po = U[order], np.array(f.p[:n])[order]
+            if 'U' in chain:
+                dU, dp = Uo - chain['U'], po - chain['p']
+                if 'dU' in chain:
+                    alternation.append([
+                        correlation(dU, chain['dU']),
+                        correlation(dp, chain['dp']),
+                        rms(dU) / max(rms(Uo), 1e-300),
+                        rms(dp) / max(rms(po), 1e-300)])
+                chain['dU'], chain['dp'] = dU, dp
+            chain['U'], chain['p'] = Uo, po
         if 'U0' in state:
             X0, U0, w, h = state.pop('X0'), state.pop('U0'), state['w'], \
                 float(f.h[0])
@@ -109,9 +148,13 @@ def one(dt, t0, window, out, extra):
         if e.code:
             raise
     with open(os.path.join(tmp, 'results.json')) as f:
-        par = json.load(f)['parameters']
+        res = json.load(f)
+    par = res['parameters']
     with open(out, 'w') as f:
         json.dump(dict(dt=dt, every=every, samples=samples,
+                       alternation=alternation,
+                       l_flow_end=res['l_flow_last'],
+                       t_end=res['t_final'],
                        tau_y=par['tau_y'], rho0=par['rho0'], h=par['h'],
                        dx=par['dx'], eta_p=par['eta_p'],
                        gamma_c=par['regularisation']['critical_shear_rate']),
@@ -125,6 +168,7 @@ def main():
     ap.add_argument('--t0', type=float, default=2.9)
     ap.add_argument('--window', type=float, default=0.1)
     ap.add_argument('--variant-dt', type=float, default=1e-3)
+    ap.add_argument('--load-dt', type=float, nargs='*', default=[2e-3, 5e-4])
     ap.add_argument('--one', type=float, help=argparse.SUPPRESS)
     ap.add_argument('--out', help=argparse.SUPPRESS)
     a, extra = ap.parse_known_args()
@@ -133,7 +177,8 @@ def main():
     tmp = tempfile.mkdtemp(prefix='isph_increments_')
     runs = [(dt, []) for dt in a.dt] + [
         (a.variant_dt, v) for v in (['--tau-y', '75'], ['--tau-y', '300'],
-                                    ['--dx', '0.0125'])]
+                                    ['--dx', '0.0125'])] + [
+        (dt, ['--no-viscous-pressure']) for dt in a.load_dt]
     rows = []
     for k, (dt, opts) in enumerate(runs):
         out = os.path.join(tmp, 'r%d.json' % k)
@@ -151,11 +196,19 @@ def main():
             d = json.load(f)
         s = np.array(d['samples'])            # (samples, field, percentile)
         mean = s.mean(axis=0)
+        alt = np.array(d['alternation']).reshape(-1, 4)
         scale = dt * d['tau_y'] / (d['rho0'] * d['h'] ** 2)
         rows.append(dict(dt=dt, options=' '.join(opts), samples=len(s),
                          every=d['every'], tau_y=d['tau_y'], h=d['h'],
                          dx=d['dx'], rho0=d['rho0'], scale=scale,
-                         gamma_c=d['gamma_c'], **{
+                         gamma_c=d['gamma_c'],
+                         l_flow_end=d['l_flow_end'], t_end=d['t_end'],
+                         alternation=dict(
+                             steps=len(alt),
+                             **{k: float(np.median(alt[:, c])) if len(alt)
+                                else None for c, k in enumerate(
+                                    ('corr_du', 'corr_dp', 'du_over_u',
+                                     'dp_over_p'))}), **{
                              name: dict(zip(('p10', 'p50', 'p90'),
                                             mean[k].tolist()))
                              for k, name in enumerate(FIELDS)}))
