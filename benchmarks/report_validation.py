@@ -977,8 +977,9 @@ def step_increments(out):
     if not d:
         return
     out.append('`python benchmarks/step_increments.py`: the default L-flow at '
-               'each dt from t = %g to %g s, and at dt = %g s with other '
-               'yield stresses and a coarser dx. At about 40 steps of that '
+               'each dt from t = %g to %g s, at dt = %g s with other '
+               'yield stresses and a coarser dx, and without the pressure '
+               'load of the viscous solve. At about 40 steps of that '
                'window: the strain rate sqrt(2 D:D) of the velocities at the '
                'step\'s start u^n (what eta_eff is taken from), of what the '
                'implicit viscous solve adds (w - u^n), of what the projection '
@@ -989,17 +990,24 @@ def step_increments(out):
                'and 90 %% in the JSON). "scale" is dt tau_y / (rho0 h^2); D = '
                'dt eta / (rho0 h^2) is the viscous diffusion number of one '
                'step at eta = eta_p + tau_y / (the median strain rate of '
-               'u^n).\n'
+               'u^n). "div u^n" is the median |div u| of the same gradient '
+               '(what the last projection left); at every step of the window, '
+               'the correlation over the particles of the change of velocity '
+               '(of pressure) over a step with that over the step before '
+               '(-1: an oscillation from step to step), and the RMS of the '
+               'change of p over a step over the RMS of p (medians over the '
+               'window).\n'
                % (d['t0'], d['t0'] + d['window'],
                   [r for r in d['rows'] if r['options']][0]['dt']))
     alt = 'alternation' in d['rows'][0]
     out.append('| dt [s] | options | u^n | viscous solve adds | projection '
                'adds | the whole step adds | scale [1/s] | projection / '
                'scale | D |%s' % (
-                   ' corr. of successive du | corr. of successive dp | '
-                   'rms dp / rms p | L-flow at the end [mm] |' if alt else ''))
+                   ' div u^n | corr. of successive du | corr. of successive '
+                   'dp | rms dp / rms p | L-flow at the end [mm] |' if alt
+                   else ''))
     out.append('|---|---|---|---|---|---|---|---|---|%s' % (
-        '---|---|---|---|' if alt else ''))
+        '---|---|---|---|---|' if alt else ''))
     for r in d['rows']:
         a = r.get('alternation')
         out.append('| %g | %s | %.3g | %.3g | %.3g | %.3g | %.3g | %.2g | '
@@ -1009,8 +1017,9 @@ def step_increments(out):
                        r['viscous increment']['p50'],
                        r['projection increment']['p50'], r['step']['p50'],
                        r['scale'], r['ratio'], r['diffusion_number'],
-                       ' %.2f | %.2f | %.3f | %.0f |' % (
-                           a['corr_du'], a['corr_dp'], a['dp_over_p'],
+                       ' %.3g | %.2f | %.2f | %.3f | %.0f |' % (
+                           r['divergence of u^n']['p50'], a['corr_du'],
+                           a['corr_dp'], a['dp_over_p'],
                            1000 * r['l_flow_end']) if a else ''))
     sweep = sorted((r for r in d['rows'] if not r['options']),
                    key=lambda r: -r['dt'])

@@ -15,7 +15,10 @@ fluid:
   last pressure acceleration's part, ``ViscousSystem.solve``);
 - u^{n+1} - w, what the projection adds (the new pressure acceleration
   less the last one, times dt);
-- u^{n+1} - u^n, the whole step.
+- u^{n+1} - u^n, the whole step;
+
+and |div u^n| from the trace of the same gradient: the divergence the
+last projection left.
 
 At every step of the window it also measures how the step's changes
 alternate: the correlation over the particles of the change of velocity
@@ -52,10 +55,14 @@ import numpy as np
 from common import save_figure, write_result
 
 FIELDS = ('u^n', 'viscous increment', 'projection increment', 'step')
+#: |div u^n| of the same gradient: what the last projection left
+DIVERGENCE = 'divergence of u^n'
 
 
-def strain_rates(X, U, h):
-    """sqrt(2 D:D) at every point of X (n, 2) of the field U (n, 2)."""
+def strain_rates(X, U, h, divergence=False):
+    """sqrt(2 D:D) at every point of X (n, 2) of the field U (n, 2)
+    (with ``divergence``, |div U| instead: the trace of the same
+    gradient)."""
     from scipy.spatial import cKDTree
     pairs = cKDTree(X).query_pairs(2 * h, output_type='ndarray')
     i = np.concatenate([pairs[:, 0], pairs[:, 1]])
@@ -68,6 +75,8 @@ def strain_rates(X, U, h):
     np.add.at(M, i, w[:, None, None] * dX[:, :, None] * dX[:, None, :])
     np.add.at(B, i, w[:, None, None] * dX[:, :, None] * dU[:, None, :])
     G = np.linalg.solve(M + 1e-12 * np.eye(2), B)     # G[a, c] = dU_c/dx_a
+    if divergence:
+        return np.abs(G[:, 0, 0] + G[:, 1, 1])
     D = 0.5 * (G + G.transpose(0, 2, 1))
     return np.sqrt(2.0 * (D ** 2).sum(axis=(1, 2)))
 
@@ -130,7 +139,8 @@ def one(dt, t0, window, out, extra):
             X0, U0, w, h = state.pop('X0'), state.pop('U0'), state['w'], \
                 float(f.h[0])
             rates = [strain_rates(X0, U0, h), strain_rates(X0, w - U0, h),
-                     strain_rates(X, U - w, h), strain_rates(X, U - U0, h)]
+                     strain_rates(X, U - w, h), strain_rates(X, U - U0, h),
+                     strain_rates(X0, U0, h, divergence=True)]
             samples.append([np.percentile(r, [10, 50, 90]).tolist()
                             for r in rates])
         # the step now starting is sampled if it lies in the window
@@ -211,7 +221,8 @@ def main():
                                      'dp_over_p'))}), **{
                              name: dict(zip(('p10', 'p50', 'p90'),
                                             mean[k].tolist()))
-                             for k, name in enumerate(FIELDS)}))
+                             for k, name in enumerate(FIELDS + (
+                                 DIVERGENCE,))}))
         r = rows[-1]
         r['ratio'] = r['projection increment']['p50'] / scale
         # the viscous diffusion number of a step at the median strain rate's
