@@ -803,7 +803,7 @@ README = os.path.join(ROOT, 'README.md')
 EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('l_flow', 'the paper\'s L-box, a concrete column released into a '
      'channel, to rest', 'the paper\'s findings; 2D arrested '
-     'runout', ('lflow_convergence', 'dx 8.33 mm')),
+     'runout', ('main_job', 'serial')),
     ('bingham_poiseuille', 'periodic channel, body force', 'exact ideal-'
      'Bingham and bi-viscosity profiles', ('validation_bingham',
                                           'poiseuille_beta0.5')),
@@ -826,7 +826,8 @@ EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
 
 
 def default_entry(d, key, name):
-    """The entry ``key`` of a benchmark JSON: from its ``cases``, or
+    """The entry ``key`` of a benchmark JSON: from its ``cases``, from its
+    ``summary`` (main_job: the median of the repeats as run_time), or
     ('default') the row of its ``rows`` run at the scene's defaults (the
     scene's tau_y and dx)."""
     if 'rows' in d and key == 'default':
@@ -840,6 +841,9 @@ def default_entry(d, key, name):
                     getattr(app, 'depth', None):
                 return r
         return {}
+    if 'summary' in d:          # main_job: the median of its repeats
+        r = d['summary'].get(key) or {}
+        return dict(r, run_time=r.get('median_time_loop'))
     return d.get('cases', d).get(key) or {}
 
 
@@ -857,7 +861,8 @@ def readme_blocks():
         rows.append('| `%s` | %s | %s | %s |' % (name, what, ref,
                                                  duration(r.get('run_time'))))
     rows.append('\n(Serial, on the machine and at the commit that '
-                'docs/validation.md names for each run; the first run of a '
+                'docs/validation.md names for each run, the L-flow\'s in '
+                'docs/performance.md (the main job); the first run of a '
                 'new equation set also compiles it.)')
     # the default run and the paper's settings of validation.md's L-flow
     # section (validation_bingham.py l_flow, l_flow_paper)
