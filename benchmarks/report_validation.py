@@ -1563,7 +1563,31 @@ def creep(out):
                '(sqrt(Pi) < gamma_c). A yielded fraction near 1 with median '
                'strain rates above gamma_c means that the particles\' '
                'velocity noise, not the regularisation, sets how slowly the '
-               'arrested material still creeps.\n')
+               'arrested material still creeps.')
+    cases = {c['label']: c for c in d['cases']}
+    base, off = cases.get('default regularisation'), cases.get(
+        'without the pressure load')
+    inc = read_result('step_increments')
+    rows = [r for r in (inc or {}).get('rows', ()) if r['dt'] == 2e-3 and
+            r.get('alternation') and r['options'] in
+            ('', '--no-viscous-pressure')]
+    if base and off and len(rows) == 2:
+        on_, off_ = sorted(rows, key=lambda r: bool(r['options']))
+        out.append('Without the pressure load the front creeps at %.2g mm/s '
+                   'over the last quarter against %.2g mm/s with it, and its '
+                   'yielded fraction stays at %.3g to %.3g, although at dt = '
+                   '2 ms and the default dx the pressure\'s change over one step is then %.2g of '
+                   'its RMS against %.2g with the load ("L-flow: the strain '
+                   'rate one step adds"): the step-to-step alternation of the '
+                   'pressure that the load brings is not what keeps the '
+                   'material yielded.'
+                   % (1e3 * off['front_speed_last_quarter'],
+                      1e3 * base['front_speed_last_quarter'],
+                      min(r['yielded_fraction'] for r in off['late']),
+                      max(r['yielded_fraction'] for r in off['late']),
+                      off_['alternation']['dp_over_p'],
+                      on_['alternation']['dp_over_p']))
+    out.append('')
     out.append(prov(d, 'python benchmarks/lflow_creep.py') + '\n')
 
 
