@@ -51,7 +51,10 @@ def build(scene, jobs, cache, tf=None):
                          band=band, time=t, stopped=r.get('stopped'),
                          t_final=r.get('t_final'), command=r['command'],
                          run_time=r.get('run_time')))
+    # the fingerprint of the model that made the runs: a fit warns when
+    # the model it runs in is another (fit.Surrogate.made_by_this_model)
     return dict(scene=scene, rho0=rho0, facts=sc.facts(results[0]),
+                model=forward.model_fingerprint(),
                 run_options=options, tau_y=grid['tau_y'],
                 eta_p=grid['eta_p'], observables=dict(
                     final=sc.final, band=sc.band, time=sc.time),

@@ -32,6 +32,12 @@ every density (docs/theory.md, "Rheology from a measured test").
   runs' scatter can), the time is scaled by the run's own time over the
   surrogate's there, and the fit is solved again.
 
+The surrogate records the fingerprint of the model that made its runs
+(``forward.model_fingerprint``: the package's version and the source its
+numbers come from). A fit in another version of the model says so on
+stderr and in the JSON (``surrogate.made_by_this_model``): the
+surrogate's answer is then that other model's, which ``--exact`` checks.
+
 Writes the estimate as JSON (``--output``, SI units: tau_y, eta_p,
 tau_y_interval, eta_p_interval, ...) and a PNG of the measured point on
 the model's curves beside it (``--plot``, default: the JSON's name with
@@ -250,6 +256,14 @@ class Surrogate:
         except (OSError, ValueError, KeyError, TypeError) as e:
             raise InputError('the surrogate %s is unreadable (%s: %s)'
                              % (path, type(e).__name__, e))
+
+    def made_by_this_model(self):
+        """Whether the surrogate's runs were made by this version of the
+        model: the fingerprint of its source that the build recorded
+        (forward.model_fingerprint) is this one's. A surrogate without one
+        predates the record and counts as made by another."""
+        from .forward import model_fingerprint
+        return self.data.get('model') == model_fingerprint()
 
     def range(self, rho0):
         """(tau_y, eta_p) ranges [Pa], [Pa s] at density rho0."""
@@ -552,11 +566,23 @@ def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
         raise InputError('--rho0 %r kg/m^3 must be positive' % rho0)
     f = Fit(s, value, tol, rho0, time, time_tol, eta_p)
     est = f.solve()
+    # said once the input has passed (bad input keeps its one line)
+    same = s.made_by_this_model()
+    if not same:
+        from .forward import warn
+        warn('the surrogate %s was made by another version of the model '
+             '(commit %s): its answer may be off; --exact checks it with a '
+             'forward run of this version, and (in a checkout) python '
+             'benchmarks/fit_surrogate.py --scene %s makes it again'
+             % (os.path.basename(data_path(scene)),
+                s.data['provenance']['commit'][:10], scene))
     out = dict(scene=scene, method='surrogate', rho0=rho0,
                measured={'value': value, 'tolerance': tol, 'time': time,
                          'time_tolerance': time_tol if time else None},
                surrogate=dict(path=os.path.relpath(data_path(scene), HERE),
-                              commit=s.data['provenance']['commit']))
+                              commit=s.data['provenance']['commit'],
+                              model=s.data.get('model'),
+                              made_by_this_model=same))
     out['surrogate_estimate'] = dict(est)
     if exact:
         run = refine(f, est, cache)

@@ -256,3 +256,22 @@ def test_shipped_surface_falls_with_tau_y():
         f = s.final(tau, eta, s.rho_ref)
         below = f < s.facts['limit']
         assert np.all(np.diff(f[below]) < 0)
+
+
+@pytest.mark.parametrize('model,warns', [('this', False), ('other', True),
+                                         (None, True)])
+def test_surrogate_of_another_model_warns(monkeypatch, capfd, model, warns):
+    """A fit on a surrogate made by another version of the model (another
+    fingerprint, or none recorded) says so; one made by this version does
+    not."""
+    data = json.load(open(fit.data_path('l_flow')))
+    data.pop('model', None)
+    if model is not None:
+        data['model'] = forward.model_fingerprint() if model == 'this' \
+            else 'another'
+    monkeypatch.setattr(fit.Surrogate, 'load',
+                        classmethod(lambda cls, scene: cls(data)))
+    out, _ = fit.fit('l_flow', 0.56)
+    err = capfd.readouterr().err
+    assert out['surrogate']['made_by_this_model'] is (not warns)
+    assert ('made by another version of the model' in err) is warns
