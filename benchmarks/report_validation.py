@@ -1004,10 +1004,11 @@ def step_increments(out):
                'adds | the whole step adds | scale [1/s] | projection / '
                'scale | D |%s' % (
                    ' div u^n | corr. of successive du | corr. of successive '
-                   'dp | rms dp / rms p | L-flow at the end [mm] |' if alt
-                   else ''))
+                   'dp | rms dp / rms p | surface flags changed per step | '
+                   'rms dp / rms p, steps with / without a change | L-flow '
+                   'at the end [mm] |' if alt else ''))
     out.append('|---|---|---|---|---|---|---|---|---|%s' % (
-        '---|---|---|---|---|' if alt else ''))
+        '---|---|---|---|---|---|---|' if alt else ''))
     for r in d['rows']:
         a = r.get('alternation')
         out.append('| %g | %s | %.3g | %.3g | %.3g | %.3g | %.3g | %.2g | '
@@ -1017,10 +1018,12 @@ def step_increments(out):
                        r['viscous increment']['p50'],
                        r['projection increment']['p50'], r['step']['p50'],
                        r['scale'], r['ratio'], r['diffusion_number'],
-                       ' %.3g | %.2f | %.2f | %.3f | %.0f |' % (
-                           r['divergence of u^n']['p50'], a['corr_du'],
-                           a['corr_dp'], a['dp_over_p'],
-                           1000 * r['l_flow_end']) if a else ''))
+                       ' %.3g | %.2f | %.2f | %.3f | %s | %s / %s | %.0f |'
+                       % (r['divergence of u^n']['p50'], a['corr_du'],
+                          a['corr_dp'], a['dp_over_p'],
+                          g3(a.get('flips')), g3(a.get('dp_over_p_flips')),
+                          g3(a.get('dp_over_p_no_flips')),
+                          1000 * r['l_flow_end']) if a else ''))
     sweep = sorted((r for r in d['rows'] if not r['options']),
                    key=lambda r: -r['dt'])
     proj = [r['projection increment']['p50'] for r in sweep]

@@ -27,6 +27,9 @@ pressure (each particle's p at the step's start, that is the pressure the
 last step solved for), with the RMS of those changes over the RMS of the
 field. A correlation near -1 is an oscillation from step to step; near 0,
 changes unrelated from one step to the next; near 1, a smooth evolution.
+With them, the number of fluid particles whose free-surface flag the step
+changed, and the pressure's change on the steps that changed one against
+those that changed none.
 
 Then, at ``--variant-dt``, the same with the yield stress halved and
 doubled (`--tau-y 75`, `--tau-y 300`) and at a coarser dx (`--dx 0.0125`),
@@ -88,6 +91,11 @@ def correlation(a, b):
     return float(np.sum(a * b) / den) if den > 0 else 0.0
 
 
+def median_or_none(a):
+    """The median of ``a``, None when it is empty."""
+    return float(np.median(a)) if len(a) else None
+
+
 def rms(a):
     """Root mean square over the particles of a field (n,) or (n, d)."""
     a = a.reshape(len(a), -1)
@@ -125,6 +133,8 @@ def one(dt, t0, window, out, extra):
         if calls[0] * dt > t0:
             order = np.argsort(f.uid[:n])
             Uo, po = U[order], np.array(f.p[:n])[order]
+            # the free-surface flags the last step set (PPERows)
+            so = np.array(f.surf[:n])[order] > 0.5
             if 'U' in chain:
                 dU, dp = Uo - chain['U'], po - chain['p']
                 if 'dU' in chain:
@@ -132,9 +142,10 @@ def one(dt, t0, window, out, extra):
                         correlation(dU, chain['dU']),
                         correlation(dp, chain['dp']),
                         rms(dU) / max(rms(Uo), 1e-300),
-                        rms(dp) / max(rms(po), 1e-300)])
+                        rms(dp) / max(rms(po), 1e-300),
+                        float(np.count_nonzero(so != chain['surf']))])
                 chain['dU'], chain['dp'] = dU, dp
-            chain['U'], chain['p'] = Uo, po
+            chain['U'], chain['p'], chain['surf'] = Uo, po, so
         if 'U0' in state:
             X0, U0, w, h = state.pop('X0'), state.pop('U0'), state['w'], \
                 float(f.h[0])
@@ -206,7 +217,8 @@ def main():
             d = json.load(f)
         s = np.array(d['samples'])            # (samples, field, percentile)
         mean = s.mean(axis=0)
-        alt = np.array(d['alternation']).reshape(-1, 4)
+        alt = np.array(d['alternation']).reshape(-1, 5)
+        flips = alt[:, 4] > 0
         scale = dt * d['tau_y'] / (d['rho0'] * d['h'] ** 2)
         rows.append(dict(dt=dt, options=' '.join(opts), samples=len(s),
                          every=d['every'], tau_y=d['tau_y'], h=d['h'],
@@ -215,10 +227,14 @@ def main():
                          l_flow_end=d['l_flow_end'], t_end=d['t_end'],
                          alternation=dict(
                              steps=len(alt),
-                             **{k: float(np.median(alt[:, c])) if len(alt)
-                                else None for c, k in enumerate(
-                                    ('corr_du', 'corr_dp', 'du_over_u',
-                                     'dp_over_p'))}), **{
+                             steps_with_flips=int(flips.sum()),
+                             dp_over_p_flips=median_or_none(alt[flips, 3]),
+                             dp_over_p_no_flips=median_or_none(
+                                 alt[~flips, 3]),
+                             **{k: median_or_none(alt[:, c]) for c, k in
+                                enumerate(('corr_du', 'corr_dp',
+                                           'du_over_u', 'dp_over_p',
+                                           'flips'))}), **{
                              name: dict(zip(('p10', 'p50', 'p90'),
                                             mean[k].tolist()))
                              for k, name in enumerate(FIELDS + (
