@@ -1066,19 +1066,26 @@ def step_increments(out):
             ', against %.3g 1/s with the defaults (tau_y %g Pa, h %g mm)' % (
                 base[0]['projection increment']['p50'], base[0]['tau_y'],
                 1000 * base[0]['h']) if base else ''))
-    load_off(out, d['rows'], sweep)
+    load_off(out, d['rows'])
     out.append('![step increments](figures/step_increments.png)\n')
     out.append(prov(d, 'python benchmarks/step_increments.py') + '\n')
 
 
-def load_off(out, rows, sweep):
+def load_pairs(rows):
+    """step_increments' (default, without the pressure load) rows at each
+    dt that has both, largest dt first."""
+    off = sorted((r for r in rows if 'viscous-pressure' in r['options']
+                  and r.get('alternation')), key=lambda r: -r['dt'])
+    on = {r['dt']: r for r in rows if not r['options'] and
+          r.get('alternation')}
+    return [(on[r['dt']], r) for r in off if r['dt'] in on]
+
+
+def load_off(out, rows):
     """Sentences on the runs without the pressure load against the
     default ones at the same dt: how the pressure alternates from step to
     step, and how the L-flow at the window's end moves with dt."""
-    off = sorted((r for r in rows if 'viscous-pressure' in r['options']
-                  and r.get('alternation')), key=lambda r: -r['dt'])
-    on = {r['dt']: r for r in sweep if r.get('alternation')}
-    pairs = [(on[r['dt']], r) for r in off if r['dt'] in on]
+    pairs = load_pairs(rows)
     if not pairs:
         return
     parts = ['at dt = %g s the change of p over one step is %.2f of the '
@@ -1095,13 +1102,13 @@ def load_off(out, rows, sweep):
     if len(pairs) >= 2:
         (a1, b1), (a2, b2) = pairs[0], pairs[-1]
         text += (' The L-flow at %.3g s changes from dt = %g to %g s by '
-                   '%s with the load and by %s without it (%.0f to %.0f mm '
-                   'and %.0f to %.0f mm).' % (
-                       a1['t_end'], a1['dt'], a2['dt'],
-                       pct(a2['l_flow_end'] / a1['l_flow_end'] - 1, 1),
-                       pct(b2['l_flow_end'] / b1['l_flow_end'] - 1, 1),
-                       1000 * a1['l_flow_end'], 1000 * a2['l_flow_end'],
-                       1000 * b1['l_flow_end'], 1000 * b2['l_flow_end']))
+                 '%s with the load and by %s without it (%.0f to %.0f mm '
+                 'and %.0f to %.0f mm).' % (
+                     a1['t_end'], a1['dt'], a2['dt'],
+                     pct(a2['l_flow_end'] / a1['l_flow_end'] - 1, 1),
+                     pct(b2['l_flow_end'] / b1['l_flow_end'] - 1, 1),
+                     1000 * a1['l_flow_end'], 1000 * a2['l_flow_end'],
+                     1000 * b1['l_flow_end'], 1000 * b2['l_flow_end']))
     out.append(text + '\n')
 
 
@@ -1570,20 +1577,18 @@ def creep(out):
     cases = {c['label']: c for c in d['cases']}
     base, off = cases.get('default regularisation'), cases.get(
         'without the pressure load')
-    inc = read_result('step_increments')
-    rows = [r for r in (inc or {}).get('rows', ()) if r['dt'] == 2e-3 and
-            r.get('alternation') and r['options'] in
-            ('', '--no-viscous-pressure')]
-    if base and off and len(rows) == 2:
-        on_, off_ = sorted(rows, key=lambda r: bool(r['options']))
+    pairs = [q for q in load_pairs((read_result('step_increments') or {})
+                                   .get('rows', ())) if q[0]['dt'] == 2e-3]
+    if base and off and pairs:
+        on_, off_ = pairs[0]
         out.append('Without the pressure load the front creeps at %.2g mm/s '
                    'over the last quarter against %.2g mm/s with it, and its '
                    'yielded fraction stays at %.3g to %.3g, although at dt = '
-                   '2 ms and the default dx the pressure\'s change over one step is then %.2g of '
-                   'its RMS against %.2g with the load ("L-flow: the strain '
-                   'rate one step adds"): the step-to-step alternation of the '
-                   'pressure that the load brings is not what keeps the '
-                   'material yielded.'
+                   '2 ms and the default dx the pressure\'s change over one '
+                   'step is then %.2g of its RMS against %.2g with the load '
+                   '("L-flow: the strain rate one step adds"): the '
+                   'step-to-step alternation of the pressure that the load '
+                   'brings is not what keeps the material yielded.'
                    % (1e3 * off['front_speed_last_quarter'],
                       1e3 * base['front_speed_last_quarter'],
                       min(r['yielded_fraction'] for r in off['late']),

@@ -62,10 +62,9 @@ FIELDS = ('u^n', 'viscous increment', 'projection increment', 'step')
 DIVERGENCE = 'divergence of u^n'
 
 
-def strain_rates(X, U, h, divergence=False):
-    """sqrt(2 D:D) at every point of X (n, 2) of the field U (n, 2)
-    (with ``divergence``, |div U| instead: the trace of the same
-    gradient)."""
+def velocity_gradient(X, U, h):
+    """The least-squares gradient G[a, c] = dU_c / dx_a at every point of
+    X (n, 2) of the field U (n, 2), over the neighbours within 2h."""
     from scipy.spatial import cKDTree
     pairs = cKDTree(X).query_pairs(2 * h, output_type='ndarray')
     i = np.concatenate([pairs[:, 0], pairs[:, 1]])
@@ -77,9 +76,13 @@ def strain_rates(X, U, h, divergence=False):
     B = np.zeros((n, 2, 2))
     np.add.at(M, i, w[:, None, None] * dX[:, :, None] * dX[:, None, :])
     np.add.at(B, i, w[:, None, None] * dX[:, :, None] * dU[:, None, :])
-    G = np.linalg.solve(M + 1e-12 * np.eye(2), B)     # G[a, c] = dU_c/dx_a
-    if divergence:
-        return np.abs(G[:, 0, 0] + G[:, 1, 1])
+    return np.linalg.solve(M + 1e-12 * np.eye(2), B)
+
+
+def strain_rates(X, U, h, G=None):
+    """sqrt(2 D:D) at every point of X (n, 2) of the field U (n, 2) (or of
+    its gradient ``G``, :func:`velocity_gradient`, already made)."""
+    G = velocity_gradient(X, U, h) if G is None else G
     D = 0.5 * (G + G.transpose(0, 2, 1))
     return np.sqrt(2.0 * (D ** 2).sum(axis=(1, 2)))
 
@@ -149,9 +152,10 @@ def one(dt, t0, window, out, extra):
         if 'U0' in state:
             X0, U0, w, h = state.pop('X0'), state.pop('U0'), state['w'], \
                 float(f.h[0])
-            rates = [strain_rates(X0, U0, h), strain_rates(X0, w - U0, h),
+            G0 = velocity_gradient(X0, U0, h)
+            rates = [strain_rates(X0, U0, h, G0), strain_rates(X0, w - U0, h),
                      strain_rates(X, U - w, h), strain_rates(X, U - U0, h),
-                     strain_rates(X0, U0, h, divergence=True)]
+                     np.abs(G0[:, 0, 0] + G0[:, 1, 1])]
             samples.append([np.percentile(r, [10, 50, 90]).tolist()
                             for r in rates])
         # the step now starting is sampled if it lies in the window

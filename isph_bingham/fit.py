@@ -50,6 +50,7 @@ from time import perf_counter as clock
 
 import numpy as np
 
+from . import forward
 from .errors import InputError
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -262,8 +263,7 @@ class Surrogate:
         model: the fingerprint of its source that the build recorded
         (forward.model_fingerprint) is this one's. A surrogate without one
         predates the record and counts as made by another."""
-        from .forward import model_fingerprint
-        return self.data.get('model') == model_fingerprint()
+        return self.data.get('model') == forward.model_fingerprint()
 
     def range(self, rho0):
         """(tau_y, eta_p) ranges [Pa], [Pa s] at density rho0."""
@@ -484,7 +484,6 @@ def refine(fit, est, cache):
     """--exact: one forward run at the surrogate's estimate, taken into
     the surface; the time scaled by the run's over the surrogate's there.
     Returns the run's parameters, final value, band and time."""
-    from . import forward
     sc = fit.s.scene
     eta = est['eta_p'] if est['eta_p'] is not None else fit.eta_p
     params = dict(fit.s.run_options, tau_y=est['tau_y'], eta_p=eta,
@@ -569,13 +568,13 @@ def fit(scene, value, tol=0.005, rho0=None, time=None, time_tol=0.1,
     # said once the input has passed (bad input keeps its one line)
     same = s.made_by_this_model()
     if not same:
-        from .forward import warn
-        warn('the surrogate %s was made by another version of the model '
-             '(commit %s): its answer may be off; --exact checks it with a '
-             'forward run of this version, and (in a checkout) python '
-             'benchmarks/fit_surrogate.py --scene %s makes it again'
-             % (os.path.basename(data_path(scene)),
-                s.data['provenance']['commit'][:10], scene))
+        forward.warn('the surrogate %s was made by another version of the '
+                     'model (commit %s): its answer may be off; --exact '
+                     'checks it with a forward run of this version, and (in '
+                     'a checkout) python benchmarks/fit_surrogate.py --scene '
+                     '%s makes it again'
+                     % (os.path.basename(data_path(scene)),
+                        s.data['provenance']['commit'][:10], scene))
     out = dict(scene=scene, method='surrogate', rho0=rho0,
                measured={'value': value, 'tolerance': tol, 'time': time,
                          'time_tolerance': time_tol if time else None},
@@ -642,7 +641,6 @@ def main(argv):
         return 2
     scene, rest = argv[0], argv[1:]
     a = parser(scene).parse_args(rest)
-    from . import forward
     try:
         cache = None
         if a.exact and not a.no_cache:
