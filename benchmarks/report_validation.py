@@ -967,6 +967,12 @@ SMALL_DT_VARIANTS = (
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
+    ('small_dt_tau0_eta500', 'A Newtonian fluid as stiff as the Bingham '
+     'runs', '--tau-y 0 --eta-p %(eta_p)g', '`--tau-y 0 --eta-p %(eta_p)g` '
+     '(a Newtonian fluid of about the default runs\' effective viscosity '
+     'at 3 s, eta_p + tau_y over their median strain rate in the first '
+     'table: the same diffusion number of the implicit step, without a '
+     'yield stress)', None),
 )
 
 

@@ -56,6 +56,13 @@ the same with the free-surface test that keeps dilated interior particles
 interior (docs/theory.md, "Free-surface test") into
 small_dt_surfacecut.json, and
 
+    python benchmarks/small_dt.py --tau-y 0 --eta-p 500 [--lflow-dt ...]
+
+a Newtonian fluid at the effective viscosity of the default runs at 3 s
+(tau_y over their median strain rate, plus eta_p) into
+small_dt_tau0_eta500.json: whether the stiffness of the viscous step,
+rather than the yield stress, carries the dependence, and
+
     python benchmarks/small_dt.py --label below --lflow-dt 1.5e-4 1e-4
         7.5e-5 5e-5 --collapse-dt
 
@@ -82,7 +89,8 @@ TIMES = (1.0, 2.0, 3.0)
 #: the result's name, what it is)
 PASSED = (('--ppe-tol', 'ppe_tol', '_ppetol', 'the PPE\'s tolerance'),
           ('--beta', 'beta', '_beta%g', 'the plug is eta_p / beta'),
-          ('--shift', 'shift', '_shift%g', 'particle shifting'))
+          ('--shift', 'shift', '_shift%g', 'particle shifting'),
+          ('--eta-p', 'eta_p', '_eta%g', 'the plastic viscosity'))
 
 
 def noise(out):
@@ -189,7 +197,8 @@ def main():
                             times=list(TIMES), operator=a.operator,
                             viscosity_iterations=a.picard, tau_y=a.tau_y,
                             ppe_tol=a.ppe_tol, beta=a.beta,
-                            shift=a.shift, surface_test=a.surface_test),
+                            shift=a.shift, eta_p=a.eta_p,
+                            surface_test=a.surface_test),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -210,7 +219,8 @@ def main():
     lf = scene('l_flow').scheme
     fig.suptitle('L-flow (tau_y %g Pa, eta_p %g Pa s%s) against the time '
                  'step, implicit operator %s, %d viscosity pass(es), PPE tol %g'
-                 % (lf.tau_y if a.tau_y is None else a.tau_y, lf.eta_p,
+                 % (lf.tau_y if a.tau_y is None else a.tau_y,
+                    lf.eta_p if a.eta_p is None else a.eta_p,
                     ('' if a.beta is None else ', beta %g' % a.beta) +
                     ('' if a.shift is None else ', shift %g' % a.shift) +
                     ('' if a.surface_test is None else
