@@ -976,6 +976,61 @@ SMALL_DT_VARIANTS = (
 )
 
 
+def lag_model(out):
+    d = section(out, 'lag_model', 'The lagged viscosity alone, in one '
+                'dimension', 'lag_model.py')
+    if not d:
+        return
+    small = read_result('small_dt')
+    r0 = d['rows'][0]
+    out.append('`python benchmarks/lag_model.py`: the implicit viscous step '
+               'alone (backward Euler with eta_eff taken from the step\'s '
+               'start, docs/theory.md S8), in a Bingham layer %.0f mm deep '
+               'in %d cells of the L-flow\'s dx, with the L-flow\'s critical '
+               'strain rate. It starts in its steady flow at %g times the '
+               'yield slope tau_y / (rho0 g H) and the slope falls to %g '
+               'times it over %g s, so that the flow slows through the yield '
+               'stress and stops. No projection, free surface or particles: '
+               'what is left is the time discretisation of the rheology.\n'
+               % (1000 * r0['depth'], r0['cells'], r0['slopes'][0],
+                  r0['slopes'][1], r0['ramp']))
+    last = str(d['times'][-1])
+    out.append('| material | tau_y [Pa] | eta_p [Pa s] | steady top speed '
+               '(exact) [mm/s] | diffusion number at 2 ms | travel at %s s, '
+               'dt = %s s [mm] | 2 ms against the smallest dt | order |'
+               % (last, ' / '.join('%g' % t for t in d['dts'])))
+    out.append('|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %s | %.0f | %.3g | %.2f (%.2f) | %.1f | %s | %+.2f %% | '
+                   '%s |' % (
+                       r['material'], r['tau_y'], r['eta_p'],
+                       1000 * r['steady_top_speed'],
+                       1000 * r['exact_top_speed'],
+                       r['diffusion_number_2ms'],
+                       ' / '.join('%.1f' % (1000 * x['travel_at'][last])
+                                  for x in r['runs']),
+                       100 * r['spread_2ms_to_smallest'],
+                       '-' if r['order'] is None else '%.2f' % r['order']))
+    if small:
+        z = {x['dt']: x['l_flow_at'][last] for x in small['l_flow']}
+        lo = min(z)
+        if 2e-3 in z:
+            out.append('\nThe diffusion number is dt (eta_p + tau_y / the '
+                       'mean strain rate of the steady start) / (rho0 dy^2), as '
+                       'the L-flow\'s D of "L-flow: the strain rate one '
+                       'step adds" (there at the median rate). In the L-flow the value at %s s moves '
+                       'by %+.1f %% from dt = %g s to 2 ms (section "L-flow '
+                       'and collapse down to small time steps"); the lag of '
+                       'eta_eff alone moves this layer\'s travel by %+.2f '
+                       '%%%s.\n'
+                       % (last, 100 * (z[2e-3] / z[lo] - 1), lo,
+                          100 * r0['spread_2ms_to_smallest'],
+                          '' if r0['order'] is None else
+                          ', at order %.2f in dt' % r0['order']))
+    out.append('![lag model](figures/lag_model.png)\n')
+    out.append(prov(d, 'python benchmarks/lag_model.py') + '\n')
+
+
 def step_increments(out):
     d = section(out, 'step_increments',
                 'L-flow: the strain rate one step adds',
@@ -2155,8 +2210,8 @@ def build():
                  poiseuille_operators, collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, small_dt,
-                 step_increments, surface_test, openfoam_lflow, outer,
-                 tau_sweep, materials,
+                 step_increments, lag_model, surface_test, openfoam_lflow,
+                 outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):
         part(out)
