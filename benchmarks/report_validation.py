@@ -1319,10 +1319,11 @@ def small_dt_tables(d, out):
             r['dt'], ' | '.join('%.0f' % (1000 * r['l_flow_at'][str(t)])
                                 for t in d['times']),
             r['noise_ratio'],
-            ' %.2f | %s | %.2g |' % (
+            ' %.2f | %s | %s |' % (
                 r['yielded_fraction'], ' / '.join(
                     '%.2g' % v for v in r['strain_rate_percentiles']),
-                r['gamma_c']) if state else '',
+                '-' if r['gamma_c'] is None else '%.2g' % r['gamma_c'])
+            if state else '',
             r['steps'], r['run_time']))
     if d['collapse']:
         out.append('\n| collapse dt ceiling [s] | runout [m] | error against '

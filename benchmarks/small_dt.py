@@ -175,7 +175,8 @@ def main():
                           l_flow_at=at,
                           noise_rms=rms, smoothed_speed=mean,
                           noise_ratio=rms / mean if mean > 0 else None,
-                          gamma_c=r['regularisation'].get(
+                          # None for a Newtonian fluid: no regularisation
+                          gamma_c=(r['regularisation'] or {}).get(
                               'critical_shear_rate'),
                           **state,
                           steps=r['monitor']['steps'],
