@@ -301,6 +301,15 @@ class Surrogate:
         return np.exp(self._interp(np.log(self.T), tau, eta, rho0))
 
 
+def holding(estimate, accepted):
+    """[low, high] of the lattice points the measurement accepts, widened
+    to hold the estimate: the optimum of a piecewise-linear surrogate
+    often sits on a grid node between two lattice points, one accepted
+    and one not, so the accepted set alone can end just short of it."""
+    return [float(min(accepted.min(), estimate)),
+            float(max(accepted.max(), estimate))]
+
+
 class Fit:
     """One fit: the measurement, the surrogate, what ``--exact`` adds."""
 
@@ -415,8 +424,7 @@ class Fit:
                              'eta_p %g Pa s' % (sc.value_flag, self.value,
                                                 self.eta_p))
         return dict(tau_y=tau0, eta_p=None,
-                    tau_y_interval=[float(tau[ok].min()),
-                                    float(tau[ok].max())],
+                    tau_y_interval=holding(tau0, tau[ok]),
                     eta_p_interval=None)
 
     def solve_both(self):
@@ -460,10 +468,8 @@ class Fit:
                             ftol=1e-12, gtol=1e-12)
         a, b = np.exp(sol.x)
         return dict(tau_y=float(a), eta_p=float(b),
-                    tau_y_interval=[float(tau[ok].min()),
-                                    float(tau[ok].max())],
-                    eta_p_interval=[float(eta[ok].min()),
-                                    float(eta[ok].max())],
+                    tau_y_interval=holding(a, tau[ok]),
+                    eta_p_interval=holding(b, eta[ok]),
                     residual=[float(r) for r in sol.fun])
 
     def solve(self):

@@ -275,3 +275,24 @@ def test_surrogate_of_another_model_warns(monkeypatch, capfd, model, warns):
     err = capfd.readouterr().err
     assert out['surrogate']['made_by_this_model'] is (not warns)
     assert ('made by another version of the model' in err) is warns
+
+
+def test_every_interval_holds_its_estimate():
+    """On the shipped surrogate (not smooth: its grid values scatter), over
+    measurements across its range, with and without a time, each interval
+    contains the estimate it belongs to."""
+    s = fit.Surrogate.load('l_flow')
+    outside = []
+    for value in np.linspace(0.45, 0.68, 24):
+        for t in (None, 1.0, 3.0, 7.7, 12.0):
+            try:
+                est = fit.Fit(s, value, 0.005, RHO, t, 0.1).solve()
+            except InputError:
+                continue        # outside the model's range: no estimate
+            for key in ('tau_y', 'eta_p'):
+                if est[key] is None:
+                    continue
+                lo, hi = est[key + '_interval']
+                if not lo <= est[key] <= hi:
+                    outside.append((value, t, key, est[key], lo, hi))
+    assert not outside
