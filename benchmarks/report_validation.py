@@ -943,9 +943,8 @@ SMALL_DT_VARIANTS = (
      '--ppe-tol %(ppe_tol)g', '`--ppe-tol %(ppe_tol)g` (the default is '
      '1e-6)', 'The PPE\'s tolerance is not what moves the L-flow front '
      'as dt shrinks. In the collapse (the default runs in the table '
-     'above) a tighter PPE leaves the runout at the larger dt and '
-     'shortens it at the smaller one: there too it does not remove the '
-     'dependence.'),
+     'above) a tighter PPE leaves the runout where it was at both steps: '
+     'there too it does not remove the dependence.'),
     ('small_dt_beta0.5', 'A soft plug: beta = 0.5',
      '--beta %(beta)g', '`--beta %(beta)g` (a plug of viscosity eta_p / '
      'beta = 2 eta_p, the paper\'s ratio, instead of the regularisation '
