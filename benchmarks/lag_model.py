@@ -31,7 +31,8 @@ from scipy.linalg import solve_banded
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 
-from common import save_figure, scene, write_result  # noqa: E402
+from common import (save_figure, scene, three_point_order,  # noqa: E402
+                    write_result)
 
 from isph_bingham.rheology import LAWS  # noqa: E402
 
@@ -101,20 +102,6 @@ class Layer:
         return out, float(u[-1])
 
 
-def fitted_order(dts, values):
-    """The order p of |v(dt) - v0| ~ dt^p through the three smallest dt
-    (v0 from Richardson over them; None where they are not monotone)."""
-    d = np.array(dts[-3:])
-    v = np.array(values[-3:])
-    e1, e2 = v[0] - v[1], v[1] - v[2]
-    if e1 * e2 <= 0:
-        return None
-    return float(np.log(abs(e1 / e2)) / np.log(d[0] / d[1])) \
-        if np.isclose(d[0] / d[1], d[1] / d[2]) else float(
-            np.polyfit(np.log(d[:-1] - d[1:]), np.log([abs(e1), abs(e2)]),
-                       1)[0])
-
-
 def main():
     lf = scene('l_flow').scheme
     law = LAWS[lf.rheology]
@@ -149,7 +136,8 @@ def main():
             ramp=RAMP, s_y=layer.s_y, runs=runs,
             steady_top_speed=float(u0[-1]), exact_top_speed=exact_top,
             spread_2ms_to_smallest=z[DTS.index(2e-3)] / z[-1] - 1,
-            order=fitted_order(list(DTS), z),
+            # through the three smallest dt
+            order=three_point_order(DTS[-3:], z[-3:]),
             mean_strain_rate=float(rate),
             diffusion_number_2ms=2e-3 * (eta + tau / rate) /
             (lf.rho0 * layer.dy ** 2)))

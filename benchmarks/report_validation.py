@@ -6,7 +6,7 @@ the JSON records; a JSON that records no commit is flagged as stale.
 Called by ``python benchmarks/report.py``.
 """
 import numpy as np
-from common import read_result
+from common import read_result, three_point_order
 
 from isph_bingham.verify import fitted_order
 
@@ -628,22 +628,6 @@ def l_flow(out):
     for k, r in runs:
         out.append(prov(r, 'python benchmarks/validation_bingham.py %s' % k)
                    + '\n')
-
-
-def three_point_order(h, v):
-    """The order p of v(h) = v_0 + C h^p through three values at h[0] >
-    h[1] > h[2] (bisection on p in [0.1, 8]; None if none fits)."""
-    target = (v[0] - v[1]) / (v[1] - v[2])
-
-    def f(p):
-        return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p) - target
-    lo, hi = 0.1, 8.0
-    if f(lo) * f(hi) > 0:
-        return None
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if f(lo) * f(mid) > 0 else (lo, mid)
-    return 0.5 * (lo + hi)
 
 
 def l_flow_orders(d):
