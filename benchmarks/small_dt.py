@@ -68,7 +68,20 @@ rather than the yield stress, carries the dependence, and
 
 the default settings at steps below the one where the projection stops
 feeding the strain-rate floor (benchmarks/step_increments.py) into
-small_dt_below.json.
+small_dt_below.json, and
+
+    python benchmarks/small_dt.py --coupled [--coupled-viscosity]
+        [--lflow-dt ...] [--collapse-dt ...]
+
+the same with each step's viscous solve and projection iterated to
+convergence (`--outer-correctors 30 --outer-tol 1e-4 --outer-anderson 5`:
+up to 30 passes, Anderson-mixed, until a pass finds the pressure
+acceleration it was loaded with to 1e-4 of its largest), and with
+`--coupled-viscosity` eta_eff taken in each pass from the last pass's end
+of step (`--outer-viscosity`), so that the step is solved implicitly in
+the pressure, the viscosity and the walls' ghost velocities, into
+small_dt_coupled.json or small_dt_coupledeta.json: whether the split of
+the step carries the dependence.
 """
 import argparse
 import glob
@@ -80,6 +93,9 @@ import numpy as np
 from common import (failure, l_flow_at, run_many, save_figure, scene,
                     scene_command, write_result)
 
+#: the converged step of --coupled: passes, tolerance, Anderson depth
+COUPLED = ['--outer-correctors', '30', '--outer-tol', '1e-4',
+           '--outer-anderson', '5']
 #: 2.1 and 1.9 ms beside 2 ms: how far neighbouring steps scatter, against
 #: the trend over the decades below
 LFLOW_DT = (2.1e-3, 2e-3, 1.9e-3, 1e-3, 5e-4, 2.5e-4, 1e-4)
@@ -138,7 +154,15 @@ def main():
                         help='%s of every run (%s)' % (flag, what))
     ap.add_argument('--surface-test', default=None, choices=('cut',),
                     help='--surface-test of every run')
+    ap.add_argument('--coupled', action='store_true',
+                    help='each step iterated to convergence (%s)'
+                    % ' '.join(COUPLED))
+    ap.add_argument('--coupled-viscosity', action='store_true',
+                    help='with --coupled, eta_eff from each pass\'s end of '
+                    'step too (--outer-viscosity)')
     a = ap.parse_args()
+    if a.coupled_viscosity and not a.coupled:
+        ap.error('--coupled-viscosity needs --coupled')
     extra = [] if a.operator == 'laplacian' else ['--viscous-operator',
                                                    a.operator]
     name = 'small_dt' + ('' if a.operator == 'laplacian' else
@@ -158,6 +182,10 @@ def main():
     if a.surface_test is not None:
         extra += ['--surface-test', a.surface_test]
         name += '_surface' + a.surface_test
+    if a.coupled:
+        extra += COUPLED + (['--outer-viscosity'] if a.coupled_viscosity
+                            else [])
+        name += '_coupledeta' if a.coupled_viscosity else '_coupled'
     if a.label:
         name += '_' + a.label
     tmp = tempfile.mkdtemp(prefix='isph_small_dt_')
@@ -181,7 +209,9 @@ def main():
                           **state,
                           steps=r['monitor']['steps'],
                           run_time=r['monitor']['run_time'],
-                          viscous_passes=r['viscous'].get('passes_mean')))
+                          viscous_passes=r['viscous'].get('passes_mean'),
+                          viscous_solves_per_step=r['viscous']['solves'] /
+                          r['monitor']['steps']))
     collapse = []
     for dt, args, (r, p) in zip(a.collapse_dt, cargs, run_many(
             'bingham_collapse', cargs, tmp + '/c', a.jobs, check=False)):
@@ -199,7 +229,9 @@ def main():
                             viscosity_iterations=a.picard, tau_y=a.tau_y,
                             ppe_tol=a.ppe_tol, beta=a.beta,
                             shift=a.shift, eta_p=a.eta_p,
-                            surface_test=a.surface_test),
+                            surface_test=a.surface_test,
+                            coupled=a.coupled,
+                            coupled_viscosity=a.coupled_viscosity),
                  command=command)
     import matplotlib
     matplotlib.use('Agg')
@@ -225,7 +257,9 @@ def main():
                     ('' if a.beta is None else ', beta %g' % a.beta) +
                     ('' if a.shift is None else ', shift %g' % a.shift) +
                     ('' if a.surface_test is None else
-                     ', surface test ' + a.surface_test),
+                     ', surface test ' + a.surface_test) +
+                    ('' if not a.coupled else ', step converged' +
+                     (' in eta_eff too' if a.coupled_viscosity else '')),
                     a.operator, a.picard,
                     lf.ppe_tol if a.ppe_tol is None else a.ppe_tol),
                  fontsize=10)

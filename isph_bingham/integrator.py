@@ -46,8 +46,39 @@ class StepSettings:
     dt_max: float
     skin: float
     outer: int = 1
+    outer_tol: float = 0.0
+    outer_anderson: int = 0
+    outer_viscosity: bool = False
     picard: int = 1
     picard_tol: float = 1e-3
+    anderson: int = 0
+
+
+class Anderson:
+    """Anderson mixing of depth ``m`` for the fixed point x = S(x) (m = 0:
+    plain Picard, x_{k+1} = S(x_k)): the next x is S(x_k) less the
+    combination of the last m differences of S that best cancels the
+    residual S(x_k) - x_k in least squares (Walker and Ni 2011). x and
+    S(x) are arrays of any one shape."""
+
+    def __init__(self, m):
+        self.m = int(m)
+        self.dg, self.df = [], []
+        self.last = None
+
+    def next(self, x, g):
+        if self.m <= 0:
+            return g
+        gv, fv = g.ravel(), (g - x).ravel()
+        if self.last is not None:
+            self.dg.append(gv - self.last[0])
+            self.df.append(fv - self.last[1])
+            del self.dg[:-self.m], self.df[:-self.m]
+        self.last = (gv, fv)
+        if not self.df:
+            return g
+        c = np.linalg.lstsq(np.column_stack(self.df), fv, rcond=None)[0]
+        return (gv - np.column_stack(self.dg) @ c).reshape(g.shape)
 
 
 class ProjectionSolver(Solver):
@@ -137,11 +168,22 @@ class ProjectionIntegrator(Integrator):
         # 1. viscous term + gravity from the current velocities
         self.integrator.number_arrays()
         self.integrator.save_state()
+        eta_from = None
         for k in range(self.integrator.outer_passes()):
             if k > 0:
-                # again from x, u, loaded with the pressure just found
-                self.integrator.restore_state()
-            self.compute_accelerations(0)
+                # again from x, u, loaded with the pressure just found,
+                # unless the load and what it gave agree already
+                if self.integrator.outer_converged(dt):
+                    break
+                eta_from = self.integrator.restore_state(dt)
+            if eta_from is not None:
+                # eta_eff (and the walls' ghost velocities) from the last
+                # pass's end of step; the solve itself starts from u^n
+                self.integrator.set_fluid_velocities(eta_from)
+                self.compute_accelerations(0)
+                self.integrator.set_fluid_velocities(None)
+            else:
+                self.compute_accelerations(0)
             self.integrator.implicit_viscous_step(dt)
             # 2. predict u*, x*
             self.stage1()
@@ -233,15 +275,16 @@ class ProjectionIntegrator(Integrator):
         with profile_ctx('viscous_solve'):
             w = st.viscous.solve(fluids, solids, dt, st.dim, ranks)
         passes = 1
+        # the fixed point sought is w = S(w), S the solve with eta_eff (and
+        # the ghost velocities) taken from w; x is where S is evaluated next
+        x, mixer = w, Anderson(st.anderson)
         while passes < st.picard:
-            # eta_eff (and the walls' ghost velocities) from the velocities
-            # just solved for, then the same solve again from u
             saved = [{k: f.get(k).copy() for k in ('u', 'v', 'w')}
                      for f in fluids]
             start = 0
             for f in fluids:
                 n = f.get_number_of_particles(real=True)
-                f.u[:n], f.v[:n], f.w[:n] = w[start:start + n].T
+                f.u[:n], f.v[:n], f.w[:n] = x[start:start + n].T
                 start += n
             self._refresh_velocities(fluids)
             self.compute_accelerations(0, update_nnps=False)
@@ -252,12 +295,13 @@ class ProjectionIntegrator(Integrator):
             with profile_ctx('viscous_solve'):
                 new = st.viscous.solve(fluids, solids, dt, st.dim, ranks)
             passes += 1
-            change, scale = self._global_max(np.abs(new - w)), \
-                self._global_max(np.abs(w))
+            change, scale = self._global_max(np.abs(new - x)), \
+                self._global_max(np.abs(new))
             w = new
             # every rank takes the same decision
             if change <= st.picard_tol * max(scale, 1e-300):
                 break
+            x = mixer.next(x, new)
         st.viscous.passes.append(passes)
 
     def _refresh_velocities(self, fluids):
@@ -278,22 +322,88 @@ class ProjectionIntegrator(Integrator):
         """Keep the fluids' positions and velocities at the start of the
         step, for the outer passes after the first (none: nothing kept)."""
         self._saved = None
-        if self.settings.outer > 1:
+        st = self.settings
+        if st.outer > 1:
             arrays = self._arrays()
             self._saved = [(arrays[n], {k: arrays[n].get(k).copy() for k in
                                         ('x', 'y', 'z', 'u', 'v', 'w')})
-                           for n in self.settings.fluids]
+                           for n in st.fluids]
+            self._mixer = Anderson(st.outer_anderson)
+            self._eta_from = np.concatenate(
+                [np.column_stack([pa.u[:n], pa.v[:n], pa.w[:n]])
+                 for pa, n in ((arrays[m], arrays[m].get_number_of_particles(
+                     real=True)) for m in st.fluids)])
 
-    def restore_state(self):
+    def _passes_state(self, dt):
+        """(what the last pass started from, what it found), each (n, 3)
+        over the fluids, or (n, 6) with ``outer_viscosity``: the pressure
+        acceleration of the viscous load against the one the pass found,
+        and the velocities eta_eff came from against the pass's end of
+        step u* + dt a_p."""
+        load, found, ends = [], [], []
+        for pa, _ in self._saved:
+            n = pa.get_number_of_particles(real=True)
+            a = np.column_stack([pa.au[:n], pa.av[:n], pa.aw[:n]])
+            load.append(pa.ap[:3 * n].reshape(n, 3))
+            found.append(a)
+            ends.append(np.column_stack([pa.u[:n], pa.v[:n], pa.w[:n]])
+                        + dt * a)
+        load, found = np.concatenate(load), np.concatenate(found)
+        if not self.settings.outer_viscosity:
+            return load, found
+        return (np.hstack([load, self._eta_from]),
+                np.hstack([found, np.concatenate(ends)]))
+
+    def outer_converged(self, dt):
+        """Whether the last pass found what it started from (the pressure
+        acceleration of its load and, with ``outer_viscosity``, the
+        velocities of its eta_eff), each to ``outer_tol`` of its largest
+        (never with 0)."""
+        st = self.settings
+        if st.outer_tol <= 0:
+            return False
+        start, found = self._passes_state(dt)
+        for c in ((slice(0, 3), slice(3, 6)) if st.outer_viscosity
+                  else (slice(0, 3),)):
+            change = self._global_max(np.abs(found[:, c] - start[:, c]))
+            if change > st.outer_tol * max(
+                    self._global_max(np.abs(found[:, c])), 1e-300):
+                return False
+        return True
+
+    def restore_state(self, dt):
         """Back to the start of the step, with the pressure acceleration of
-        the pass just done as the viscous load's ``ap``."""
+        the pass just done (Anderson-mixed with those before, with
+        ``outer_anderson`` > 0) as the viscous load's ``ap``. With
+        ``outer_viscosity`` the velocities the next pass takes eta_eff
+        from, mixed the same way, are returned (else None)."""
+        start, found = self._passes_state(dt)
+        nxt = self._mixer.next(start, found)
+        at = 0
         for pa, saved in self._saved:
             n = pa.get_number_of_particles(real=True)
-            pa.ap[0:3 * n:3] = pa.au[:n]
-            pa.ap[1:3 * n:3] = pa.av[:n]
-            pa.ap[2:3 * n:3] = pa.aw[:n]
+            pa.ap[:3 * n] = nxt[at:at + n, :3].ravel()
+            at += n
             for k, v in saved.items():
                 pa.get(k)[:] = v
+        if self.settings.outer_viscosity:
+            self._eta_from = nxt[:, 3:].copy()
+            return self._eta_from
+        return None
+
+    def set_fluid_velocities(self, U):
+        """The fluids' velocities set to U (n, 3), or back to the step's
+        start with None."""
+        at = 0
+        for pa, saved in self._saved:
+            n = pa.get_number_of_particles(real=True)
+            if U is None:
+                for k in ('u', 'v', 'w'):
+                    pa.get(k)[:] = saved[k]
+            else:
+                pa.u[:n], pa.v[:n], pa.w[:n] = U[at:at + n].T
+            at += n
+        self._refresh_velocities([pa for pa, _ in self._saved])
 
     def solve_pressure(self, t, dt):
         arrays = self._arrays()

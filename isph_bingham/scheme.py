@@ -69,6 +69,22 @@ PARAMETERS = {
                          'pressure acceleration (a Picard iteration of the '
                          'coupled step; experimental, its effect is in '
                          'docs/validation.md)', (1, None, False)),
+    'outer_tol': (float, 0.0, '-',
+                  'with --outer-correctors, stop the passes once one finds '
+                  'the pressure acceleration it was loaded with, to this '
+                  'fraction of the largest (0: always all the passes)',
+                  (0, None, False)),
+    'outer_anderson': (int, 0, '-',
+                       'with --outer-correctors, Anderson mixing of this '
+                       'depth for the pressure load of each pass (0: the '
+                       'last pass\'s pressure acceleration as it is)',
+                       (0, None, False)),
+    'outer_viscosity': (bool, False, '-',
+                        'with --outer-correctors, each pass after the '
+                        'first takes eta_eff (and the walls\' ghost '
+                        'velocities) from the last pass\'s end of step, '
+                        'not from the step\'s start (the step then solved '
+                        'implicitly in the viscosity too)', None),
     'viscosity_iterations': (int, 1, '-',
                              'with --viscous-step implicit, at most this many '
                              'viscous solves per step, eta_eff taken again '
@@ -80,6 +96,11 @@ PARAMETERS = {
                       'the Picard iteration of the viscosity stops once a '
                       'solve changes the velocities by less than this '
                       'fraction of the largest speed', (0, None, False)),
+    'viscosity_anderson': (int, 0, '-',
+                           'with --viscosity-iterations, Anderson mixing of '
+                           'this depth for the Picard iteration of eta_eff '
+                           '(0: plain Picard, each solve taken as it is)',
+                           (0, None, False)),
     'wall_velocity': (str, 'mirror', '-',
                       'no-slip ghost velocity of the solid particles: mirror '
                       '(Adami et al. 2012, the Shepard-averaged fluid '
@@ -349,8 +370,11 @@ class ISPHBinghamScheme(Scheme):
             dt_force=self.body_force_dt_limit(),
             skin=self.nnps_skin if keep_neighbours else 0.0,
             outer=self.outer_correctors if viscous is not None else 1,
+            outer_tol=self.outer_tol, outer_anderson=self.outer_anderson,
+            outer_viscosity=self.outer_viscosity,
             picard=self.viscosity_iterations if viscous is not None else 1,
-            picard_tol=self.viscosity_tol)
+            picard_tol=self.viscosity_tol,
+            anderson=self.viscosity_anderson)
 
     def resolved_parameters(self):
         """Every scheme parameter as the run uses it, and the derived

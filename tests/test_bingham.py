@@ -139,6 +139,29 @@ def test_picard_viscosity_removes_the_lag_of_a_large_step(tmp_path):
     assert passes['lagged'] == 1 and passes['picard'] > 2, passes
 
 
+def test_coupled_step_removes_the_lag_of_a_large_step(tmp_path):
+    # the same start-up, with eta_eff taken again in each outer pass from
+    # the pass before (--outer-viscosity) and the passes Anderson-mixed
+    # until the step is converged: at dt = 10 ms within 3 % of the small-dt
+    # run. Without --outer-viscosity the passes keep the lagged eta_eff and
+    # the first assertion fails (the lagged run is 10 % behind).
+    speeds = {}
+    for name, dt in (('coupled', 0.01), ('small_dt', 0.001)):
+        out = tmp_path / name
+        run_example('bingham_poiseuille', out, '--beta', 0.01, '--tf', 0.3,
+                    '--timestep', dt, '--outer-correctors', 30,
+                    '--outer-tol', 1e-5, '--outer-anderson', 5,
+                    '--outer-viscosity', '--no-vtk')
+        r = results(out)
+        speeds[name] = r['u_centre']
+        solves = r['viscous']['solves'] / r['steps']
+    ref = speeds['small_dt']
+    assert abs(speeds['coupled'] - ref) < 0.03 * ref, speeds
+    # the small-dt run converges in fewer than the 30 passes allowed
+    assert solves < 30, solves
+
+
+
 def test_adaptive_step_keeps_below_the_body_force_limit(tmp_path):
     # a ceiling far above every limit: at rest the CFL limit is infinite,
     # and the first steps are set by 0.25 sqrt(h / g) alone

@@ -9,6 +9,7 @@ from isph_bingham.errors import InputError, SimulationFault
 from isph_bingham.front import FrontTracker
 from isph_bingham.geometry import cone, l_box, tank
 from isph_bingham.guard import RunGuard
+from isph_bingham.integrator import Anderson
 from isph_bingham.record import RunRecord, read_history
 
 
@@ -200,3 +201,24 @@ def test_a_front_that_stops_after_a_slow_phase_gets_a_closed_band():
     lo, hi = a['band']
     assert lo == z[-1] and lo <= a['final'] <= hi
     assert hi - lo < 1e-4 * z[-1], a
+
+
+@pytest.mark.parametrize('depth', [0, 6])
+def test_anderson_mixing_solves_a_slow_linear_fixed_point(depth):
+    # x = S(x) = A x + b with A's eigenvalues up to 0.99: plain Picard
+    # (depth 0) is still far off after 200 passes; Anderson mixing of depth
+    # 6 on this 6-unknown map converges in a few more passes than that
+    A = np.diag([0.99, 0.9, 0.5, -0.3, 0.95, 0.1])
+    b = np.arange(1.0, 7.0)
+    exact = np.linalg.solve(np.eye(6) - A, b).reshape(3, 2)
+    mixer, x = Anderson(depth), np.zeros((3, 2))
+    for passes in range(1, 201):
+        g = (A @ x.ravel() + b).reshape(3, 2)
+        if np.abs(g - x).max() < 1e-10:
+            break
+        x = mixer.next(x, g)
+    error = np.abs(x - exact).max()
+    if depth:
+        assert error < 1e-6 and passes <= 10, (error, passes)
+    else:
+        assert error > 1.0, error
