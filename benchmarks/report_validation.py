@@ -947,6 +947,17 @@ SMALL_DT_VARIANTS = (
      '--surface-test cut', '`--surface-test cut` (a particle whose kernel '
      'support is not cut stays interior, docs/theory.md "Free-surface '
      'test")', None),
+    ('small_dt_coupled', 'The step solved to convergence in the pressure',
+     '--coupled', '`%(coupled_options)s` (the viscous solve and the '
+     'projection repeated from the step\'s state, each viscous solve loaded '
+     'with the pressure acceleration the pass before found, Anderson-mixed, '
+     'until a pass finds the load it was given; eta_eff lagged from the '
+     'step\'s start)', None),
+    ('small_dt_coupledeta', 'The step solved to convergence',
+     '--coupled --coupled-viscosity', '`%(coupled_options)s` (as in the '
+     'section before, with eta_eff and the walls\' ghost velocities taken '
+     'in each pass from the last pass\'s end of step: the step implicit in '
+     'the pressure, the viscosity and the walls together)', None),
     ('small_dt_tau0', 'The Newtonian control: no yield stress',
      '--tau-y 0', '`--tau-y 0` (a Newtonian fluid of viscosity eta_p in the '
      'same box)', None),
@@ -1248,6 +1259,10 @@ def surface_test(out):
 def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
     """A small_dt result with one option added, against the default runs
     at the same dt."""
+    if d.get('coupled'):
+        from small_dt import COUPLED
+        d = dict(d, coupled_options=' '.join(COUPLED + (
+            ['--outer-viscosity'] if d.get('coupled_viscosity') else [])))
     flag, what = flag % d, what % d
     out.append('### %s\n' % title)
     out.append('`python benchmarks/small_dt.py %s`: every run with %s, at '
@@ -1257,12 +1272,17 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
              for r in d['l_flow'] if r['dt'] in base]
     small_dt_tables(d, out)
     passes = [r.get('viscous_passes') for r in d['l_flow']]
-    if any(p and p > 1 for p in passes):
+    if d.get('coupled'):
+        out.append('Viscous solves (passes) per step: %s.\n' % ', '.join(
+            '%.1f at dt %g s' % (r['viscous_solves_per_step'], r['dt'])
+            for r in d['l_flow']))
+    elif any(p and p > 1 for p in passes):
         out.append('Viscous solves per step: %s.\n' % ', '.join(
             '%.1f at dt %g s' % (p, r['dt'])
             for p, r in zip(passes, d['l_flow'])))
     other = d.get('tau_y') is not None or d.get('beta') is not None
-    if other or d.get('shift') is not None or d.get('surface_test'):
+    if other or d.get('shift') is not None or d.get('surface_test') or \
+            d.get('coupled'):
         # another material or plug (or particles moved otherwise): compare
         # the spread over dt
         z = [r['l_flow_at'][last] for r in d['l_flow']]
