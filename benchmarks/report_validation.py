@@ -970,6 +970,101 @@ SMALL_DT_VARIANTS = (
 )
 
 
+def lflow_cfl(out):
+    d = section(out, 'lflow_cfl', 'L-flow: the time step from the speeds',
+                'lflow_cfl.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_cfl.py`: the default L-flow (dt '
+               'adaptive up to the 2 ms ceiling) against runs whose ceiling '
+               'is the body-force limit (`--timestep %g`, which that limit '
+               'caps) and whose step follows `--cfl C` h / max|u| wherever '
+               'that is smaller, each to rest or to 40 s. L-flow values in '
+               'mm.\n' % d['ceiling'])
+    out.append('| run | %s | time to 500 mm [s] | final [mm] (band) | at '
+               'rest | run ends [s] | steps | time loop [s] | dt [s] | '
+               'largest volume error |' % ' | '.join(
+                   't = %g s' % t for t in d['times']))
+    out.append('|---|%s---|---|---|---|---|---|---|---|' %
+               ('---|' * len(d['times'])))
+    for r in d['rows']:
+        if r['returncode'] != 0:
+            out.append('| %s | %s | - | failed: %s | %s |' % (
+                r['label'], ' | '.join('-' for _ in d['times']), r['error'],
+                ' | '.join('-' for _ in range(6))))
+            continue
+        band = r['band']
+        out.append('| %s | %s | %s | %.0f%s | %s | %.3g | %d | %.0f | %.2g '
+                   'to %.2g | %s |' % (
+                       r['label'], ' | '.join(
+                           '%.0f' % (1000 * r['l_flow_at'][str(t)])
+                           if r['l_flow_at'].get(str(t)) is not None else '-'
+                           for t in d['times']),
+                       g3(r['time_to_500']), 1000 * r['l_flow_final'],
+                       ' (%.0f-%.0f)' % (1000 * band[0], 1000 * band[1])
+                       if band else '', 'yes' if r['stopped'] else 'no',
+                       r['t_final'], r['steps'], r['run_time'], r['dt_min'],
+                       r['dt_max'], pct(r['volume_error_max'], 1)))
+    failed = [r['label'] for r in d['rows'] if r['returncode'] != 0]
+    moving = [r for r in d['rows'][1:]
+              if r['returncode'] == 0 and not r['stopped']]
+    out.append('')
+    if failed or moving:
+        out.append('With the step from the speeds %s. The largest speeds '
+                   'once the flow has slowed are loose particles dropping '
+                   'through the emptied hopper at most of the free-fall '
+                   'speed ("L-flow: the largest speeds"), and a step that '
+                   'follows them falls with each drop; the 2 ms ceiling '
+                   'stays the default.\n' % '; '.join(
+                       (['%s fail%s' % (', '.join(failed),
+                                        's' if len(failed) == 1 else '')]
+                        if failed else []) +
+                       ['%s does not come to rest (its front at %.0f mm at '
+                        '%.3g s, its step down to %.2g s, its volume error '
+                        'up to %s)' % (r['label'], 1000 * r['l_flow_final'],
+                                       r['t_final'], r['dt_min'],
+                                       pct(r['volume_error_max'], 1))
+                        for r in moving]))
+    out.append('![L-flow, step from the speeds](figures/lflow_cfl.png)\n')
+    out.append(prov(d, 'python benchmarks/lflow_cfl.py') + '\n')
+
+
+def lflow_spikes(out):
+    d = section(out, 'lflow_spikes', 'L-flow: the largest speeds',
+                'lflow_spikes.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_spikes.py`: `%s`, with a hook at '
+               'the start of every step. From t = %g s a step whose fastest '
+               'particle moves faster than %g m/s and %g times the median '
+               'speed is a spike; %d of the %d steps from %g to %g s are. '
+               'Each particle that carries spikes, with its fewest fluid '
+               'neighbours and most solid neighbours within 2h over them, '
+               'and its peak speed against the free-fall speed sqrt(u0^2 + '
+               '2 g dy) from its first spike over the drop dy since:\n' % (
+                   d['run'], d['t0'], d['speed_threshold'],
+                   d['median_ratio'], d['spike_steps'], d['steps_after_t0'],
+                   d['t0'], d['tf']))
+    out.append('| particle | spikes | from t [s] | to t [s] | x [mm] | y, '
+               'first to lowest [mm] | peak speed [m/s] | free fall [m/s] | '
+               'fewest fluid neighbours | most solid neighbours | on the '
+               'free surface |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|')
+    for c in d['carriers']:
+        out.append('| %d | %d | %.3f | %.3f | %.0f | %.0f to %.0f | %.2f | '
+                   '%.2f | %d | %d | %s |' % (
+                       c['uid'], c['spikes'], c['t_first'], c['t_last'],
+                       1000 * c['x'], 1000 * c['y_first'],
+                       1000 * c['y_lowest'], c['peak_speed'],
+                       c['free_fall_speed'], c['fewest_fluid_neighbours'],
+                       c['most_solid_neighbours'],
+                       'always' if c['all_on_surface'] else 'not always'))
+    out.append('\nThe yield stress holds a layer on a vertical wall up to '
+               'tau_y / (rho0 g) = %.1f mm thick; the particle spacing is '
+               'dx = %.2f mm.\n' % (1000 * d['yield_film'], 1000 * d['dx']))
+    out.append(prov(d, 'python benchmarks/lflow_spikes.py') + '\n')
+
+
 def lag_model(out):
     d = section(out, 'lag_model', 'The lagged viscosity alone, in one '
                 'dimension', 'lag_model.py')
@@ -2213,8 +2308,8 @@ def build():
     for part in (tank, rest_state, dam_break, operators, poiseuille,
                  poiseuille_operators, collapse, collapse_dx_dt,
                  collapse_references, l_flow,
-                 l_flow_converged, dt_relax, late_dt, small_dt,
-                 step_increments, lag_model, surface_test, openfoam_lflow,
+                 l_flow_converged, dt_relax, late_dt, lflow_cfl, small_dt,
+                 step_increments, lflow_spikes, lag_model, surface_test, openfoam_lflow,
                  outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):

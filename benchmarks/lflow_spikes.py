@@ -1,0 +1,131 @@
+"""Which particles carry the L-flow's largest speeds once the flow has
+slowed: the fastest particle of every step, against the median speed.
+
+    python benchmarks/lflow_spikes.py [--tf 3] [--t0 1] [--dt 2e-3]
+
+Runs the default L-flow (`isph-bingham run l_flow --timestep DT --tf TF
+--no-until-stop`) with a hook at the start of every step. From t0 on, a
+step whose fastest particle moves faster than 0.2 m/s and eight times the
+median speed is a spike; for it the hook records that particle (uid,
+position, speed), the fluid particles within 2h of it and the solid ones.
+Each particle that carries spikes is summarised: its steps, the heights
+over which it carried them, its peak speed against the free-fall speed
+sqrt(2 g dy) over its drop from the first spike, and its fewest fluid and
+solid neighbours. The scene's yield-stress film, tau_y / (rho0 g), the
+thickest layer the yield stress holds on a vertical wall, is reported
+beside dx. Writes benchmarks/results/lflow_spikes.json.
+"""
+import argparse
+import json
+import os
+import sys
+import tempfile
+
+import numpy as np
+from common import scene_command, write_result
+
+#: a spike: the fastest particle above this speed [m/s] and this many times
+#: the median speed
+SPEED, RATIO = 0.2, 8.0
+
+
+def record(tf, t0, dt, out):
+    """Run the L-flow with the hook; write the spikes to ``out``."""
+    from scipy.spatial import cKDTree
+    import isph_bingham.integrator as integ
+    from isph_bingham.cli import main as cli
+    number = integ.ProjectionIntegrator.number_arrays
+    spikes, steps = [], [0]
+
+    def step_start(self):
+        arrays = self._arrays()
+        f = arrays['fluid']
+        n = f.get_number_of_particles(real=True)
+        steps[0] += 1
+        speed = np.hypot(f.u[:n], f.v[:n])
+        j = int(np.argmax(speed))
+        median = float(np.median(speed))
+        if steps[0] * dt > t0 and speed[j] > SPEED and \
+                speed[j] > RATIO * median:
+            X = np.column_stack([f.x[:n], f.y[:n]])
+            h = float(f.h[0])
+            S = np.concatenate([np.column_stack([
+                s.x[:s.get_number_of_particles(real=True)],
+                s.y[:s.get_number_of_particles(real=True)]])
+                for name, s in arrays.items() if name != 'fluid'])
+            spikes.append(dict(
+                t=steps[0] * dt, uid=int(f.uid[j]), x=float(f.x[j]),
+                y=float(f.y[j]), speed=float(speed[j]), median=median,
+                surface=bool(f.surf[j] > 0.5),
+                fluid_neighbours=len(cKDTree(X).query_ball_point(
+                    X[j], 2 * h)) - 1,
+                solid_neighbours=len(cKDTree(S).query_ball_point(
+                    X[j], 2 * h))))
+        return number(self)
+    integ.ProjectionIntegrator.number_arrays = step_start
+    tmp = tempfile.mkdtemp(prefix='isph_spikes_')
+    try:
+        cli(['run', 'l_flow', '--timestep', repr(dt), '--tf', repr(tf),
+             '--no-until-stop', '--no-vtk', '--pfreq', '100000000', '-q',
+             '-d', tmp])
+    except SystemExit as e:
+        if e.code:
+            raise
+    with open(os.path.join(tmp, 'results.json')) as f:
+        res = json.load(f)
+    par = res['parameters']
+    with open(out, 'w') as f:
+        json.dump(dict(spikes=spikes, steps=steps[0], dx=par['dx'],
+                       h=par['h'], tau_y=par['tau_y'], rho0=par['rho0'],
+                       g=abs(par['gy'])), f)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--tf', type=float, default=3.0)
+    ap.add_argument('--t0', type=float, default=1.0)
+    ap.add_argument('--dt', type=float, default=2e-3)
+    ap.add_argument('--out', help=argparse.SUPPRESS)
+    a = ap.parse_args()
+    if a.out:
+        return record(a.tf, a.t0, a.dt, a.out)
+    out = os.path.join(tempfile.mkdtemp(prefix='isph_spikes_'), 'r.json')
+    import subprocess
+    subprocess.run([sys.executable, __file__, '--tf', repr(a.tf), '--t0',
+                    repr(a.t0), '--dt', repr(a.dt), '--out', out],
+                   check=True)
+    with open(out) as f:
+        d = json.load(f)
+    g = d['g']
+    carriers = []
+    for uid in sorted({s['uid'] for s in d['spikes']}):
+        own = [s for s in d['spikes'] if s['uid'] == uid]
+        drop = own[0]['y'] - min(s['y'] for s in own)
+        peak = max(own, key=lambda s: s['speed'])
+        carriers.append(dict(
+            uid=uid, spikes=len(own), t_first=own[0]['t'],
+            t_last=own[-1]['t'], x=own[0]['x'], y_first=own[0]['y'],
+            y_lowest=min(s['y'] for s in own), peak_speed=peak['speed'],
+            # the speed at the first spike plus what free fall adds over
+            # the drop since: sqrt(u0^2 + 2 g dy)
+            free_fall_speed=float(np.sqrt(own[0]['speed'] ** 2 +
+                                          2 * g * drop)),
+            fewest_fluid_neighbours=min(s['fluid_neighbours'] for s in own),
+            most_solid_neighbours=max(s['solid_neighbours'] for s in own),
+            all_on_surface=all(s['surface'] for s in own)))
+    film = d['tau_y'] / (d['rho0'] * g)
+    spiky = len(d['spikes'])
+    command = ' '.join(['python benchmarks/lflow_spikes.py'] + sys.argv[1:])
+    write_result('lflow_spikes', dict(
+        run=scene_command('l_flow', ['--timestep', repr(a.dt), '--tf',
+                                     repr(a.tf), '--no-until-stop']),
+        t0=a.t0, tf=a.tf, dt=a.dt, speed_threshold=SPEED,
+        median_ratio=RATIO, steps_after_t0=int(round((a.tf - a.t0) / a.dt)),
+        spike_steps=spiky, carriers=carriers, dx=d['dx'], h=d['h'],
+        yield_film=film, spikes=d['spikes']), command=command)
+    for c in carriers:
+        print(c)
+
+
+if __name__ == '__main__':
+    main()
