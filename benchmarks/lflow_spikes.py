@@ -7,11 +7,13 @@ Runs the default L-flow (`isph-bingham run l_flow --timestep DT --tf TF
 --no-until-stop`) with a hook at the start of every step. From t0 on, a
 step whose fastest particle moves faster than 0.2 m/s and eight times the
 median speed is a spike; for it the hook records that particle (uid,
-position, speed), the fluid particles within 2h of it and the solid ones.
+position, speed), the fluid particles within 2h of it and the solid ones,
+and every 25 steps it keeps every particle's position and neighbours.
 Each particle that carries spikes is summarised: its steps, the heights
 over which it carried them, its peak speed against the free-fall speed
-sqrt(2 g dy) over its drop from the first spike, and its fewest fluid and
-solid neighbours. The scene's yield-stress film, tau_y / (rho0 g), the
+sqrt(2 g dy) over its drop from the first spike, its fewest fluid and
+solid neighbours, and where it was 0.5 and 0.1 s before its first spike,
+with its neighbours then. The scene's yield-stress film, tau_y / (rho0 g), the
 thickest layer the yield stress holds on a vertical wall, is reported
 beside dx. Writes benchmarks/results/lflow_spikes.json.
 """
@@ -27,6 +29,9 @@ from common import scene_command, write_result
 #: a spike: the fastest particle above this speed [m/s] and this many times
 #: the median speed
 SPEED, RATIO = 0.2, 8.0
+#: the particles' positions are kept every this many steps, and each
+#: carrier's is reported this long [s] before its first spike
+EVERY, BEFORE = 25, (0.5, 0.1)
 
 
 def record(tf, t0, dt, out):
@@ -36,6 +41,8 @@ def record(tf, t0, dt, out):
     from isph_bingham.cli import main as cli
     number = integ.ProjectionIntegrator.number_arrays
     spikes, steps = [], [0]
+    # every EVERY steps, each particle's uid, position and neighbours
+    snapshots = []
 
     def step_start(self):
         arrays = self._arrays()
@@ -45,14 +52,21 @@ def record(tf, t0, dt, out):
         speed = np.hypot(f.u[:n], f.v[:n])
         j = int(np.argmax(speed))
         median = float(np.median(speed))
+        X = np.column_stack([f.x[:n], f.y[:n]])
+        h = float(f.h[0])
+        S = np.concatenate([np.column_stack([
+            s.x[:s.get_number_of_particles(real=True)],
+            s.y[:s.get_number_of_particles(real=True)]])
+            for name, s in arrays.items() if name != 'fluid'])
+        if steps[0] % EVERY == 0:
+            snapshots.append(dict(
+                t=steps[0] * dt, uid=f.uid[:n].tolist(), x=X[:, 0].tolist(),
+                y=X[:, 1].tolist(), fluid=[len(k) - 1 for k in cKDTree(
+                    X).query_ball_point(X, 2 * h)],
+                solid=[len(k) for k in cKDTree(S).query_ball_point(
+                    X, 2 * h)]))
         if steps[0] * dt > t0 and speed[j] > SPEED and \
                 speed[j] > RATIO * median:
-            X = np.column_stack([f.x[:n], f.y[:n]])
-            h = float(f.h[0])
-            S = np.concatenate([np.column_stack([
-                s.x[:s.get_number_of_particles(real=True)],
-                s.y[:s.get_number_of_particles(real=True)]])
-                for name, s in arrays.items() if name != 'fluid'])
             spikes.append(dict(
                 t=steps[0] * dt, uid=int(f.uid[j]), x=float(f.x[j]),
                 y=float(f.y[j]), speed=float(speed[j]), median=median,
@@ -75,9 +89,22 @@ def record(tf, t0, dt, out):
         res = json.load(f)
     par = res['parameters']
     with open(out, 'w') as f:
-        json.dump(dict(spikes=spikes, steps=steps[0], dx=par['dx'],
+        json.dump(dict(spikes=spikes, snapshots=snapshots, steps=steps[0],
+                       dx=par['dx'],
                        h=par['h'], tau_y=par['tau_y'], rho0=par['rho0'],
                        g=abs(par['gy'])), f)
+
+
+def before(snapshots, uid, t):
+    """The particle ``uid`` in the last snapshot at or before ``t``:
+    (t, x, y, fluid neighbours, solid neighbours), or None."""
+    kept = [s for s in snapshots if s['t'] <= t + 1e-12]
+    if not kept:
+        return None
+    s = kept[-1]
+    k = s['uid'].index(uid)
+    return dict(t=s['t'], x=s['x'][k], y=s['y'][k], fluid=s['fluid'][k],
+                solid=s['solid'][k])
 
 
 def main():
@@ -112,7 +139,9 @@ def main():
                                           2 * g * drop)),
             fewest_fluid_neighbours=min(s['fluid_neighbours'] for s in own),
             most_solid_neighbours=max(s['solid_neighbours'] for s in own),
-            all_on_surface=all(s['surface'] for s in own)))
+            all_on_surface=all(s['surface'] for s in own),
+            before=[before(d['snapshots'], uid, own[0]['t'] - b)
+                    for b in BEFORE]))
     film = d['tau_y'] / (d['rho0'] * g)
     spiky = len(d['spikes'])
     command = ' '.join(['python benchmarks/lflow_spikes.py'] + sys.argv[1:])
@@ -120,7 +149,7 @@ def main():
         run=scene_command('l_flow', ['--timestep', repr(a.dt), '--tf',
                                      repr(a.tf), '--no-until-stop']),
         t0=a.t0, tf=a.tf, dt=a.dt, speed_threshold=SPEED,
-        median_ratio=RATIO, steps_after_t0=int(round((a.tf - a.t0) / a.dt)),
+        median_ratio=RATIO, before=list(BEFORE), steps_after_t0=int(round((a.tf - a.t0) / a.dt)),
         spike_steps=spiky, carriers=carriers, dx=d['dx'], h=d['h'],
         yield_film=film, spikes=d['spikes']), command=command)
     for c in carriers:

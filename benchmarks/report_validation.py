@@ -1048,17 +1048,25 @@ def lflow_spikes(out):
     out.append('| particle | spikes | from t [s] | to t [s] | x [mm] | y, '
                'first to lowest [mm] | peak speed [m/s] | free fall [m/s] | '
                'fewest fluid neighbours | most solid neighbours | on the '
-               'free surface |')
-    out.append('|---|---|---|---|---|---|---|---|---|---|---|')
+               'free surface | %s |' % ' | '.join(
+                   '%g s before: x, y [mm]; fluid / solid neighbours' % b
+                   for b in d['before']))
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|%s' %
+               ('---|' * len(d['before'])))
     for c in d['carriers']:
         out.append('| %d | %d | %.3f | %.3f | %.0f | %.0f to %.0f | %.2f | '
-                   '%.2f | %d | %d | %s |' % (
+                   '%.2f | %d | %d | %s | %s |' % (
                        c['uid'], c['spikes'], c['t_first'], c['t_last'],
                        1000 * c['x'], 1000 * c['y_first'],
                        1000 * c['y_lowest'], c['peak_speed'],
                        c['free_fall_speed'], c['fewest_fluid_neighbours'],
                        c['most_solid_neighbours'],
-                       'always' if c['all_on_surface'] else 'not always'))
+                       'always' if c['all_on_surface'] else 'not always',
+                       ' | '.join('-' if b is None else
+                                  '%.0f, %.0f; %d / %d' % (
+                                      1000 * b['x'], 1000 * b['y'],
+                                      b['fluid'], b['solid'])
+                                  for b in c['before'])))
     out.append('\nThe yield stress holds a layer on a vertical wall up to '
                'tau_y / (rho0 g) = %.1f mm thick; the particle spacing is '
                'dx = %.2f mm.\n' % (1000 * d['yield_film'], 1000 * d['dx']))
@@ -1359,34 +1367,37 @@ def small_dt_variant(out, d, base, name, title, flag, what, conclusion):
         d = dict(d, coupled_options=' '.join(COUPLED + (
             ['--outer-viscosity'] if d.get('coupled_viscosity') else [])))
     flag, what = flag % d, what % d
+    # runs that failed are in the table, not in the comparisons
+    ok = dict(d, l_flow=[r for r in d['l_flow']
+                         if r.get('returncode', 0) == 0])
     out.append('### %s\n' % title)
     out.append('`python benchmarks/small_dt.py %s`: every run with %s, at '
                'the dt listed.\n' % (flag, what))
     last = str(d['times'][-1])
     pairs = [(r['dt'], r['l_flow_at'][last], base[r['dt']]['l_flow_at'][last])
-             for r in d['l_flow'] if r['dt'] in base]
+             for r in ok['l_flow'] if r['dt'] in base]
     small_dt_tables(d, out)
-    passes = [r.get('viscous_passes') for r in d['l_flow']]
+    passes = [r.get('viscous_passes') for r in ok['l_flow']]
     if d.get('coupled'):
         out.append('Viscous solves (passes) per step: %s.\n' % ', '.join(
             '%.1f at dt %g s' % (r['viscous_solves_per_step'], r['dt'])
-            for r in d['l_flow']))
+            for r in ok['l_flow']))
     elif any(p and p > 1 for p in passes):
         out.append('Viscous solves per step: %s.\n' % ', '.join(
             '%.1f at dt %g s' % (p, r['dt'])
-            for p, r in zip(passes, d['l_flow'])))
+            for p, r in zip(passes, ok['l_flow'])))
     other = d.get('tau_y') is not None or d.get('beta') is not None
     if other or d.get('shift') is not None or d.get('surface_test') or \
             d.get('coupled'):
         # another material or plug (or particles moved otherwise): compare
         # the spread over dt
-        z = [r['l_flow_at'][last] for r in d['l_flow']]
-        zb = [base[r['dt']]['l_flow_at'][last] for r in d['l_flow']
+        z = [r['l_flow_at'][last] for r in ok['l_flow']]
+        zb = [base[r['dt']]['l_flow_at'][last] for r in ok['l_flow']
               if r['dt'] in base]
         out.append('From dt = %g to %g s the value at %s s changes by %+.1f '
                    '%% here, and by %+.1f %% with the default settings over '
                    'the same steps.\n' % (
-                       d['l_flow'][0]['dt'], d['l_flow'][-1]['dt'], last,
+                       ok['l_flow'][0]['dt'], ok['l_flow'][-1]['dt'], last,
                        100 * (z[-1] / z[0] - 1), 100 * (zb[-1] / zb[0] - 1)))
     if pairs and not other:
         out.append('Against the default runs at the same dt, at %s s: %s.%s\n'
@@ -1404,7 +1415,8 @@ def small_dt_tables(d, out):
     show."""
     # the yield state at the end (results made before it was recorded
     # have none)
-    state = all('yielded_fraction' in r for r in d['l_flow'])
+    state = all('yielded_fraction' in r for r in d['l_flow']
+                if r.get('returncode', 0) == 0)
     out.append('| dt ceiling [s] | %s | velocity noise / speed |%s steps | '
                'time loop [s] |' % (' | '.join(
                    'L-flow at %g s [mm]' % t for t in d['times']),
@@ -1413,6 +1425,11 @@ def small_dt_tables(d, out):
     out.append('|---|%s---|%s---|---|' % ('---|' * len(d['times']),
                                          '---|---|---|' if state else ''))
     for r in d['l_flow']:
+        if r.get('returncode', 0) != 0:
+            out.append('| %g | %s | failed: %s |%s - | - |' % (
+                r['dt'], ' | '.join('-' for _ in d['times']), r['error'],
+                ' - | - | - |' if state else ''))
+            continue
         out.append('| %g | %s | %.2f |%s %d | %.0f |' % (
             r['dt'], ' | '.join('%.0f' % (1000 * r['l_flow_at'][str(t)])
                                 for t in d['times']),
@@ -1435,7 +1452,8 @@ def small_dt_tables(d, out):
         else:
             out.append('| %g | - | - | failed: %s |' % (r['dt'], r['error']))
     last = str(d['times'][-1])
-    z = [r['l_flow_at'][last] for r in d['l_flow']]      # dt falling
+    done = [r for r in d['l_flow'] if r.get('returncode', 0) == 0]
+    z = [r['l_flow_at'][last] for r in done]      # dt falling
     steps = [a - b for a, b in zip(z[:-1], z[1:])]
     failed = [r['dt'] for r in d['collapse'] if r['returncode'] != 0]
     collapse = '' if not d['collapse'] else ' The collapse %s.' % (
@@ -1446,7 +1464,7 @@ def small_dt_tables(d, out):
                'mm).%s\n' % (
                    last, 'falls at every step' if all(x > 0 for x in steps)
                    else 'does not change monotonically',
-                   d['l_flow'][0]['dt'], d['l_flow'][-1]['dt'],
+                   done[0]['dt'], done[-1]['dt'],
                    1000 * z[0], 1000 * z[-1], 1000 * steps[-1], collapse))
 
 

@@ -196,11 +196,16 @@ def main():
     lflow = []
     for k, (dt, args, (r, p)) in enumerate(zip(
             a.lflow_dt, largs, run_many('l_flow', largs, tmp + '/l',
-                                        a.jobs))):
+                                        a.jobs, check=False))):
+        if p.returncode:
+            # a run that fails is a result too: its one-line error
+            lflow.append(dict(dt=dt, command=scene_command('l_flow', args),
+                              returncode=p.returncode, error=failure(p)))
+            continue
         rms, mean, state = noise(os.path.join(tmp + '/l', 'c%d' % k))
         at = l_flow_at(r, TIMES)
         lflow.append(dict(dt=dt, command=scene_command('l_flow', args),
-                          l_flow_at=at,
+                          returncode=0, l_flow_at=at,
                           noise_rms=rms, smoothed_speed=mean,
                           noise_ratio=rms / mean if mean > 0 else None,
                           # None for a Newtonian fluid: no regularisation
@@ -237,6 +242,7 @@ def main():
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    lflow = [r for r in lflow if r.get('returncode', 0) == 0]
     dts = np.array([r['dt'] for r in lflow])
     for t, m in zip(TIMES, 'os^'):
         ax[0].semilogx(dts, [1000 * r['l_flow_at'][str(t)] for r in lflow],
