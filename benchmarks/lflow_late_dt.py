@@ -11,7 +11,9 @@ ceiling of ``--ceilings``; the 2 ms continuation is the default run itself
 (a restart reproduces the uninterrupted run to the bit). For each: the
 arrested value and its band, whether the stop rule fired, the steps after
 the restart and the front's history. Writes
-benchmarks/results/lflow_late_dt.json and docs/figures/lflow_late_dt.png.
+benchmarks/results/lflow_late_dt.json and docs/figures/lflow_late_dt.png;
+with ``--from`` other than 10 s, lflow_late_dt_fromT.json and
+lflow_late_dt_fromT.png (T the time in s).
 """
 import argparse
 import glob
@@ -37,6 +39,8 @@ def main():
         ap.error('--from = %r s must be > 0' % a.start)
     if not all(c > 0 for c in a.ceilings):
         ap.error('--ceilings must all be > 0 s')
+    name = 'lflow_late_dt' + ('' if a.start == 10.0 else
+                              '_from%g' % a.start)
     tmp = tempfile.mkdtemp(prefix='isph_late_dt_')
     base_args = ['--tf', repr(a.start), '--no-until-stop', '--no-vtk',
                  '--pfreq', '1000000']
@@ -64,7 +68,7 @@ def main():
             l_flow=[v for t, v in zip(r['time'], r['l_flow'])
                     if t >= a.start - 1e-9]))
     command = ' '.join(['python benchmarks/lflow_late_dt.py'] + sys.argv[1:])
-    write_result('lflow_late_dt', dict(
+    write_result(name, dict(
         start=a.start, base_command='isph-bingham run l_flow ' +
         ' '.join(base_args), base_steps=base['steps'],
         l_flow_at_start=base['l_flow_last'], rows=rows, times=list(TIMES)),
@@ -85,7 +89,7 @@ def main():
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    save_figure(fig, 'lflow_late_dt.png')
+    save_figure(fig, name + '.png')
 
 
 if __name__ == '__main__':

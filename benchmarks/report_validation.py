@@ -810,6 +810,17 @@ def late_dt(out):
                 'has slowed', 'lflow_late_dt.py')
     if not d:
         return
+    late_dt_one(out, d, 'lflow_late_dt')
+    for start in (3, 5):
+        name = 'lflow_late_dt_from%g' % start
+        e = read_result(name)
+        if e:
+            out.append('### The same from %g s\n' % start)
+            late_dt_one(out, e, name)
+
+
+def late_dt_one(out, d, name):
+    """The table of one lflow_late_dt result (``name``: its figure's)."""
     out.append('`python benchmarks/lflow_late_dt.py`: the default L-flow run '
                'to %g s (`%s`, %d steps, the front at %.0f mm), then '
                'continued from that state (`--restart-file`) at each dt '
@@ -849,8 +860,8 @@ def late_dt(out):
                       if r['stopped'] else 'still moving at %.1f s'
                       % r['t_final']))
     out.append('')
-    out.append('![L-flow continued at larger steps](figures/'
-               'lflow_late_dt.png)\n')
+    out.append('![L-flow continued at larger steps](figures/%s.png)\n'
+               % name)
     out.append(prov(d, 'python benchmarks/lflow_late_dt.py') + '\n')
 
 
