@@ -1084,6 +1084,59 @@ def lflow_spikes(out):
     out.append(prov(d, 'python benchmarks/lflow_spikes.py') + '\n')
 
 
+def converged_step(out):
+    d = section(out, 'lflow_converged_step', 'L-flow to rest with the step '
+                'solved to convergence', 'lflow_converged_step.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_converged_step.py`: the default '
+               'L-flow at a fixed dt to rest or to 40 s, with each step '
+               'solved to convergence in the pressure (`%s`, eta_eff lagged; '
+               'section "The step solved to convergence in the pressure") '
+               'and with the default step. L-flow values in mm.\n'
+               % d['coupled_options'])
+    out.append('| dt [s] | step | %s | time to 500 mm [s] | final [mm] '
+               '(band) | at rest | run ends [s] | steps | viscous solves '
+               'per step | time loop [s] |' % ' | '.join(
+                   't = %g s' % t for t in d['times']))
+    out.append('|---|---|%s---|---|---|---|---|---|---|' %
+               ('---|' * len(d['times'])))
+    for r in d['rows']:
+        if r['returncode'] != 0:
+            out.append('| %g | %s | %s | - | failed: %s | - | - | - | - | '
+                       '- |' % (r['dt'], r['step'], ' | '.join(
+                           '-' for _ in d['times']), r['error']))
+            continue
+        band = r['band']
+        out.append('| %g | %s | %s | %s | %.0f%s | %s | %.3g | %d | %.1f | '
+                   '%.0f |' % (
+                       r['dt'], r['step'], ' | '.join(
+                           '-' if r['l_flow_at'].get(str(t)) is None else
+                           '%.0f' % (1000 * r['l_flow_at'][str(t)])
+                           for t in d['times']),
+                       g3(r['time_to_500']), 1000 * r['l_flow_final'],
+                       ' (%.0f-%.0f)' % (1000 * band[0], 1000 * band[1])
+                       if band else '', 'yes' if r['stopped'] else 'no',
+                       r['t_final'], r['steps'], r['solves_per_step'],
+                       r['run_time']))
+    by = {(r['dt'], r['step']): r for r in d['rows']
+          if r['returncode'] == 0}
+    dts = sorted({r['dt'] for r in d['rows']})
+    lines = []
+    for step in ('converged', 'default'):
+        got = [by[(dt, step)] for dt in dts if (dt, step) in by]
+        if len(got) >= 2 and all(r['stopped'] for r in got):
+            lines.append('with the %s step the final value moves by %+.1f %% '
+                         'from dt = %g to %g s' % (
+                             step, 100 * (got[0]['l_flow_final'] /
+                                          got[-1]['l_flow_final'] - 1),
+                             got[-1]['dt'], got[0]['dt']))
+    if lines:
+        out.append('\n' + '; '.join(lines).capitalize() + '.')
+    out.append('')
+    out.append(prov(d, 'python benchmarks/lflow_converged_step.py') + '\n')
+
+
 def lag_model(out):
     d = section(out, 'lag_model', 'The lagged viscosity alone, in one '
                 'dimension', 'lag_model.py')
@@ -2338,7 +2391,7 @@ def build():
                  poiseuille_operators, collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, lflow_cfl, small_dt,
-                 step_increments, lflow_spikes, lag_model, surface_test, openfoam_lflow,
+                 step_increments, lflow_spikes, converged_step, lag_model, surface_test, openfoam_lflow,
                  outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):
