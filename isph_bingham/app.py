@@ -328,6 +328,10 @@ class ISPHApp(Application):
             (self.scheme.outer_correctors > 1,
              'outer correctors (--outer-correctors), whose passes would '
              'start from particles the manager has moved between ranks'),
+            (self.scheme.viscosity_anderson > 0,
+             'Anderson mixing of the viscosity passes '
+             '(--viscosity-anderson), whose least squares would be each '
+             'rank\'s own'),
             (self.periodic, 'periodic scenes')) if off]
         if why:
             raise InputError('a run on several MPI ranks does not do %s '

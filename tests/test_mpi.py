@@ -216,6 +216,16 @@ def test_a_periodic_scene_is_refused_on_ranks_in_one_line(tmp_path):
     assert len(lines) == 1 and 'periodic' in lines[0], q.stderr[-2000:]
 
 
+def test_anderson_mixed_viscosity_is_refused_on_ranks_in_one_line(tmp_path):
+    # its least squares would be each rank's own
+    q = run(tmp_path, '--viscosity-iterations', '5', '--viscosity-anderson',
+            '3', scene='isph_bingham.examples.l_flow')
+    assert q.returncode == 2
+    lines = [ln for ln in q.stderr.splitlines() if ln.startswith('error')]
+    assert len(lines) == 1 and '--viscosity-anderson' in lines[0], \
+        q.stderr[-2000:]
+
+
 @pytest.mark.parametrize('args, says', [
     (('--dx', '-1'), 'error: --dx = -1.0 m is outside the allowed range'),
     (('--bogus',), 'error: unrecognized arguments: --bogus')])
