@@ -2,6 +2,7 @@
 slowed: the fastest particle of every step, against the median speed.
 
     python benchmarks/lflow_spikes.py [--tf 3] [--t0 1] [--dt 2e-3]
+        [--dx DX]
 
 Runs the default L-flow (`isph-bingham run l_flow --timestep DT --tf TF
 --no-until-stop`) with a hook at the start of every step. From t0 on, a
@@ -15,7 +16,8 @@ sqrt(2 g dy) over its drop from the first spike, its fewest fluid and
 solid neighbours, and where it was 0.5 and 0.1 s before its first spike,
 with its neighbours then. The scene's yield-stress film, tau_y / (rho0 g), the
 thickest layer the yield stress holds on a vertical wall, is reported
-beside dx. Writes benchmarks/results/lflow_spikes.json.
+beside dx. Writes benchmarks/results/lflow_spikes.json; with ``--dx``
+(the scene's --dx), lflow_spikes_dxDX.json (DX in mm).
 """
 import argparse
 import json
@@ -34,7 +36,7 @@ SPEED, RATIO = 0.2, 8.0
 EVERY, BEFORE = 25, (0.5, 0.1)
 
 
-def record(tf, t0, dt, out):
+def record(tf, t0, dt, out, extra=()):
     """Run the L-flow with the hook; write the spikes to ``out``."""
     from scipy.spatial import cKDTree
     import isph_bingham.integrator as integ
@@ -81,7 +83,7 @@ def record(tf, t0, dt, out):
     try:
         cli(['run', 'l_flow', '--timestep', repr(dt), '--tf', repr(tf),
              '--no-until-stop', '--no-vtk', '--pfreq', '100000000', '-q',
-             '-d', tmp])
+             '-d', tmp] + list(extra))
     except SystemExit as e:
         if e.code:
             raise
@@ -112,14 +114,17 @@ def main():
     ap.add_argument('--tf', type=float, default=3.0)
     ap.add_argument('--t0', type=float, default=1.0)
     ap.add_argument('--dt', type=float, default=2e-3)
+    ap.add_argument('--dx', type=float, default=None,
+                    help='the scene\'s --dx [m] (default: its own)')
     ap.add_argument('--out', help=argparse.SUPPRESS)
     a = ap.parse_args()
+    extra = [] if a.dx is None else ['--dx', repr(a.dx)]
     if a.out:
-        return record(a.tf, a.t0, a.dt, a.out)
+        return record(a.tf, a.t0, a.dt, a.out, extra)
     out = os.path.join(tempfile.mkdtemp(prefix='isph_spikes_'), 'r.json')
     import subprocess
     subprocess.run([sys.executable, __file__, '--tf', repr(a.tf), '--t0',
-                    repr(a.t0), '--dt', repr(a.dt), '--out', out],
+                    repr(a.t0), '--dt', repr(a.dt), '--out', out] + extra,
                    check=True)
     with open(out) as f:
         d = json.load(f)
@@ -145,9 +150,11 @@ def main():
     film = d['tau_y'] / (d['rho0'] * g)
     spiky = len(d['spikes'])
     command = ' '.join(['python benchmarks/lflow_spikes.py'] + sys.argv[1:])
-    write_result('lflow_spikes', dict(
+    name = 'lflow_spikes' + ('' if a.dx is None else
+                             '_dx%g' % (1000 * a.dx))
+    write_result(name, dict(
         run=scene_command('l_flow', ['--timestep', repr(a.dt), '--tf',
-                                     repr(a.tf), '--no-until-stop']),
+                                     repr(a.tf), '--no-until-stop'] + extra),
         t0=a.t0, tf=a.tf, dt=a.dt, speed_threshold=SPEED,
         median_ratio=RATIO, before=list(BEFORE), steps_after_t0=int(round((a.tf - a.t0) / a.dt)),
         spike_steps=spiky, carriers=carriers, dx=d['dx'], h=d['h'],

@@ -1078,10 +1078,29 @@ def lflow_spikes(out):
                                       1000 * b['x'], 1000 * b['y'],
                                       b['fluid'], b['solid'])
                                   for b in c['before'])))
-    out.append('\nThe yield stress holds a layer on a vertical wall up to '
-               'tau_y / (rho0 g) = %.1f mm thick; the particle spacing is '
-               'dx = %.2f mm.\n' % (1000 * d['yield_film'], 1000 * d['dx']))
+    out.append('\nThe yield stress holds a strand hanging under its own '
+               'weight up to tau_y / (rho0 g) = %.1f mm long; the particle '
+               'spacing is dx = %.2f mm.\n' % (1000 * d['yield_film'],
+                                               1000 * d['dx']))
     out.append(prov(d, 'python benchmarks/lflow_spikes.py') + '\n')
+    others = [e for e in (read_result('lflow_spikes_dx%g' % mm)
+                          for mm in (6.25, 12.5)) if e]
+    if not others:
+        return
+    out.append('The same at other dx (`--dx`), against tau_y / (rho0 g):\n')
+    out.append('| dx [mm] | dx / (tau_y / (rho0 g)) | spike steps, %g to '
+               '%g s | particles carrying them | largest peak speed over '
+               'its free-fall speed |' % (d['t0'], d['tf']))
+    out.append('|---|---|---|---|---|')
+    for e in sorted([d] + others, key=lambda e: e['dx']):
+        ratio = max((c['peak_speed'] / c['free_fall_speed']
+                     for c in e['carriers']), default=None)
+        out.append('| %.2f | %.2f | %d of %d | %d | %s |' % (
+            1000 * e['dx'], e['dx'] / e['yield_film'], e['spike_steps'],
+            e['steps_after_t0'], len(e['carriers']), g3(ratio)))
+    out.append('')
+    for e in others:
+        out.append(prov(e, e['provenance']['command']) + '\n')
 
 
 def converged_step(out):
