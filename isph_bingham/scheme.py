@@ -76,8 +76,10 @@ PARAMETERS = {
                   (0, None, False)),
     'outer_anderson': (int, 0, '-',
                        'with --outer-correctors, Anderson mixing of this '
-                       'depth for the pressure load of each pass (0: the '
-                       'last pass\'s pressure acceleration as it is)',
+                       'depth for what each pass starts from (the pressure '
+                       'load, and with --outer-viscosity the velocities '
+                       'eta_eff is taken from; 0: the last pass\'s as they '
+                       'are)',
                        (0, None, False)),
     'outer_viscosity': (bool, False, '-',
                         'with --outer-correctors, each pass after the '
