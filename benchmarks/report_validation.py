@@ -1144,6 +1144,9 @@ def converged_step(out):
     lines = []
     for step in ('converged', 'default'):
         got = [by[(dt, step)] for dt in dts if (dt, step) in by]
+        if got and not any(r['stopped'] for r in got):
+            lines.append('with the %s step no run comes to rest by the end '
+                         'of the run' % step)
         if len(got) >= 2 and all(r['stopped'] for r in got):
             lines.append('with the %s step the final value moves by %+.1f %% '
                          'from dt = %g to %g s' % (
