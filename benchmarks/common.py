@@ -201,3 +201,32 @@ def three_point_order(h, v):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if f(lo) * f(mid) > 0 else (lo, mid)
     return 0.5 * (lo + hi)
+
+
+def rest_row(r, times):
+    """The fields of a run to rest (or to its --tf) that the L-flow
+    benchmarks report, from its results.json ``r``: the final value and its
+    band, whether the stop rule fired, the time to 500 mm, the value at
+    ``times``, the steps, the time loop and the particles lost."""
+    m = r['monitor']
+    return dict(l_flow_final=r['l_flow_final'], band=r['l_flow_final_band'],
+                stopped=r['stopped'], t_final=r['t_final'],
+                time_to_500=r['time_to_500'], l_flow_at=l_flow_at(r, times),
+                steps=m['steps'], run_time=m['run_time'],
+                escaped=r['escaped'])
+
+
+def run_here(args):
+    """Run ``isph-bingham run ARGS`` in this process (so that hooks set on
+    its classes take part) into a fresh folder; its results.json."""
+    import json
+    import tempfile
+    from isph_bingham.cli import main as cli
+    tmp = tempfile.mkdtemp(prefix='isph_here_')
+    try:
+        cli(['run'] + list(args) + ['-q', '-d', tmp])
+    except SystemExit as e:
+        if e.code:
+            raise
+    with open(os.path.join(tmp, 'results.json')) as f:
+        return json.load(f)

@@ -17,7 +17,7 @@ import argparse
 import sys
 import tempfile
 
-from common import (failure, l_flow_at, run_many, save_figure, scene_command,
+from common import (failure, rest_row, run_many, save_figure, scene_command,
                     write_result)
 
 TIMES = (2.0, 5.0, 10.0)
@@ -45,12 +45,8 @@ def main():
                    returncode=p.returncode)
         if p.returncode == 0:
             m = r['monitor']
-            row.update(l_flow_final=r['l_flow_final'],
-                       band=r['l_flow_final_band'], stopped=r['stopped'],
-                       t_final=r['t_final'], time_to_500=r['time_to_500'],
-                       l_flow_at=l_flow_at(r, TIMES), steps=m['steps'],
-                       run_time=m['run_time'], dt_min=m['dt_min'],
-                       dt_max=m['dt_max'], escaped=r['escaped'],
+            row.update(rest_row(r, TIMES), dt_min=m['dt_min'],
+                       dt_max=m['dt_max'],
                        volume_error_max=m['volume_error_max'])
         else:
             row.update(error=failure(p))

@@ -17,7 +17,7 @@ import argparse
 import sys
 import tempfile
 
-from common import failure, l_flow_at, run_many, scene_command, write_result
+from common import failure, rest_row, run_many, scene_command, write_result
 from small_dt import COUPLED
 
 TIMES = (2.0, 5.0, 10.0)
@@ -40,14 +40,8 @@ def main():
         row = dict(dt=dt, step=step, command=scene_command('l_flow', args),
                    returncode=p.returncode)
         if p.returncode == 0:
-            m = r['monitor']
-            row.update(l_flow_final=r['l_flow_final'],
-                       band=r['l_flow_final_band'], stopped=r['stopped'],
-                       t_final=r['t_final'], time_to_500=r['time_to_500'],
-                       l_flow_at=l_flow_at(r, TIMES), steps=m['steps'],
-                       run_time=m['run_time'],
-                       solves_per_step=r['viscous']['solves'] / m['steps'],
-                       escaped=r['escaped'])
+            row.update(rest_row(r, TIMES), solves_per_step=r['viscous'][
+                'solves'] / r['monitor']['steps'])
         else:
             row.update(error=failure(p))
         rows.append(row)

@@ -26,7 +26,7 @@ import sys
 import tempfile
 
 import numpy as np
-from common import scene_command, write_result
+from common import run_here, scene_command, write_result
 
 #: a spike: the fastest particle above this speed [m/s] and this many times
 #: the median speed
@@ -40,7 +40,6 @@ def record(tf, t0, dt, out, extra=()):
     """Run the L-flow with the hook; write the spikes to ``out``."""
     from scipy.spatial import cKDTree
     import isph_bingham.integrator as integ
-    from isph_bingham.cli import main as cli
     number = integ.ProjectionIntegrator.number_arrays
     spikes, steps = [], [0]
     # every EVERY steps, each particle's uid, position and neighbours
@@ -79,16 +78,9 @@ def record(tf, t0, dt, out, extra=()):
                     X[j], 2 * h))))
         return number(self)
     integ.ProjectionIntegrator.number_arrays = step_start
-    tmp = tempfile.mkdtemp(prefix='isph_spikes_')
-    try:
-        cli(['run', 'l_flow', '--timestep', repr(dt), '--tf', repr(tf),
-             '--no-until-stop', '--no-vtk', '--pfreq', '100000000', '-q',
-             '-d', tmp] + list(extra))
-    except SystemExit as e:
-        if e.code:
-            raise
-    with open(os.path.join(tmp, 'results.json')) as f:
-        res = json.load(f)
+    res = run_here(['l_flow', '--timestep', repr(dt), '--tf', repr(tf),
+                    '--no-until-stop', '--no-vtk', '--pfreq', '100000000'] +
+                   list(extra))
     par = res['parameters']
     with open(out, 'w') as f:
         json.dump(dict(spikes=spikes, snapshots=snapshots, steps=steps[0],

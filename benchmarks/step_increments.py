@@ -55,7 +55,7 @@ import sys
 import tempfile
 
 import numpy as np
-from common import save_figure, write_result
+from common import run_here, save_figure, write_result
 
 FIELDS = ('u^n', 'viscous increment', 'projection increment', 'step')
 #: |div u^n| of the same gradient: what the last projection left
@@ -110,7 +110,6 @@ def one(dt, t0, window, out, extra):
     write the samples and the run's parameters to ``out``."""
     import isph_bingham.integrator as integ
     import isph_bingham.viscous as visc
-    from isph_bingham.cli import main as cli
     every = max(1, int(round(window / dt / 40)))
     state, samples, calls = {}, [], [0]
     # consecutive step starts in the window: (uid-ordered U, p), the last
@@ -164,16 +163,9 @@ def one(dt, t0, window, out, extra):
         return number(self)
     integ.ProjectionIntegrator.number_arrays = step_start
 
-    tmp = tempfile.mkdtemp(prefix='isph_increments_')
-    try:
-        cli(['run', 'l_flow', '--timestep', repr(dt), '--tf',
-             repr(t0 + window), '--no-until-stop', '--no-vtk', '--pfreq',
-             '100000000', '-q', '-d', tmp] + extra)
-    except SystemExit as e:
-        if e.code:
-            raise
-    with open(os.path.join(tmp, 'results.json')) as f:
-        res = json.load(f)
+    res = run_here(['l_flow', '--timestep', repr(dt), '--tf',
+                    repr(t0 + window), '--no-until-stop', '--no-vtk',
+                    '--pfreq', '100000000'] + extra)
     par = res['parameters']
     with open(out, 'w') as f:
         json.dump(dict(dt=dt, every=every, samples=samples,

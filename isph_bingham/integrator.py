@@ -329,10 +329,16 @@ class ProjectionIntegrator(Integrator):
                                         ('x', 'y', 'z', 'u', 'v', 'w')})
                            for n in st.fluids]
             self._mixer = Anderson(st.outer_anderson)
-            self._eta_from = np.concatenate(
-                [np.column_stack([pa.u[:n], pa.v[:n], pa.w[:n]])
-                 for pa, n in ((arrays[m], arrays[m].get_number_of_particles(
-                     real=True)) for m in st.fluids)])
+            # the first pass takes eta_eff from the step's start
+            self._eta_from = self._start_velocities() \
+                if st.outer_viscosity else None
+
+    def _start_velocities(self):
+        """(n, 3) velocities of the fluids at the step's start."""
+        return np.concatenate([
+            np.column_stack([kept[k][:pa.get_number_of_particles(real=True)]
+                             for k in ('u', 'v', 'w')])
+            for pa, kept in self._saved])
 
     def _passes_state(self, dt):
         """(what the last pass started from, what it found), each (n, 3)
