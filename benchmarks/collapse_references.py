@@ -3,6 +3,8 @@ state of lubrication theory for shallow viscous collapses, and OpenFOAM's
 interFoam where inertia matters.
 
     python benchmarks/collapse_references.py [--jobs 2] [--only lubrication|openfoam]
+    python benchmarks/collapse_references.py --only lubrication \
+        --label NAME --with="OPTIONS"
 
 Lubrication (`isph-bingham run bingham_collapse`, symmetric back wall, as
 the theory has it): three materials and columns picked by the theory's
@@ -32,7 +34,10 @@ scene's defaults and `--back-wall no-slip --tank-width 0.8`.
 Writes benchmarks/results/collapse_lubrication.json (the lubrication
 sets) and collapse_references.json (the OpenFOAM cases), each only for the
 family that ran, so that one family can be rerun alone; and
-docs/figures/collapse_references.png.
+docs/figures/collapse_references.png. With ``--with="OPTIONS"`` every
+lubrication run gets those options too (say, ``--surface-ramp 0.03``),
+and the result goes to collapse_lubrication_NAME.json (``--label NAME``)
+beside the default one; no figure then.
 """
 import argparse
 import csv
@@ -83,7 +88,7 @@ def base(tau_y, eta_p, rho, a, b):
             repr(b), '--no-vtk', '--pfreq', '100000000']
 
 
-def cases(only):
+def cases(only, extra=()):
     out = []
     if only in (None, 'lubrication'):
         for name, p in LUBRICATION.items():
@@ -92,7 +97,8 @@ def cases(only):
                 dx = UNIT[name] / round(UNIT[name] * k / sc['h_N0'])
                 out.append((dict(family='lubrication', set=name, dx=dx,
                                  divisions=k, **sc),
-                            base(*p) + ['--dx', repr(dx), '--tf', '60']))
+                            base(*p) + ['--dx', repr(dx), '--tf', '60'] +
+                            list(extra)))
     if only in (None, 'openfoam'):
         for name, p in OPENFOAM.items():
             for dx in DX_OPENFOAM:
@@ -145,8 +151,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--only', choices=('lubrication', 'openfoam'))
+    ap.add_argument('--with', dest='extra', default='',
+                    help='options added to every lubrication run')
+    ap.add_argument('--label', default=None,
+                    help='with --with: collapse_lubrication_LABEL.json')
     a = ap.parse_args()
-    todo = cases(a.only)
+    if bool(a.extra) != bool(a.label) or (a.extra and a.only != 'lubrication'):
+        ap.error('--with and --label go together, with --only lubrication')
+    todo = cases(a.only, a.extra.split())
     tmp = tempfile.mkdtemp(prefix='isph_collapse_ref_')
     # the largest runs first, so that the small ones fill the other core
     order = sorted(range(len(todo)), key=lambda k: todo[k][0]['dx'])
@@ -162,10 +174,13 @@ def main():
                        sys.argv[1:])
     lub = [r for r in rows if r['family'] == 'lubrication']
     if lub:
-        write_result('collapse_lubrication', dict(
-            rows=lub, lubrication_sets={
+        write_result('collapse_lubrication' + ('_' + a.label if a.label
+                                               else ''), dict(
+            rows=lub, options=a.extra, lubrication_sets={
                 k: dict(zip(('tau_y', 'eta_p', 'rho0', 'a', 'b'), v))
                 for k, v in LUBRICATION.items()}), command=command)
+        if a.label:
+            return
     foam = [r for r in rows if r['family'] == 'openfoam']
     if foam:
         write_result('collapse_references', dict(

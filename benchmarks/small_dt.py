@@ -106,7 +106,9 @@ TIMES = (1.0, 2.0, 3.0)
 PASSED = (('--ppe-tol', 'ppe_tol', '_ppetol', 'the PPE\'s tolerance'),
           ('--beta', 'beta', '_beta%g', 'the plug is eta_p / beta'),
           ('--shift', 'shift', '_shift%g', 'particle shifting'),
-          ('--eta-p', 'eta_p', '_eta%g', 'the plastic viscosity'))
+          ('--eta-p', 'eta_p', '_eta%g', 'the plastic viscosity'),
+          ('--surface-ramp', 'surface_ramp', '_ramp%g',
+           'the blended free surface'))
 
 
 def noise(out):
@@ -234,6 +236,7 @@ def main():
                             viscosity_iterations=a.picard, tau_y=a.tau_y,
                             ppe_tol=a.ppe_tol, beta=a.beta,
                             shift=a.shift, eta_p=a.eta_p,
+                            surface_ramp=a.surface_ramp,
                             surface_test=a.surface_test,
                             coupled=a.coupled,
                             coupled_viscosity=a.coupled_viscosity),
@@ -262,6 +265,8 @@ def main():
                     lf.eta_p if a.eta_p is None else a.eta_p,
                     ('' if a.beta is None else ', beta %g' % a.beta) +
                     ('' if a.shift is None else ', shift %g' % a.shift) +
+                    ('' if a.surface_ramp is None else
+                     ', surface ramp %g' % a.surface_ramp) +
                     ('' if a.surface_test is None else
                      ', surface test ' + a.surface_test) +
                     ('' if not a.coupled else ', step converged' +

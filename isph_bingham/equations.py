@@ -622,7 +622,13 @@ class PPERows(StridedRows):
     interior when its support is cut less than that, :math:`|g_i| h <`
     ``surface_cut`` (``gc`` of :class:`SupportCut`), unless
     :math:`n^*_i <` ``n_top`` :math:`n_0`: its deficit is a dilation, not
-    a surface.
+    a surface. With ``ramp`` > 0 (``--surface-ramp``) a fluid particle
+    with :math:`\beta_s - r \le n^*_i/n_0 < \beta_s` stays an unknown
+    with the weight :math:`w = (\beta_s - n^*_i/n_0)/r`: its diagonal
+    gains :math:`w/(1-w)\,A_{ii}` (symmetric, so the matrix stays SPD)
+    and its source is scaled by :math:`1 - w`, so that :math:`p_i` goes
+    from the interior row's value at :math:`\beta_s` to 0 continuously;
+    below the band it is Dirichlet.
 
     Off-diagonal entries go to the strided properties ``ppe_col`` (global
     column: the source's ``prow``, :func:`ppe.number_rows`) and
@@ -633,7 +639,8 @@ class PPERows(StridedRows):
 
     def __init__(self, dest, sources, rho0=1000.0, beta_s=0.97, relax=1.0,
                  mixed=0, solid=0, stride=64, relax_time=0.0,
-                 surface_cut=0.0, n_top=0.0):
+                 surface_cut=0.0, n_top=0.0, ramp=0.0):
+        self.ramp = ramp
         self.surface_cut = surface_cut
         self.n_top = n_top
         self.solid = solid
@@ -645,7 +652,7 @@ class PPERows(StridedRows):
         super().__init__(dest, sources, stride)
 
     def post_loop(self, d_idx, d_n, d_n0, d_n_ref, d_nf, d_surf, d_ppe_rhs,
-                  d_divu, d_gc, d_h, dt):
+                  d_divu, d_gc, d_h, d_ppe_diag, dt):
         # Reference number density: n0 for fluid (set at start). A solid
         # particle records it at the first evaluation (d_n_ref < 0 until
         # then): its own value if the fluid touches it at the start (its
@@ -658,6 +665,8 @@ class PPERows(StridedRows):
                 d_n_ref[d_idx] = d_n0[0]
         nref = d_n_ref[d_idx]
         d_surf[d_idx] = 0.0
+        # with a ramp, the blended surface's weight: 0 interior, 1 p = 0
+        wsurf = 0.0
         if d_n[d_idx] < self.beta_s * nref:
             d_surf[d_idx] = 1.0
             if self.surface_cut > 0.0 and self.solid == 0 and \
@@ -666,6 +675,10 @@ class PPERows(StridedRows):
                            d_gc[3 * d_idx + 1] * d_gc[3 * d_idx + 1] +
                            d_gc[3 * d_idx + 2] * d_gc[3 * d_idx + 2])
                 if cut * d_h[d_idx] < self.surface_cut:
+                    d_surf[d_idx] = 0.0
+            if d_surf[d_idx] > 0.5 and self.ramp > 0.0 and self.solid == 0:
+                wsurf = (self.beta_s - d_n[d_idx] / nref) / self.ramp
+                if wsurf < 1.0:
                     d_surf[d_idx] = 0.0
         if self.solid == 1 and d_nf[d_idx] < 1e-6 * nref:
             d_surf[d_idx] = 1.0      # a dry solid particle: p = 0
@@ -680,6 +693,11 @@ class PPERows(StridedRows):
             d_n[d_idx] - nref) / nref
         if self.mixed == 1:
             d_ppe_rhs[d_idx] -= self.rho0 / dt * d_divu[d_idx]
+        if d_surf[d_idx] < 0.5 and wsurf > 0.0:
+            # a penalty w / (1 - w) A_ii on p_i and the source faded by
+            # 1 - w: p_i goes to 0 continuously as w goes to 1
+            d_ppe_diag[d_idx] += wsurf / (1.0 - wsurf) * d_ppe_diag[d_idx]
+            d_ppe_rhs[d_idx] *= 1.0 - wsurf
 
 
 class WetSolidRows(Equation):

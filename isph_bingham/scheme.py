@@ -111,6 +111,14 @@ PARAMETERS = {
                       ('mirror', 'extrapolate')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
+    'surface_ramp': (float, 0.0, '-',
+                     'width in n*/n0 of a blended free surface below '
+                     'beta_s: a fluid particle with beta_s - width <= '
+                     'n*/n0 < beta_s keeps its PPE row, with a penalty on p '
+                     'that grows from none at beta_s to Dirichlet (p = 0) '
+                     'at beta_s - width, so that the PPE changes '
+                     'continuously with the positions (0: the sharp flag; '
+                     'docs/theory.md, "Free-surface test")', (0, 1, False)),
     'surface_test': (str, 'density', '-',
                      'free-surface test: density (n* < beta_s n0, the '
                      "paper's) or cut (that, and a kernel support cut at "
@@ -502,7 +510,8 @@ class ISPHBinghamScheme(Scheme):
                                    solid=solid, stride=self.stride(),
                                    relax_time=self.ppe_relax_time,
                                    surface_cut=cut['cut'],
-                                   n_top=cut['n_top']))
+                                   n_top=cut['n_top'],
+                                   ramp=self.surface_ramp))
             if solid:
                 rows.append(eq.WetSolidRows(dest=d, sources=self.boundaries,
                                             stride=self.stride()))

@@ -419,6 +419,59 @@ def test_cut_surface_test_keeps_a_dilated_interior_particle_interior():
     assert not by_density[far].any() and not by_cut[far].any()
 
 
+def central_pressure(ramp, stretches, n=12):
+    """p of the central particle of an n x n lattice block (its top rows
+    a free surface) whose neighbours within 2h are moved outwards by each
+    factor of ``stretches``, from the PPE of the density source, with the
+    free-surface band ``ramp`` (0: the sharp flag); and n*/n0 there."""
+    from isph_bingham.ppe import PPESystem
+    scheme = ISPHBinghamScheme(['fluid'], [], [], dim=2, dx=DX, hdx=HDX,
+                               rho0=RHO)
+    x0, y0 = lattice([0.0, 0.0], [n * DX, n * DX], DX)
+    c = int(np.argmin(np.hypot(x0 - n * DX / 2, y0 - n * DX / 2)))
+    r = np.hypot(x0 - x0[c], y0 - y0[c])
+    near = (r > 0) & (r < 2 * HDX * DX)
+    pa = make_array('fluid', [x0, y0], DX, RHO, HDX, 2)
+    scheme.setup_properties([pa])
+    rows = SPHEvaluator([pa], [Group(name='t_ramp', equations=[
+        eq.NumberDensity('fluid', ['fluid']),
+        eq.ZeroDivergence('fluid', None),
+        eq.PPERows('fluid', ['fluid'], rho0=RHO, stride=scheme.stride(),
+                   ramp=ramp)])], dim=2, kernel=CubicSpline(dim=2))
+    ppe = PPESystem(solver='direct', stride=scheme.stride())
+    p, ratio = [], []
+    for s in stretches:
+        pa.x[near] = x0[c] + s * (x0[near] - x0[c])
+        pa.y[near] = y0[c] + s * (y0[near] - y0[c])
+        rows.update()
+        rows.evaluate(0.0, 1e-3)
+        ppe.solve([pa], 0.0, 1e-3)
+        p.append(pa.p[c])
+        ratio.append(pa.n[c] / pa.n0[0])
+    return np.array(p), np.array(ratio)
+
+
+def test_blended_free_surface_makes_the_pressure_continuous_in_n():
+    """A particle whose neighbourhood dilates step by step through the
+    free-surface threshold n* = beta_s n0 and the band below it: with the
+    sharp flag its pressure jumps to 0 between two of the steps (the
+    PPE's boundary moves), with the blended band (``ramp``) it goes to 0
+    across the band, no step changing it by more than a fifth of its
+    size; beyond the band both give p = 0, and before it the same
+    pressure."""
+    stretches = np.linspace(1.005, 1.035, 49)
+    sharp, ratio = central_pressure(0.0, stretches)
+    blend, same = central_pressure(0.03, stretches)
+    assert np.array_equal(ratio, same)
+    assert ratio[0] > 0.97 and ratio[-1] < 0.94      # spans the band
+    size = np.abs(sharp).max()
+    assert size > 0.0
+    assert np.abs(np.diff(sharp)).max() > 0.5 * size
+    assert np.abs(np.diff(blend)).max() < 0.2 * size
+    assert sharp[-1] == 0.0 and blend[-1] == 0.0
+    assert blend[0] == pytest.approx(sharp[0], rel=1e-9)
+
+
 @pytest.mark.parametrize('dim', [2, 3])
 def test_surface_cut_thresholds_follow_from_the_kernel_and_beta_s(dim):
     """The cut test's numbers, from an independent integration of the
