@@ -405,26 +405,9 @@ def collapse_dx_dt(out):
     out.append(prov(d, 'python benchmarks/collapse_dx_dt.py') + '\n')
 
 
-def collapse_references(out):
-    # two JSONs, so that either family can be rerun alone
-    out.append('## Collapse against references it was not tuned to\n')
-    lubd = read_result('collapse_lubrication')
-    d = read_result('collapse_references')
-    if not (lubd or d):
-        out.append(STALE % 'python benchmarks/collapse_references.py')
-        return
-    out.append('`python benchmarks/collapse_references.py`. **Shallow '
-               'viscous collapses against lubrication theory**: three '
-               'materials and columns picked by the theory\'s conditions '
-               '(Re = rho U H / eta_p < 1 with U = rho g H^2 / (3 eta_p); '
-               'arrested height over runout h_N(0) / x_N < 0.1) and by one of '
-               'cost, that they come to rest within the run (t_N = 3 eta_p '
-               'x_N^2 / (2 rho g h_N(0)^3), the time a viscous current of the '
-               'arrested thickness takes to spread to x_N, of some seconds: '
-               'the script\'s docstring), the scene\'s defaults (symmetric '
-               'back wall), each run to rest at three dx. "rest" is the rest '
-               'position of the stop rule; "shape" the RMS of the final '
-               'surface against sqrt(2 B (x_f - x)) over h_N(0).\n')
+def lubrication_rows(out, lubd, command):
+    """The lubrication table of a collapse_lubrication JSON ``lubd`` (the
+    default runs or a labelled variant) and what its finest dx shows."""
     lub = lubd['rows'] if lubd else []
     if lub:
         out.append('| set | tau_y, eta_p, rho0 | column a x b [m] | Re | h_N(0)/'
@@ -459,8 +442,7 @@ def collapse_references(out):
                    '--only lubrication`.)\n')
     else:
         out.append('')
-        out.append(prov(lubd, 'python benchmarks/collapse_references.py')
-                   + '\n')
+        out.append(prov(lubd, command) + '\n')
     finest = []
     for name in (lubd or {}).get('lubrication_sets', ()):
         rs = sorted((r for r in lub if r['set'] == name and
@@ -499,6 +481,29 @@ def collapse_references(out):
                 'monotone in dx: no order)'))
     if text:
         out.append('; '.join(text) + '.\n')
+
+
+def collapse_references(out):
+    # two JSONs, so that either family can be rerun alone
+    out.append('## Collapse against references it was not tuned to\n')
+    lubd = read_result('collapse_lubrication')
+    d = read_result('collapse_references')
+    if not (lubd or d):
+        out.append(STALE % 'python benchmarks/collapse_references.py')
+        return
+    out.append('`python benchmarks/collapse_references.py`. **Shallow '
+               'viscous collapses against lubrication theory**: three '
+               'materials and columns picked by the theory\'s conditions '
+               '(Re = rho U H / eta_p < 1 with U = rho g H^2 / (3 eta_p); '
+               'arrested height over runout h_N(0) / x_N < 0.1) and by one of '
+               'cost, that they come to rest within the run (t_N = 3 eta_p '
+               'x_N^2 / (2 rho g h_N(0)^3), the time a viscous current of the '
+               'arrested thickness takes to spread to x_N, of some seconds: '
+               'the script\'s docstring), the scene\'s defaults (symmetric '
+               'back wall), each run to rest at three dx. "rest" is the rest '
+               'position of the stop rule; "shape" the RMS of the final '
+               'surface against sqrt(2 B (x_f - x)) over h_N(0).\n')
+    lubrication_rows(out, lubd, 'python benchmarks/collapse_references.py')
     if not d:
         out.append(STALE % 'python benchmarks/collapse_references.py '
                    '--only openfoam')
@@ -958,6 +963,11 @@ SMALL_DT_VARIANTS = (
      '--surface-test cut', '`--surface-test cut` (a particle whose kernel '
      'support is not cut stays interior, docs/theory.md "Free-surface '
      'test")', None),
+    ('small_dt_ramp0.03', 'The same with the free surface blended',
+     '--surface-ramp %(surface_ramp)g', '`--surface-ramp %(surface_ramp)g` '
+     '(a flagged fluid particle keeps its PPE row with a penalty that '
+     'takes p to 0 across n*/n0 from beta_s to beta_s - %(surface_ramp)g, '
+     'docs/theory.md "Blended free surface")', None),
     ('small_dt_coupled', 'The step solved to convergence in the pressure',
      '--coupled', '`%(coupled_options)s` (the viscous solve and the '
      'projection repeated from the step\'s state, each viscous solve loaded '
@@ -1157,6 +1167,74 @@ def converged_step(out):
         out.append('\n' + '; '.join(lines).capitalize() + '.')
     out.append('')
     out.append(prov(d, 'python benchmarks/lflow_converged_step.py') + '\n')
+
+
+def lflow_surface(out):
+    d = section(out, 'lflow_surface', 'L-flow: the free surface blended, '
+                'the wall velocity extrapolated', 'lflow_surface.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_surface.py`: the L-flow at the '
+               'paper\'s material at a fixed dt, to rest or to 40 s, with '
+               'the defaults and with each of: the free surface blended over '
+               'a band of n*/n0 below beta_s (`--surface-ramp`, '
+               'docs/theory.md "Blended free surface"), the walls\' ghost '
+               'velocity extrapolated through the wall surface '
+               '(`--wall-velocity extrapolate`), and both. L-flow values in '
+               'mm.\n')
+    out.append('| variant | options | dt [s] | %s | final [mm] (band) | at '
+               'rest | run ends [s] | steps | arrival order |' % ' | '.join(
+                   't = %g s' % t for t in d['times']))
+    out.append('|---|---|---|%s---|---|---|---|---|' %
+               ('---|' * len(d['times'])))
+    for r in d['rows']:
+        opts = '`%s`' % d['variants'][r['variant']] \
+            if d['variants'][r['variant']] else '-'
+        if r['returncode'] != 0:
+            out.append('| %s | %s | %g | %s | failed: %s | - | - | - | - |'
+                       % (r['variant'], opts, r['dt'], ' | '.join(
+                           '-' for _ in d['times']), r['error']))
+            continue
+        band = r['band']
+        out.append('| %s | %s | %g | %s | %.0f%s | %s | %.3g | %d | %s |' % (
+            r['variant'], opts, r['dt'], ' | '.join(
+                '-' if r['l_flow_at'].get(str(t)) is None else
+                '%.0f' % (1000 * r['l_flow_at'][str(t)]) for t in d['times']),
+            1000 * r['l_flow_final'],
+            ' (%.0f-%.0f)' % (1000 * band[0], 1000 * band[1]) if band else '',
+            'yes' if r['stopped'] else 'no', r['t_final'], r['steps'],
+            ', '.join(r['arrival_order'])))
+    lines = []
+    for name in dict.fromkeys(r['variant'] for r in d['rows']):
+        got = sorted((r for r in d['rows'] if r['variant'] == name and
+                      r['returncode'] == 0), key=lambda r: r['dt'])
+        if len(got) < 2:
+            continue
+        fin = [r['l_flow_final'] for r in got]
+        at3 = [r['l_flow_at']['3.0'] for r in got]
+        lines.append('%s: the final values span %s and the values at 3 s '
+                     '%s of the smallest dt\'s over dt = %g-%g s' % (
+                         name, pct(max(fin) / fin[0] - min(fin) / fin[0], 1),
+                         pct(max(at3) / at3[0] - min(at3) / at3[0], 1),
+                         got[0]['dt'], got[-1]['dt']))
+    if lines:
+        out.append('\n' + '; '.join(lines) + '.')
+    out.append('')
+    out.append('![L-flow surface variants](figures/lflow_surface.png)\n')
+    out.append(prov(d, 'python benchmarks/lflow_surface.py') + '\n')
+    lubd = read_result('collapse_lubrication_ramp_extrapolate')
+    out.append('**The shallow collapses of lubrication theory with both** '
+               '(`python benchmarks/collapse_references.py --only lubrication '
+               '--label ramp_extrapolate --with="%s"`; the sets and columns '
+               'of "Collapse against references it was not tuned to"):\n'
+               % ((lubd or {}).get('options') or
+                  '--surface-ramp 0.03 --wall-velocity extrapolate'))
+    if not lubd:
+        out.append(STALE % 'python benchmarks/collapse_references.py --only '
+                   'lubrication --label ramp_extrapolate --with="..."')
+        return
+    lubrication_rows(out, lubd, 'python benchmarks/collapse_references.py '
+                     '--only lubrication --label ramp_extrapolate')
 
 
 def lag_model(out):
@@ -2413,7 +2491,8 @@ def build():
                  poiseuille_operators, collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, lflow_cfl, small_dt,
-                 step_increments, lflow_spikes, converged_step, lag_model, surface_test, openfoam_lflow,
+                 step_increments, lflow_spikes, converged_step, lflow_surface,
+                 lag_model, surface_test, openfoam_lflow,
                  outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):
