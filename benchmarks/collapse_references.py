@@ -42,6 +42,7 @@ beside the default one; no figure then.
 import argparse
 import csv
 import os
+import shlex
 import sys
 import tempfile
 
@@ -170,8 +171,9 @@ def main():
     openfoam = {name: dict(t=list(v[0]), x_front=list(v[1]),
                            front_at=series_at(*v, FRONT_TIMES))
                 for name, v in ref.items()}
+    # quoted, so that a --with=OPTIONS with spaces reads back as one word
     command = ' '.join(['python benchmarks/collapse_references.py'] +
-                       sys.argv[1:])
+                       [shlex.quote(x) for x in sys.argv[1:]])
     lub = [r for r in rows if r['family'] == 'lubrication']
     if lub:
         write_result('collapse_lubrication' + ('_' + a.label if a.label

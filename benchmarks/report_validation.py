@@ -1222,19 +1222,21 @@ def lflow_surface(out):
     out.append('')
     out.append('![L-flow surface variants](figures/lflow_surface.png)\n')
     out.append(prov(d, 'python benchmarks/lflow_surface.py') + '\n')
-    lubd = read_result('collapse_lubrication_ramp_extrapolate')
-    out.append('**The shallow collapses of lubrication theory with both** '
-               '(`python benchmarks/collapse_references.py --only lubrication '
-               '--label ramp_extrapolate --with="%s"`; the sets and columns '
-               'of "Collapse against references it was not tuned to"):\n'
-               % ((lubd or {}).get('options') or
-                  '--surface-ramp 0.03 --wall-velocity extrapolate'))
-    if not lubd:
-        out.append(STALE % 'python benchmarks/collapse_references.py --only '
-                   'lubrication --label ramp_extrapolate --with="..."')
-        return
-    lubrication_rows(out, lubd, 'python benchmarks/collapse_references.py '
-                     '--only lubrication --label ramp_extrapolate')
+    for label, what, options in (
+            ('ramp_extrapolate', 'both',
+             '--surface-ramp 0.03 --wall-velocity extrapolate'),
+            ('ramp', 'the blend alone', '--surface-ramp 0.03')):
+        lubd = read_result('collapse_lubrication_' + label)
+        command = ('python benchmarks/collapse_references.py --only '
+                   'lubrication --label %s --with="%s"' % (
+                       label, (lubd or {}).get('options') or options))
+        out.append('**The shallow collapses of lubrication theory with %s** '
+                   '(`%s`; the sets and columns of "Collapse against '
+                   'references it was not tuned to"):\n' % (what, command))
+        if not lubd:
+            out.append('(Not run yet.)\n')
+            continue
+        lubrication_rows(out, lubd, command)
 
 
 def lag_model(out):
