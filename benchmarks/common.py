@@ -216,6 +216,30 @@ def rest_row(r, times):
                 escaped=r['escaped'])
 
 
+def rest_rows(cases, times, prefix, jobs=2, more=None):
+    """Run ``isph-bingham run l_flow ARGS`` for each ``(fields, args)`` of
+    ``cases`` (``jobs`` at a time, in a fresh folder named ``prefix``...)
+    and return one row each: ``fields``, the command and its return code,
+    then :func:`rest_row` (and ``more(r)``, a dict, where given) of a run
+    that succeeded or the one-line error of one that failed."""
+    import tempfile
+    tmp = tempfile.mkdtemp(prefix=prefix)
+    rows = []
+    for (fields, args), (r, p) in zip(cases, run_many(
+            'l_flow', [a for _, a in cases], tmp, jobs, check=False)):
+        row = dict(fields, command=scene_command('l_flow', args),
+                   returncode=p.returncode)
+        if p.returncode == 0:
+            row.update(rest_row(r, times), **(more(r) if more else {}))
+        else:
+            row.update(error=failure(p))
+        rows.append(row)
+        print(fields, {k: row.get(k) for k in ('l_flow_final', 'stopped',
+                                               'steps', 'error')},
+              flush=True)
+    return rows
+
+
 def run_here(args):
     """Run ``isph-bingham run ARGS`` in this process (so that hooks set on
     its classes take part) into a fresh folder; its results.json."""

@@ -15,10 +15,8 @@ benchmarks/results/lflow_cfl.json and docs/figures/lflow_cfl.png.
 """
 import argparse
 import sys
-import tempfile
 
-from common import (failure, rest_row, run_many, save_figure, scene_command,
-                    write_result)
+from common import rest_rows, save_figure, write_result
 
 TIMES = (2.0, 5.0, 10.0)
 BASE = ['--tf', '40', '--no-vtk', '--pfreq', '1000000']
@@ -33,27 +31,15 @@ def main():
                     'caps it)')
     ap.add_argument('--jobs', type=int, default=2)
     a = ap.parse_args()
-    cases = [('default (2 ms ceiling, cfl 0.3)', [])] + [
-        ('cfl %g' % c, ['--timestep', repr(a.ceiling), '--cfl', repr(c)])
-        for c in a.cfl]
-    tmp = tempfile.mkdtemp(prefix='isph_lflow_cfl_')
-    rows = []
-    for (label, args), (r, p) in zip(cases, run_many(
-            'l_flow', [BASE + c for _, c in cases], tmp, a.jobs,
-            check=False)):
-        row = dict(label=label, command=scene_command('l_flow', BASE + args),
-                   returncode=p.returncode)
-        if p.returncode == 0:
-            m = r['monitor']
-            row.update(rest_row(r, TIMES), dt_min=m['dt_min'],
-                       dt_max=m['dt_max'],
-                       volume_error_max=m['volume_error_max'])
-        else:
-            row.update(error=failure(p))
-        rows.append(row)
-        print(label, {k: row.get(k) for k in ('l_flow_final', 'steps',
-                                              'run_time', 'error')},
-              flush=True)
+    cases = [(dict(label=label), BASE + args) for label, args in
+             [('default (2 ms ceiling, cfl 0.3)', [])] +
+             [('cfl %g' % c, ['--timestep', repr(a.ceiling), '--cfl',
+                              repr(c)]) for c in a.cfl]]
+    rows = rest_rows(cases, TIMES, 'isph_lflow_cfl_', a.jobs,
+                     lambda r: dict(dt_min=r['monitor']['dt_min'],
+                                    dt_max=r['monitor']['dt_max'],
+                                    volume_error_max=r['monitor'][
+                                        'volume_error_max']))
     base = rows[0]
     for row in rows[1:]:
         if row['returncode'] == 0 and base['returncode'] == 0 and \

@@ -15,9 +15,8 @@ benchmarks/results/lflow_converged_step.json.
 """
 import argparse
 import sys
-import tempfile
 
-from common import failure, rest_row, run_many, scene_command, write_result
+from common import rest_rows, write_result
 from small_dt import COUPLED
 
 TIMES = (2.0, 5.0, 10.0)
@@ -29,24 +28,14 @@ def main():
     ap.add_argument('--jobs', type=int, default=2)
     a = ap.parse_args()
     # the costliest first, so that two jobs end together
-    cases = [(dt, step, ['--timestep', repr(dt), '--tf', '40', '--no-vtk',
-                         '--pfreq', '1000000'] + extra)
+    cases = [(dict(dt=dt, step=step),
+              ['--timestep', repr(dt), '--tf', '40', '--no-vtk', '--pfreq',
+               '1000000'] + extra)
              for step, extra in (('converged', COUPLED), ('default', []))
              for dt in sorted(a.dt)]
-    tmp = tempfile.mkdtemp(prefix='isph_converged_step_')
-    rows = []
-    for (dt, step, args), (r, p) in zip(cases, run_many(
-            'l_flow', [c[2] for c in cases], tmp, a.jobs, check=False)):
-        row = dict(dt=dt, step=step, command=scene_command('l_flow', args),
-                   returncode=p.returncode)
-        if p.returncode == 0:
-            row.update(rest_row(r, TIMES), solves_per_step=r['viscous'][
-                'solves'] / r['monitor']['steps'])
-        else:
-            row.update(error=failure(p))
-        rows.append(row)
-        print(dt, step, {k: row.get(k) for k in ('l_flow_final', 'stopped',
-                                                 'error')}, flush=True)
+    rows = rest_rows(cases, TIMES, 'isph_converged_step_', a.jobs,
+                     lambda r: dict(solves_per_step=r['viscous']['solves'] /
+                                    r['monitor']['steps']))
     command = ' '.join(['python benchmarks/lflow_converged_step.py'] +
                        sys.argv[1:])
     write_result('lflow_converged_step', dict(

@@ -14,10 +14,8 @@ benchmarks/results/lflow_surface.json and docs/figures/lflow_surface.png.
 """
 import argparse
 import sys
-import tempfile
 
-from common import (failure, rest_row, run_many, save_figure, scene_command,
-                    write_result)
+from common import rest_rows, save_figure, write_result
 
 TIMES = (3.0, 5.0, 10.0)
 #: name: the options that make it (the ramp's width is 1 - beta_s)
@@ -36,24 +34,14 @@ def main():
     ap.add_argument('--jobs', type=int, default=2)
     a = ap.parse_args()
     # the costliest first, so that two jobs end together
-    cases = [(dt, name, ['--timestep', repr(dt), '--tf', '40', '--no-vtk',
-                         '--pfreq', '1000000'] + extra)
+    cases = [(dict(dt=dt, variant=name),
+              ['--timestep', repr(dt), '--tf', '40', '--no-vtk', '--pfreq',
+               '1000000'] + extra)
              for dt in sorted(a.dt) for name, extra in VARIANTS]
-    tmp = tempfile.mkdtemp(prefix='isph_lflow_surface_')
-    rows = []
-    for (dt, name, args), (r, p) in zip(cases, run_many(
-            'l_flow', [c[2] for c in cases], tmp, a.jobs, check=False)):
-        row = dict(dt=dt, variant=name, command=scene_command('l_flow', args),
-                   returncode=p.returncode)
-        if p.returncode == 0:
-            row.update(rest_row(r, TIMES), l_flow_last=r['l_flow_last'],
-                       stop_time=r['stop_time'],
-                       arrival_order=r['arrival_order'])
-        else:
-            row.update(error=failure(p))
-        rows.append(row)
-        print(dt, name, {k: row.get(k) for k in ('l_flow_final', 'stopped',
-                                                 'error')}, flush=True)
+    rows = rest_rows(cases, TIMES, 'isph_lflow_surface_', a.jobs,
+                     lambda r: dict(l_flow_last=r['l_flow_last'],
+                                    stop_time=r['stop_time'],
+                                    arrival_order=r['arrival_order']))
     command = ' '.join(['python benchmarks/lflow_surface.py'] + sys.argv[1:])
     res = dict(rows=rows, times=list(TIMES),
                variants={k: ' '.join(v) for k, v in VARIANTS})
