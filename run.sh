@@ -35,8 +35,8 @@ case "${1:-}" in
         # The L-flow test at the paper's material, default settings, to
         # rest (README: steps and time loop; --paper for the paper's own
         # settings), then a PyVista picture. --openmp: the equations'
-        # loops and the velocity components' solves on every core, the
-        # same history to the bit as a serial run (benchmarks/main_job.py)
+        # loops on every core, the same history to the bit as a serial
+        # run (benchmarks/main_job.py)
         "$PY" -m isph_bingham.cli run l_flow -d l_flow_output --openmp \
             "${@:2}"
         "$PY" -m isph_bingham.cli view l_flow_output --scalar layer

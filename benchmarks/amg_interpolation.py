@@ -32,10 +32,10 @@ def systems(scene, dx, steps):
     seen = []
     orig = L.LinearSolver.solve_columns
 
-    def keep(self, A, bs, x0s, pool=None, labels=None):
+    def keep(self, A, bs, x0s, labels=None):
         seen.append((A.copy(), [np.array(b) for b in bs],
                      getattr(self, 'tol', 0)))
-        return orig(self, A, bs, x0s, pool, labels)
+        return orig(self, A, bs, x0s, labels)
     L.LinearSolver.solve_columns = keep
     try:
         app = app_class(scene)(fname=scene)

@@ -244,13 +244,8 @@ class ISPHApp(Application):
             (o.with_opencl or o.with_cuda, 'GPU backend'),
             (o.reorder_freq, '--reorder-freq')) if off]
         self.skin_off = '; '.join(why)
-        # an --openmp run's threads also solve the velocity components of
-        # the implicit viscous step side by side
-        openmp = getattr(o, 'openmp', False) and o.with_openmp is not False
-        threads = int(os.environ.get('OMP_NUM_THREADS', os.cpu_count() or 1)) \
-            if openmp else 1
         self.scheme.configure_solver(dt_max=dt, keep_neighbours=not why,
-                                     threads=max(threads, 1), **kw)
+                                     **kw)
 
     # Set-up of the parts -----------------------------------------------
     def setup(self, argv=None):

@@ -129,13 +129,11 @@ class LinearSolver:
         """Set up for ``A`` and solve; returns (x, SolveInfo)."""
         return self.solve_columns(A, [b], [x0], labels=labels)[0]
 
-    def solve_columns(self, A, bs, x0s, pool=None, labels=None):
+    def solve_columns(self, A, bs, x0s, labels=None):
         """Set up for ``A`` once and solve for each right-hand side of
         ``bs`` (initial guesses ``x0s``, None for zero); [(x, SolveInfo)].
-        With a ``pool`` (concurrent.futures executor) the solves run in its
-        threads: the compiled Krylov loops release the GIL, and each column
-        is solved exactly as alone (the same results to the bit).
-        ``labels``: see :meth:`prepare`."""
+        Each column is solved exactly as alone. ``labels``: see
+        :meth:`prepare`."""
         bs = [np.asarray(b, dtype=float) for b in bs]
         x0s = [np.zeros_like(b) if x0 is None else np.asarray(x0, dtype=float)
                for b, x0 in zip(bs, x0s)]
@@ -148,9 +146,9 @@ class LinearSolver:
             t1 = time.perf_counter()
             x, its, ok = self._solve(bs[k], x0s[k])
             return x, its, ok, time.perf_counter() - t1
+
         def all_columns():
-            return list(pool.map(one, range(len(bs)))) if pool is not None \
-                else [one(k) for k in range(len(bs))]
+            return [one(k) for k in range(len(bs))]
         runs = all_columns()
         if not all(r[2] for r in runs) and self.renew():
             t0 = time.perf_counter()

@@ -333,13 +333,12 @@ class ISPHBinghamScheme(Scheme):
     # Solver ----------------------------------------------------------------
     def configure_solver(self, kernel=None, integrator_cls=None,
                          extra_steppers=None, dt_max=np.inf,
-                         keep_neighbours=False, threads=1, **kw):
+                         keep_neighbours=False, **kw):
         """Make the integrator, handed everything it needs at once (its
         :class:`integrator.StepSettings`), and the solver. ``dt_max``: the
         largest time step (already checked by :meth:`check_time_step`);
         ``keep_neighbours``: keep the neighbour lists while the skin
-        covers the motion (neighbours.py); ``threads``: threads the linear
-        solves may use (an --openmp run's)."""
+        covers the motion (neighbours.py)."""
         from pysph.base.kernels import CubicSpline
         if self.dx <= 0:
             raise InputError('--dx = %r m must be > 0' % self.dx)
@@ -349,22 +348,21 @@ class ISPHBinghamScheme(Scheme):
             steppers.setdefault(f, ProjectionStep(shift=self.shift, h=self.h))
         cls = integrator_cls or ProjectionIntegrator
         self.integrator = cls(**steppers)
-        self.integrator.configure(self.step_settings(dt_max, keep_neighbours,
-                                                     threads))
+        self.integrator.configure(self.step_settings(dt_max, keep_neighbours))
         kw.setdefault('adaptive_timestep', True)
         kw.setdefault('cfl', 0.3)        # PySPH's --cfl default
         self.solver = ProjectionSolver(dim=self.dim,
                                        integrator=self.integrator,
                                        kernel=kernel, **kw)
 
-    def step_settings(self, dt_max=np.inf, keep_neighbours=False, threads=1):
+    def step_settings(self, dt_max=np.inf, keep_neighbours=False):
         """What the projection step needs from the scheme, in one object."""
         viscous = None
         if self.viscous_step == 'implicit':
             viscous = ViscousSystem(solver=self.ppe_solver,
                                     stride=self.stride(),
                                     pressure_load=self.viscous_pressure,
-                                    threads=threads, coupled=self.coupled,
+                                    coupled=self.coupled,
                                     reuse=self.amg_reuse, dim=self.dim)
         return StepSettings(
             ppe=PPESystem(solver=self.ppe_solver, tol=self.ppe_tol,

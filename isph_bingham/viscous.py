@@ -27,8 +27,7 @@ class ViscousSystem:
     """Assemble and solve the implicit viscous update of the fluids."""
 
     def __init__(self, solver='iccg', tol=1e-8, maxiter=500, stride=64,
-                 pressure_load=True, threads=1, coupled=False, reuse=0,
-                 dim=2):
+                 pressure_load=True, coupled=False, reuse=0, dim=2):
         self.pressure_load = bool(pressure_load)
         # coupled: the rows of eq.StressRows, one solve for all components
         self.coupled = bool(coupled)
@@ -45,13 +44,10 @@ class ViscousSystem:
         self.setup_time = self.solve_time = 0.0     # summed over the run
         # viscous solves per step (the Picard iteration of the viscosity)
         self.passes = []
-        # the velocity components share the matrix: one set-up, and with
-        # threads > 1 (an --openmp run) the components solved side by side
-        self.pool = None
-        self.threads = int(threads)
-        if threads > 1:
-            from concurrent.futures import ThreadPoolExecutor
-            self.pool = ThreadPoolExecutor(threads)
+        # the velocity components share the matrix: one set-up, then one
+        # solve after another. Side by side in threads they made an
+        # --openmp L-flow slower, not faster (docs/performance.md, "The
+        # main job"), and no 3D scene charted gained from them.
 
     def solve(self, fluids, solids, dt, dim, ranks=None):
         """Solve for the fluids' new velocities and leave the viscous
@@ -160,7 +156,7 @@ class ViscousSystem:
         its = 0
         solved = self.solver.solve_columns(
             A, [rhs[:, c] for c in range(dim)], [un[:, c] for c in range(dim)],
-            self.pool, labels=np.arange(nf))
+            labels=np.arange(nf))
         for c, (x, info) in enumerate(solved):
             new[:, c] = x
             its += info.iterations
@@ -195,7 +191,7 @@ class ViscousSystem:
             return {}
         it = np.array(self.history)
         out = describe(self.distributed or self.solver)
-        out.update(solves=len(it), threads=self.threads,
+        out.update(solves=len(it),
                    iterations_mean=float(it.mean()),
                    iterations_max=int(it.max()),
                    setup_time=self.setup_time, solve_time=self.solve_time)
