@@ -42,13 +42,12 @@ beside the default one; no figure then.
 import argparse
 import csv
 import os
-import shlex
-import sys
 import tempfile
 
 import numpy as np
-from common import (HERE, failure, read_result, run_many, save_figure,
-                    scene, series_at, write_result)
+from common import (HERE, add_variant_options, failure, read_result,
+                    run_many, save_figure, scene, series_at, variant,
+                    write_result)
 
 from isph_bingham.exact import lubrication_profile, lubrication_runout
 
@@ -152,13 +151,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--only', choices=('lubrication', 'openfoam'))
-    ap.add_argument('--with', dest='extra', default='',
-                    help='options added to every lubrication run')
-    ap.add_argument('--label', default=None,
-                    help='with --with: collapse_lubrication_LABEL.json')
+    add_variant_options(ap, 'lubrication')
     a = ap.parse_args()
-    if bool(a.extra) != bool(a.label) or (a.extra and a.only != 'lubrication'):
-        ap.error('--with and --label go together, with --only lubrication')
+    result, command = variant(ap, a, 'collapse_lubrication',
+                            '' if a.only == 'lubrication' else
+                            'with --only lubrication')
     todo = cases(a.only, a.extra.split())
     tmp = tempfile.mkdtemp(prefix='isph_collapse_ref_')
     # the largest runs first, so that the small ones fill the other core
@@ -171,13 +168,9 @@ def main():
     openfoam = {name: dict(t=list(v[0]), x_front=list(v[1]),
                            front_at=series_at(*v, FRONT_TIMES))
                 for name, v in ref.items()}
-    # quoted, so that a --with=OPTIONS with spaces reads back as one word
-    command = ' '.join(['python benchmarks/collapse_references.py'] +
-                       [shlex.quote(x) for x in sys.argv[1:]])
     lub = [r for r in rows if r['family'] == 'lubrication']
     if lub:
-        write_result('collapse_lubrication' + ('_' + a.label if a.label
-                                               else ''), dict(
+        write_result(result, dict(
             rows=lub, options=a.extra, lubrication_sets={
                 k: dict(zip(('tau_y', 'eta_p', 'rho0', 'a', 'b'), v))
                 for k, v in LUBRICATION.items()}), command=command)

@@ -20,6 +20,7 @@ import contextlib
 import json
 import os
 import platform
+import shlex
 import subprocess
 import sys
 import time
@@ -141,6 +142,30 @@ def provenance(command=None):
                      system=platform.platform(),
                      python=platform.python_version(),
                      pysph=getattr(pysph, '__version__', None)))
+
+
+def add_variant_options(ap, what):
+    """``--with="OPTIONS"`` (added to every run of ``what``) and ``--label
+    NAME`` (the result then goes to BASE_NAME.json) on the parser ``ap``;
+    check them together with :func:`variant`."""
+    ap.add_argument('--with', dest='extra', default='',
+                    help='options added to every %s run' % what)
+    ap.add_argument('--label', default=None,
+                    help='with --with: the result is BASE_LABEL.json')
+
+
+def variant(ap, a, base, refused=''):
+    """The result name (``base``, or ``base_LABEL`` with ``--with``) and
+    the quoted command line of the script, so that a ``--with=OPTIONS``
+    with spaces reads back as one word; a one-line error unless --with and
+    --label come together, and if ``refused`` (what --with needs and the
+    arguments lack) is given with --with."""
+    if bool(a.extra) != bool(a.label) or (a.extra and refused):
+        ap.error('--with and --label go together' +
+                 (', ' + refused if refused else ''))
+    command = ' '.join(['python benchmarks/' + os.path.basename(sys.argv[0])]
+                       + [shlex.quote(x) for x in sys.argv[1:]])
+    return (base + '_' + a.label if a.label else base), command
 
 
 def write_result(name, data, command=None):
