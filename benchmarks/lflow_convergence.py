@@ -4,9 +4,11 @@ against the paper's settings, in one run of the cases.
 
     python benchmarks/lflow_convergence.py [--tf TF] [--no-paper] [--jobs 2]
     python benchmarks/lflow_convergence.py --surface-test cut --no-paper
+    python benchmarks/lflow_convergence.py --no-paper --label NAME --with="OPTIONS"
 
 (the second: every case with that free-surface test, docs/theory.md,
-into lflow_convergence_surfacecut.json and .png)
+into lflow_convergence_surfacecut.json and .png; the third: every case
+with OPTIONS added, into lflow_convergence_NAME.json and .png)
 
 Cases (each `isph-bingham run l_flow ... --no-vtk`, to rest or to --tf,
 by default the scene's):
@@ -28,11 +30,10 @@ benchmarks/results/lflow_convergence.json and
 docs/figures/lflow_convergence.png.
 """
 import argparse
-import sys
 import tempfile
 
-from common import (failure, l_flow_at, run_many, save_figure, scene,
-                    write_result)
+from common import (add_variant_options, failure, l_flow_at, run_many,
+                    save_figure, scene, variant, write_result)
 
 DX = (0.0125, 0.1 / 12, 0.00625)
 DX_DEFAULT = 0.1 / 12
@@ -100,12 +101,14 @@ def main():
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--surface-test', default=None, choices=('cut',),
                     help='--surface-test of every case')
+    add_variant_options(ap, 'case')
     a = ap.parse_args()
+    name, command = variant(ap, a, 'lflow_convergence' + (
+        '' if a.surface_test is None else '_surface' + a.surface_test),
+        'without --surface-test' if a.surface_test else '')
     tmp = tempfile.mkdtemp(prefix='isph_lflow_conv_')
-    extra = [] if a.surface_test is None else ['--surface-test',
-                                               a.surface_test]
-    name = 'lflow_convergence' + ('' if a.surface_test is None else
-                                  '_surface' + a.surface_test)
+    extra = ([] if a.surface_test is None else
+             ['--surface-test', a.surface_test]) + a.extra.split()
     todo = cases(a.tf, a.paper, extra)
     # the longest (the paper's) first, so the others share the other core
     order = sorted(range(len(todo)), key=lambda k: todo[k][1]['kind'] !=
@@ -120,7 +123,7 @@ def main():
     res = dict(rows=rows, failed=[r for r in every if r['returncode']],
                cases={r['label']: r for r in rows},
                times=list(TIMES), beta_default_at_paper=default['beta'],
-               surface_test=a.surface_test)
+               surface_test=a.surface_test, options=a.extra)
     finest = [r for r in rows if r['kind'] == 'dx'][-1]
     dts = [r for r in rows if r['kind'] == 'dt'] + [default]
     smallest = min(dts, key=lambda r: r['dt_max'])
@@ -140,8 +143,6 @@ def main():
         p, d = paper[0], default
         res['steps_per_second_ratio'] = (p['steps'] / p['t_final']) / (
             d['steps'] / d['t_final'])
-    command = ' '.join(['python benchmarks/lflow_convergence.py'] +
-                       sys.argv[1:])
     write_result(name, res, command=command)
     plot(rows, name)
 

@@ -697,6 +697,21 @@ def l_flow_converged(out):
                    'lflow_convergence_surfacecut.png)\n')
         out.append(prov(c, 'python benchmarks/lflow_convergence.py '
                         '--surface-test cut') + '\n')
+    v = read_result('lflow_convergence_ramp_extrapolate')
+    if v:
+        out.append('### Convergence with the free surface blended and the '
+                   'walls\' velocity extrapolated\n')
+        out.append('`%s`: every case above with `%s` (docs/theory.md, '
+                   '"Blended free surface").\n'
+                   % (v['provenance']['command'], v['options']))
+        convergence_table(out, v)
+        out.append('')
+        out.append(rest_comparison(d, 'the defaults') + ' ' +
+                   rest_comparison(v, 'the blend and the extrapolated '
+                                   'walls') + '\n')
+        out.append('![L-flow convergence, blend and extrapolated walls]'
+                   '(figures/lflow_convergence_ramp_extrapolate.png)\n')
+        out.append(prov(v, v['provenance']['command']) + '\n')
 
 
 def rest_comparison(d, name):
@@ -1859,16 +1874,9 @@ def tau_sweep(out):
     out.append(prov(d, 'python benchmarks/lflow_tau_sweep.py') + '\n')
 
 
-def materials(out):
-    d = section(out, 'lflow_materials',
-                'L-flow over a grid of concretes, with the defaults',
-                'lflow_materials.py')
-    if not d:
-        return
-    out.append('`python benchmarks/lflow_materials.py`: every cell is '
-               '`isph-bingham run l_flow --tau-y T --eta-p E --rho0 R` with '
-               'all else at its default. "ended": at the end wall, '
-               'arrested (the stop rule), or at --tf (still moving).\n')
+def material_table(out, d, command):
+    """The grid of lflow_materials.json (or a variant's) ``d`` as a table,
+    then how many cells ended in which way."""
     out.append('| tau_y [Pa] | eta_p [Pa s] | rho0 [kg/m^3] | ended | t [s] '
                '| last L-flow value [mm] | 2D arrested estimate [mm] | '
                'particles outside | steps | time loop [s] |')
@@ -1890,7 +1898,34 @@ def materials(out):
     out.append('\n%d of %d cells run to their end without losing a '
                'particle; %d reach the end wall, %d arrest, and %d are still '
                'moving at --tf.\n' % (ok, n, wall, rest, n - wall - rest))
-    out.append(prov(d, 'python benchmarks/lflow_materials.py') + '\n')
+    out.append(prov(d, command) + '\n')
+
+
+#: variants of the material grid charted beside the defaults' (label: what)
+MATERIAL_VARIANTS = (
+    ('ramp_extrapolate', 'the free surface blended and the walls\' '
+     'velocity extrapolated'),)
+
+
+def materials(out):
+    d = section(out, 'lflow_materials',
+                'L-flow over a grid of concretes, with the defaults',
+                'lflow_materials.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_materials.py`: every cell is '
+               '`isph-bingham run l_flow --tau-y T --eta-p E --rho0 R` with '
+               'all else at its default. "ended": at the end wall, '
+               'arrested (the stop rule), or at --tf (still moving).\n')
+    material_table(out, d, 'python benchmarks/lflow_materials.py')
+    for label, what in MATERIAL_VARIANTS:
+        v = read_result('lflow_materials_' + label)
+        if not v:
+            continue
+        out.append('### The same grid with %s\n' % what)
+        out.append('`%s`: every cell with `%s` added.\n'
+                   % (v['provenance']['command'], v['options']))
+        material_table(out, v, v['provenance']['command'])
 
 
 def creep(out):
