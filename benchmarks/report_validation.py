@@ -1879,18 +1879,21 @@ def material_table(out, d, command):
     then how many cells ended in which way."""
     out.append('| tau_y [Pa] | eta_p [Pa s] | rho0 [kg/m^3] | ended | t [s] '
                '| last L-flow value [mm] | 2D arrested estimate [mm] | '
-               'particles outside | steps | time loop [s] |')
-    out.append('|---|---|---|---|---|---|---|---|---|---|')
+               'last / estimate | particles outside | steps | time loop '
+               '[s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|')
     for r in d['rows']:
         if r['returncode'] != 0:
-            out.append('| %g | %g | %g | failed: %s | | | | | | |' % (
+            out.append('| %g | %g | %g | failed: %s | | | | | | | |' % (
                 r['tau_y'], r['eta_p'], r['rho0'], ' '.join(r['error'])))
             continue
-        out.append('| %g | %g | %g | %s | %.3g | %.0f | %.0f | %d | %d | '
-                   '%.0f |' % (r['tau_y'], r['eta_p'], r['rho0'], r['ended'],
-                               r['t_final'], 1000 * r['l_flow_last'],
-                               1000 * r['lubrication_l_flow'], r['escaped'],
-                               r['steps'], r['run_time']))
+        out.append('| %g | %g | %g | %s | %.3g | %.0f | %.0f | %.2f | %d | '
+                   '%d | %.0f |' % (
+                       r['tau_y'], r['eta_p'], r['rho0'], r['ended'],
+                       r['t_final'], 1000 * r['l_flow_last'],
+                       1000 * r['lubrication_l_flow'],
+                       r['l_flow_last'] / r['lubrication_l_flow'],
+                       r['escaped'], r['steps'], r['run_time']))
     n = len(d['rows'])
     ok = sum(r['returncode'] == 0 and r['escaped'] == 0 for r in d['rows'])
     wall = sum(r.get('ended') == 'end wall' for r in d['rows'])
@@ -1926,6 +1929,21 @@ def materials(out):
         out.append('`%s`: every cell with `%s` added.\n'
                    % (v['provenance']['command'], v['options']))
         material_table(out, v, v['provenance']['command'])
+        out.append(arrest_ratios(d, 'With the defaults') + ' ' +
+                   arrest_ratios(v, 'With ' + what) + '\n')
+
+
+def arrest_ratios(d, name):
+    """One sentence: at the largest tau_y of a material grid ``d``, how
+    many cells arrest and the span of last value / arrested estimate."""
+    top = max(r['tau_y'] for r in d['rows'])
+    rows = [r for r in d['rows'] if r['tau_y'] == top and
+            r['returncode'] == 0]
+    ratio = [r['l_flow_last'] / r['lubrication_l_flow'] for r in rows]
+    rest = sum(r['ended'] == 'arrested' for r in rows)
+    return ('%s, %d of the %d cells at tau_y = %g Pa arrest, and their last '
+            'values lie at %.2f-%.2f of the arrested estimate.'
+            % (name, rest, len(rows), top, min(ratio), max(ratio)))
 
 
 def creep(out):
