@@ -66,7 +66,7 @@ def test_l_flow_comes_to_rest_short_of_the_end_wall(tmp_path):
     # adaptive dt, until the front rests) at dx = 12.5 mm and tau_y = 300
     # Pa, a concrete that stops in the channel. Measured: at rest at 438
     # mm (band 437.6-442.9 mm) at t = 16.4 s, 8201 steps; the 2D arrested
-    # estimate is 496 mm. With --no-viscous-pressure it creeps on to 30 s
+    # estimate is 496 mm. With --no-viscous-pressure it creeps on to --tf
     run_example('l_flow', tmp_path, '--dx', 0.0125, '--tau-y', 300,
                 '--no-vtk', '--pfreq', 100000)
     r = results(tmp_path)

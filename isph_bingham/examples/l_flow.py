@@ -11,8 +11,9 @@ Settings:  by default dx = 8.33 mm (720 particles), the semi-implicit
            plug that deep creeps at most at a tenth of the 1 mm/s stop
            speed: beta = 3.3e-5 at this material; docs/theory.md) and an
            adaptive dt that follows the CFL and body-force limits up to a
-           2 ms ceiling, until the front comes to rest (at most 30 s;
-           docs/validation.md). --paper gives the paper's
+           2 ms ceiling, until the front comes to rest (at most 120 s, a
+           cap that every concrete of docs/validation.md's grid ends
+           before). --paper gives the paper's
            own settings: dx = 6.25 mm (its 1280 particles, 16 x 80),
            explicit step, beta = 0.5 (a "plug" of viscosity 2 eta_p that
            never stops), dt = 1e-4 s.
@@ -83,7 +84,13 @@ class LFlow(ISPHApp):
     scheme_defaults = dict(dx=0.1 / 12, rho0=2300.0, tau_y=150.0,
                            eta_p=50.0, ppe_relax=0.015,
                            viscous_step='implicit')
-    solver_defaults = dict(dt=2e-3, tf=30.0, pfreq=250)
+    # tf caps the cost of a run that never comes to rest; the stop rule
+    # ends the others, the same to the bit under any larger cap. Every
+    # concrete of the material grid rests or reaches the end wall before
+    # 120 s (benchmarks/lflow_materials.py); the slowest are the viscous
+    # ones that stop just short of the end wall
+    # (docs/theory.md, "Arrest")
+    solver_defaults = dict(dt=2e-3, tf=120.0, pfreq=250)
     #: --paper: the paper's explicit step, beta = 0.5, dt = 1e-4 s and its
     #: 1280 particles
     PAPER = dict(viscous_step='explicit', beta=0.5, dx=0.00625)
