@@ -1926,8 +1926,12 @@ def materials(out):
         if not v:
             continue
         out.append('### The same grid with %s\n' % what)
-        out.append('`%s`: every cell with `%s` added.\n'
-                   % (v['provenance']['command'], v['options']))
+        capped = [r['t_final'] for r in v['rows']
+                  if r.get('ended') == 'at --tf']
+        out.append('`%s`: every cell with `%s` added%s.\n'
+                   % (v['provenance']['command'], v['options'],
+                      ', the cells still moving ended at the --tf of its '
+                      'commit, %g s' % max(capped) if capped else ''))
         material_table(out, v, v['provenance']['command'])
         out.append(arrest_ratios(d, 'With the defaults') + ' ' +
                    arrest_ratios(v, 'With ' + what) + '\n')
