@@ -649,6 +649,19 @@ def l_flow_orders(d):
         if p is not None:
             text.append('In dx the value at %s s converges at order %.2f '
                         '(fitted through the three resolutions).' % (T, p))
+    if len(dxr) == 3 and all(r['stopped'] for r in dxr):
+        v = [r['l_flow_final'] for r in dxr]
+        p = three_point_order([r['dx'] for r in dxr], v)
+        steps = 'from %s to %s mm it moves by %+.1f %%, from %s to %s mm by ' \
+            '%+.1f %%' % (g3(1000 * dxr[0]['dx']), g3(1000 * dxr[1]['dx']),
+                          100 * (v[1] / v[0] - 1), g3(1000 * dxr[1]['dx']),
+                          g3(1000 * dxr[2]['dx']), 100 * (v[2] / v[1] - 1))
+        text.append('The rest position, at rest at all three resolutions: '
+                    + steps + ('; that is order %.2f.' % p if p is not None
+                               else '; no order fits (a converging '
+                               'series moves less over the smaller '
+                               'refinement): it is not converging in dx at '
+                               'these resolutions.'))
     dtr = [r for r in d['rows'] if r['kind'] == 'dt' and r['diff'][T]]
     dtr += [d['cases'][d['default']]]
     ref = [r for r in d['rows'] if r['kind'] == 'dt' and
