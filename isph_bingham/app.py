@@ -244,8 +244,7 @@ class ISPHApp(Application):
             (o.with_opencl or o.with_cuda, 'GPU backend'),
             (o.reorder_freq, '--reorder-freq')) if off]
         self.skin_off = '; '.join(why)
-        self.scheme.configure_solver(dt_max=dt, keep_neighbours=not why,
-                                     **kw)
+        self.scheme.configure_solver(dt_max=dt, keep_neighbours=not why, **kw)
 
     # Set-up of the parts -----------------------------------------------
     def setup(self, argv=None):

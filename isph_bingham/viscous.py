@@ -45,9 +45,10 @@ class ViscousSystem:
         # viscous solves per step (the Picard iteration of the viscosity)
         self.passes = []
         # the velocity components share the matrix: one set-up, then one
-        # solve after another. Side by side in threads they made an
-        # --openmp L-flow slower, not faster (docs/performance.md, "The
-        # main job"), and no 3D scene charted gained from them.
+        # solve after another, in the main thread: with --openmp the
+        # equations' loops already hold every core, and columns solved in
+        # threads beside them measured slower (docs/performance.md, "The
+        # main job", the run against a baseline)
 
     def solve(self, fluids, solids, dt, dim, ranks=None):
         """Solve for the fluids' new velocities and leave the viscous
