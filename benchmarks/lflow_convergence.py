@@ -12,9 +12,13 @@ with OPTIONS added, into lflow_convergence_NAME.json and .png)
 
 Cases (each `isph-bingham run l_flow ... --no-vtk`, to rest or to --tf,
 by default the scene's):
-- dx = 12.5, 8.33 (the default) and 6.25 mm with the defaults (implicit
-  viscous step, regularisation from the fill height, adaptive dt up to the
-  default ceiling);
+- dx = 12.5, 8.33 (the default), 6.25 and 5 mm with the defaults
+  (implicit viscous step, regularisation from the fill height, adaptive
+  dt up to the default ceiling);
+- the same dx other than the default with the dt ceiling scaled with dx
+  (the default's ceiling times dx / 8.33 mm), so that every resolution
+  takes the default's step in units of dx: whether the trend in dx is one
+  in the step's Courant number;
 - at the default dx: the critical strain rate ten times smaller (stiffer)
   and ten times larger (softer) than the default;
 - at the default dx: dt ceilings of 0.25, 0.5 and 1 ms (for 10 s only: to
@@ -25,7 +29,7 @@ by default the scene's):
 For each: the L-flow value at 2, 5 and 10 s, the time to 500 mm, the
 L-flow speed (100 to 300 mm), where and when it comes to rest, steps and
 the time loop, and its difference from its family's reference (the finest
-dx; the default regularisation; the smallest dt). Writes
+dx of each dx family; the default regularisation; the smallest dt). Writes
 benchmarks/results/lflow_convergence.json and
 docs/figures/lflow_convergence.png.
 """
@@ -35,7 +39,7 @@ import tempfile
 from common import (add_variant_options, failure, l_flow_at, run_many,
                     save_figure, scene, variant, write_result)
 
-DX = (0.0125, 0.1 / 12, 0.00625)
+DX = (0.0125, 0.1 / 12, 0.00625, 0.005)
 DX_DEFAULT = 0.1 / 12
 TIMES = (2.0, 5.0, 10.0)
 CEILINGS = (2.5e-4, 5e-4, 1e-3, 5e-3, 1e-2)
@@ -52,6 +56,13 @@ def cases(tf, paper, extra=()):
     base = ['--tf', str(tf), '--no-vtk', '--pfreq', '100000'] + list(extra)
     out = [('dx %.3g mm' % (1000 * dx), dict(dx=dx, kind='dx'),
             base + ['--dx', repr(dx)]) for dx in DX]
+    for dx in DX:
+        if dx != DX_DEFAULT:
+            c = round(ceiling * dx / DX_DEFAULT, 12)
+            out.append(('dx %.3g mm, dt ceiling %.3g ms' % (1000 * dx,
+                                                            1000 * c),
+                        dict(dx=dx, kind='dx_dt', ceiling=c),
+                        base + ['--dx', repr(dx), '--timestep', repr(c)]))
     for label, factor in (('stiffer x10', 0.1), ('softer x10', 10.0)):
         out.append(('gamma_c %s' % label,
                     dict(dx=DX_DEFAULT, kind='regularisation', factor=factor),
@@ -110,9 +121,10 @@ def main():
     extra = ([] if a.surface_test is None else
              ['--surface-test', a.surface_test]) + a.extra.split()
     todo = cases(a.tf, a.paper, extra)
-    # the longest (the paper's) first, so the others share the other core
-    order = sorted(range(len(todo)), key=lambda k: todo[k][1]['kind'] !=
-                   'paper')
+    # the longest (the paper's, then the finest) first, so that the
+    # others share the other core
+    order = sorted(range(len(todo)), key=lambda k: (
+        todo[k][1]['kind'] != 'paper', todo[k][1]['dx']))
     runs = run_many('l_flow', [todo[k][2] for k in order], tmp, a.jobs,
                     check=False)
     done = {k: summarise(*todo[k], r, p) for k, (r, p) in zip(order, runs)}
@@ -125,9 +137,12 @@ def main():
                times=list(TIMES), beta_default_at_paper=default['beta'],
                surface_test=a.surface_test, options=a.extra)
     finest = [r for r in rows if r['kind'] == 'dx'][-1]
+    scaled = [r for r in rows if r['kind'] == 'dx_dt']
     dts = [r for r in rows if r['kind'] == 'dt'] + [default]
     smallest = min(dts, key=lambda r: r['dt_max'])
-    refs = dict(dx=finest, regularisation=default, dt=smallest)
+    refs = dict(dx=finest, regularisation=default, dt=smallest,
+                dx_dt=min(scaled, key=lambda r: r['dx']) if scaled
+                else finest)
     for r in rows:
         ref = refs.get(r['kind'], finest)
         r['reference'] = ref['label']

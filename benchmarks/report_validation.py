@@ -637,31 +637,33 @@ def l_flow(out):
 
 def l_flow_orders(d):
     """Sentences giving the order of the L-flow value at the last time
-    in dx (three resolutions) and in the dt ceiling (differences from the
-    smallest)."""
+    in dx (the three finest resolutions), how the rest position moves
+    over each refinement, the same with the dt ceiling scaled with dx,
+    and the order in the dt ceiling (differences from the smallest)."""
     T = str(d['times'][-1])
     dxr = sorted((r for r in d['rows'] if r['kind'] == 'dx'),
                  key=lambda r: -r['dx'])
     text = []
-    if len(dxr) == 3 and all(r['l_flow_at'][T] for r in dxr):
-        p = three_point_order([r['dx'] for r in dxr],
-                              [r['l_flow_at'][T] for r in dxr])
-        if p is not None:
-            text.append('In dx the value at %s s converges at order %.2f '
-                        '(fitted through the three resolutions).' % (T, p))
-    if len(dxr) == 3 and all(r['stopped'] for r in dxr):
-        v = [r['l_flow_final'] for r in dxr]
-        p = three_point_order([r['dx'] for r in dxr], v)
-        steps = 'from %s to %s mm it moves by %+.1f %%, from %s to %s mm by ' \
-            '%+.1f %%' % (g3(1000 * dxr[0]['dx']), g3(1000 * dxr[1]['dx']),
-                          100 * (v[1] / v[0] - 1), g3(1000 * dxr[1]['dx']),
-                          g3(1000 * dxr[2]['dx']), 100 * (v[2] / v[1] - 1))
-        text.append('The rest position, at rest at all three resolutions: '
-                    + steps + ('; that is order %.2f.' % p if p is not None
-                               else '; no order fits (a converging '
-                               'series moves less over the smaller '
-                               'refinement): it is not converging in dx at '
-                               'these resolutions.'))
+    fine = dxr[-3:]
+    if len(fine) == 3 and all(r['l_flow_at'][T] for r in fine):
+        p = three_point_order([r['dx'] for r in fine],
+                              [r['l_flow_at'][T] for r in fine])
+        text.append('In dx the value at %s s %s (fitted through the %s).'
+                    % (T, 'converges at order %.2f' % p if p is not None
+                       else 'fits no order', 'three resolutions'
+                       if len(dxr) == 3 else 'three finest resolutions'))
+    if len(dxr) >= 3 and all(r['stopped'] for r in dxr):
+        text.append(rest_trend(dxr, 'The rest position'))
+        scaled = {r['dx']: r for r in d['rows'] if r['kind'] == 'dx_dt'}
+        pairs = [(r, scaled[r['dx']]) for r in dxr if r['dx'] in scaled]
+        if pairs and all(q['stopped'] for _, q in pairs):
+            text.append(
+                'With the dt ceiling scaled with dx (the same step in units '
+                'of dx at every resolution) the run ends at %s, against %s '
+                'with the fixed ceiling, at dx = %s mm.'
+                % (' / '.join(end(q) for _, q in pairs),
+                   ' / '.join(end(r) for r, _ in pairs),
+                   ' / '.join(g3(1000 * r['dx']) for r, _ in pairs)))
     dtr = [r for r in d['rows'] if r['kind'] == 'dt' and r['diff'][T]]
     dtr += [d['cases'][d['default']]]
     ref = [r for r in d['rows'] if r['kind'] == 'dt' and
@@ -675,6 +677,39 @@ def l_flow_orders(d):
                         'dt grows at order %.2f.' % fitted_order(
                             [q[0] for q in pts], [q[1] for q in pts]))
     return ' '.join(text)
+
+
+def end(r):
+    """Where a run ended: its rest position in mm, or 'the end wall'."""
+    if r.get('end_wall_reached_time') is not None:
+        return 'the end wall'
+    return '%.0f mm' % (1000 * r['l_flow_final'])
+
+
+def rest_trend(dxr, what):
+    """One sentence: how the end of runs at decreasing dx (``dxr``, all
+    ended) moves over each refinement, and the order through the three
+    finest if all three came to rest short of the end wall."""
+    steps = []
+    for a, b in zip(dxr[:-1], dxr[1:]):
+        if b.get('end_wall_reached_time') is not None:
+            how = 'to the end wall'
+        else:
+            how = 'by %+.1f %%' % (100 * (b['l_flow_final'] /
+                                          a['l_flow_final'] - 1))
+        steps.append('from %s to %s mm %s' % (g3(1000 * a['dx']),
+                                               g3(1000 * b['dx']), how))
+    fine = dxr[-3:]
+    out = '%s, over each refinement: %s' % (what, ', '.join(steps))
+    if any(r.get('end_wall_reached_time') is not None for r in fine):
+        return out + '; the finest reaches the end wall: it is not ' \
+            'converging in dx at these resolutions.'
+    p = three_point_order([r['dx'] for r in fine],
+                          [r['l_flow_final'] for r in fine])
+    return out + ('; that is order %.2f through the three finest.' % p
+                  if p is not None else '; no order fits (a converging '
+                  'series moves less over the smaller refinement): it is '
+                  'not converging in dx at these resolutions.')
 
 
 def l_flow_converged(out):
@@ -736,17 +771,27 @@ def rest_comparison(d, name):
     dx = [r for r in rows if r['kind'] == 'dx']
     stiff = [r for r in rows if r['kind'] == 'regularisation' and
              r['factor'] < 1]
-    at_rest = [r['label'] for r in dx + stiff if r['stopped']]
+    def resting(r):
+        return r['stopped'] and r.get('end_wall_reached_time') is None
+    at_rest = [r['label'] for r in dx + stiff if resting(r)]
     out = 'With %s, at rest by the end: %s' % (
         name, ', '.join(at_rest) if at_rest else 'none of these')
     default = next(r for r in dx if r['label'] == d['default'])
-    pairs = [(dx[-1], 'the two finest dx'), (stiff[0] if stiff else None,
-                                              'the two stiffest gamma_c')]
+    pairs = [(dx[-2], dx[-1], 'the two finest dx'),
+             (default, stiff[0] if stiff else None,
+              'the two stiffest gamma_c')]
     parts = []
-    for other, what in pairs:
-        if other is not None and other['stopped'] and default['stopped']:
+    for one, other, what in pairs:
+        if other is None:
+            continue
+        wall = [r['label'] for r in (one, other)
+                if r.get('end_wall_reached_time') is not None]
+        if wall:
+            parts.append('of %s, %s reaches the end wall' % (
+                what, ' and '.join(wall)))
+        elif resting(other) and resting(one):
             parts.append('%s differ by %.1f %%' % (what, 100 * abs(
-                default['l_flow_final'] / other['l_flow_final'] - 1)))
+                one['l_flow_final'] / other['l_flow_final'] - 1)))
     return out + ('; ' + ', '.join(parts) if parts else '') + '.'
 
 
