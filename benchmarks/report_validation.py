@@ -1312,6 +1312,55 @@ def lflow_surface(out):
         lubrication_rows(out, lubd, command)
 
 
+def surface_layers(out):
+    d = section(out, 'lflow_surface_layers', 'L-flow: where the late creep '
+                'lives', 'lflow_surface_layers.py')
+    if not d:
+        return
+    out.append('`python benchmarks/lflow_surface_layers.py`: the L-flow at '
+               'the paper\'s material (dx = %s mm) run to t = %g s, then on '
+               'for a few steps with a dump at each, with the sharp free-'
+               'surface flag (the default) and with the blended one '
+               '(`--surface-ramp 0.03`). Channel particles (past the gate) '
+               'by depth below the free surface: the distance to the nearest '
+               'particle the free-surface test flags, in dx (0: that layer '
+               'itself). Median strain rate sqrt(Pi) [1/s], median speed '
+               '|u| and median net speed (the distance moved over the '
+               'window over its length) [mm/s].\n'
+               % (g3(1000 * d['dx']), d['t0']))
+    heads = ['%s dx' % ('%g-%g' % (lo, hi) if hi is not None else
+                        '>= %g' % lo) for lo, hi in d['depths']]
+    out.append('| variant | L-flow at t0 [mm] | quantity | %s |'
+               % ' | '.join(heads))
+    out.append('|---|---|---|%s' % ('---|' * len(heads)))
+    for r in d['rows']:
+        for i, (what, key, scale, fmt) in enumerate((
+                ('sqrt(Pi) [1/s]', 'strain_rate', 1.0, '%.2g'),
+                ('speed [mm/s]', 'speed', 1000.0, '%.2g'),
+                ('net speed [mm/s]', 'net_speed', 1000.0, '%.2g'),
+                ('particles', 'particles', 1, '%d'))):
+            out.append('| %s | %s | %s | %s |' % (
+                r['variant'] if i == 0 else '',
+                '%.0f' % (1000 * r['l_flow_at_t0']) if i == 0 else '', what,
+                ' | '.join('-' if c[key] is None else fmt % (scale * c[key])
+                           for c in r['classes'])))
+    out.append('')
+    out.append('| variant | steps | fluid particles whose flag a step '
+               'changed (median) | correlation of successive velocity '
+               'changes (median) | yielded |')
+    out.append('|---|---|---|---|---|')
+    for r in d['rows']:
+        out.append('| %s | %d | %g | %s | %.0f %% |' % (
+            r['variant'], r['steps'], r['flag_changes_per_step'],
+            '-' if r['increment_correlation'] is None else
+            '%.2f' % r['increment_correlation'], 100 * r['yielded']))
+    out.append('')
+    out.append('![L-flow surface layers](figures/lflow_surface_layers.png)\n')
+    for r in d['rows']:
+        out.append('`%s`, then `%s`.\n' % (r['command'], r['then']))
+    out.append(prov(d, 'python benchmarks/lflow_surface_layers.py') + '\n')
+
+
 def lag_model(out):
     d = section(out, 'lag_model', 'The lagged viscosity alone, in one '
                 'dimension', 'lag_model.py')
@@ -2609,7 +2658,7 @@ def build():
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, lflow_cfl, small_dt,
                  step_increments, lflow_spikes, converged_step, lflow_surface,
-                 lag_model, surface_test, openfoam_lflow,
+                 surface_layers, lag_model, surface_test, openfoam_lflow,
                  outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
                  stability, mpi_agreement, faults):
