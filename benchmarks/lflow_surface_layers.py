@@ -3,6 +3,7 @@ below the free surface, once the front has slowed, with the sharp
 free-surface flag (the default) and with the blended one.
 
     python benchmarks/lflow_surface_layers.py [--t0 12] [--steps 20]
+    python benchmarks/lflow_surface_layers.py --plot-only
 
 Each variant (the default; `--surface-ramp 0.03`, docs/theory.md
 "Free-surface test") runs the L-flow at the paper's material to t0
@@ -91,7 +92,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--t0', type=float, default=12.0)
     ap.add_argument('--steps', type=int, default=20)
+    ap.add_argument('--plot-only', action='store_true',
+                    help='redraw the figure from the JSON')
     a = ap.parse_args()
+    if a.plot_only:
+        from common import read_result
+        plot(read_result('lflow_surface_layers')['rows'])
+        return
     app = scene('l_flow')
     dx, ceiling = app.dx, app.solver_defaults['dt']
     tmp = tempfile.mkdtemp(prefix='isph_layers_')
@@ -126,15 +133,16 @@ def plot(rows):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
-    for r in rows:
+    for k, r in enumerate(rows):
         x = [c['depth'][0] if c['depth'][1] is None else
              0.5 * (c['depth'][0] + c['depth'][1]) for c in r['classes']]
+        colour = 'C%d' % k
         ax[0].semilogy(x, [c['strain_rate'] for c in r['classes']], 'o-',
-                       label=r['variant'])
+                       color=colour, label=r['variant'])
         ax[1].semilogy(x, [1000 * c['speed'] for c in r['classes']], 'o-',
-                       label=r['variant'] + ', |u|')
+                       color=colour, label=r['variant'] + ', |u|')
         ax[1].semilogy(x, [1000 * c['net_speed'] for c in r['classes']],
-                       's--', label=r['variant'] + ', net')
+                       's--', color=colour, label=r['variant'] + ', net')
     ax[0].set_xlabel('depth below the flagged layer [dx]')
     ax[0].set_ylabel('median sqrt(Pi) [1/s]')
     ax[1].set_xlabel('depth below the flagged layer [dx]')
