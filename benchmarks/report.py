@@ -115,6 +115,16 @@ def summary(out):
                        mj['repeats'], o['steps'],
                        mj['summary']['serial']['median_time_loop'],
                        'met' if mj['target_met'] else 'not met'))
+    c3 = load('cost_3d')
+    if c3:
+        rows3 = [r for r in c3['rows'] if r['label'].startswith('ours 3D')]
+        out.append('| 3D: OpenMP at 2 threads >= 1.6x on the 3D scenes; the '
+                   '3D time per particle per step within 2x of the 2D '
+                   'figure | %s |' % '; '.join(
+                       '%s: %.2fx (%s), %.2f of 2D per particle-step' % (
+                           r['label'][len('ours 3D '):], r['openmp_speedup'],
+                           'met' if r['openmp_speedup'] >= 1.6 else
+                           'not met', r['over_2d']) for r in rows3))
     ms, reg = load('mpi_scaling'), load('serial_regression')
     if ms:
         two = [r for r in ms['strong'] if r['ranks'] == 2][0]
