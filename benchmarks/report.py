@@ -817,6 +817,9 @@ EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('bingham_poiseuille', 'periodic channel, body force', 'exact ideal-'
      'Bingham and bi-viscosity profiles', ('validation_bingham',
                                           'poiseuille_beta0.5')),
+    ('bingham_incline', 'a layer on a slope, periodic along it, free '
+     'surface', 'exact Bingham plug flow above yield, rest below',
+     ('incline', 'scene_default')),
     ('bingham_collapse', 'yield-stress column slumps and arrests (until the '
      'front stops)', 'lubrication-theory runout and shape',
      ('validation_bingham', 'collapse_stiff')),

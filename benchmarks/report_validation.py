@@ -288,6 +288,76 @@ def poiseuille(out):
                    '\n')
 
 
+def incline(out):
+    d = section(out, 'incline', 'Bingham layer on an incline',
+                'incline.py')
+    if not d:
+        return
+    out.append('`python benchmarks/incline.py`: `isph-bingham run '
+               'bingham_incline`, a layer of the paper\'s material h = %g mm '
+               'deep on a slope (periodic along it, no-slip floor, free '
+               'surface), against the exact Bingham solution: the shear '
+               'stress is rho0 g sin(angle) (h - y), so a rigid plug of '
+               'depth delta = tau_y / (rho0 g sin(angle)) rides on a sheared '
+               'layer; below yield (delta >= h) the exact state is rest. '
+               'The slopes are set by delta / h. Above yield from rest for '
+               '%g s: the largest speed against the exact plug speed, and '
+               'RMS(u - u_exact) over the particles relative to it, with the '
+               'walls\' mirror ghost velocity (the default) and with '
+               '`--wall-velocity extrapolate`. Below yield set moving at %g '
+               'mm/s: the largest speed at the first dump and at the end, '
+               'against gamma_c h, the creep the regularisation allows '
+               '(docs/theory.md, S15).\n' % (1000 * d['h'], d['tf'],
+                                             1000 * d['u0']))
+    out.append('| delta / h | walls | h / dx | slope [deg] | largest speed '
+               '[m/s] | exact plug speed [m/s] | its error | profile RMS / '
+               'plug speed | yielded (exact) |')
+    out.append('|---|---|---|---|---|---|---|---|---|')
+    ok = [r for r in d['rows'] if r['returncode'] == 0]
+    for r in ok:
+        if r['kind'] != 'flowing':
+            continue
+        out.append('| %g | %s | %d | %.3g | %.4g | %.4g | %s | %s | %.0f %% '
+                   '(%.0f %%) |' % (
+                       r['delta_over_h'], r['wall'], r['h_over_dx'],
+                       r['angle'], r['u_max'], r['u_exact'],
+                       pct(r['surface_error'], 1),
+                       pct(r['profile_error'], 1), 100 * r['yielded'],
+                       100 * r['yielded_exact']))
+    out.append('')
+    out.append('Orders fitted through the three resolutions: ' + '; '.join(
+        'delta / h = %g, %s walls: plug speed %s, profile %s' % (
+            o['delta_over_h'], o['wall'],
+            '-' if o['surface'] is None else '%.2f' % o['surface'],
+            '-' if o['profile'] is None else '%.2f' % o['profile'])
+        for o in d['orders']) + '.\n')
+    out.append('| delta / h | h / dx | slope [deg] | largest speed at %s s '
+               '[mm/s] | largest speed at %g s [mm/s] | gamma_c h [mm/s] | '
+               'yielded at the end |' % (
+                   g3(next(r['first_sample'][0] for r in ok
+                           if r['kind'] == 'arrest')), d['tf']))
+    out.append('|---|---|---|---|---|---|---|')
+    for r in ok:
+        if r['kind'] != 'arrest':
+            continue
+        out.append('| %g | %d | %.3g | %.2g | %.2g | %.2g | %.0f %% |' % (
+            r['delta_over_h'], r['h_over_dx'], r['angle'],
+            1000 * r['first_sample'][1], 1000 * r['u_max'],
+            1000 * r['creep_bound'], 100 * r['yielded']))
+    for r in d['rows']:
+        if r['returncode'] != 0:
+            out.append('\nFailed: `%s`: %s' % (r['command'], r['error']))
+    out.append('')
+    out.append('A layer whose free surface stays flat and whose lattice stays '
+               'ordered stops below yield within the first dump and then '
+               'creeps at about the regularisation\'s own bound; the '
+               'lagged viscosity of a layer that starts rigid stops it faster '
+               'than the exact Bingham layer, which must yield at the floor '
+               'to slow, so the time to rest is not checked here.\n')
+    out.append('![incline](figures/incline.png)\n')
+    out.append(prov(d, 'python benchmarks/incline.py') + '\n')
+
+
 def collapse(out):
     vb, cases = bingham_cases('collapse', 'Bingham column collapse', out)
     if not cases:
@@ -2654,7 +2724,7 @@ def build():
            'that made it. All runs are serial but those of the section on '
            'MPI ranks.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille,
-                 poiseuille_operators, collapse, collapse_dx_dt,
+                 poiseuille_operators, incline, collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, lflow_cfl, small_dt,
                  step_increments, lflow_spikes, converged_step, lflow_surface,

@@ -27,6 +27,24 @@ def test_poiseuille_matches_the_exact_biviscosity_profile(tmp_path):
     assert r['profile_error_bingham'] > 0.1
 
 
+def test_incline_flows_as_a_plug_above_yield_and_stops_below_it(tmp_path):
+    # above yield (15 degrees: a plug about half the depth) the steady
+    # profile is exact; 12 across h: plug speed -3.4 %, RMS 6.7 % of it
+    # (docs/validation.md, "Bingham layer on an incline")
+    run_example('bingham_incline', tmp_path / 'flow', '--tf', 1.0,
+                '--pfreq', 100)
+    r = results(tmp_path / 'flow')
+    assert abs(r['u_max'] / r['u_surface_exact'] - 1) < 0.06, r['u_max']
+    assert r['profile_rms'] / r['u_surface_exact'] < 0.1, r['profile_rms']
+    # below yield (the plug twice the depth) a layer set moving at 50 mm/s
+    # must stop: the exact state is rest
+    run_example('bingham_incline', tmp_path / 'stop', '--angle', 3.81,
+                '--u0', 0.05, '--tf', 0.5, '--pfreq', 50)
+    r = results(tmp_path / 'stop')
+    assert r['plug_depth'] > r['h']
+    assert r['u_max'] < 1e-3, r['u_max']
+
+
 def test_collapse_with_a_stiff_plug_arrests_at_the_lubrication_runout(tmp_path):
     run_example('bingham_collapse', tmp_path)
     r = results(tmp_path)

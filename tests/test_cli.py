@@ -13,6 +13,7 @@ from conftest import results, run_example
 
 SMOKE = {'water_at_rest': ['--tf', 0.02], 'water_dam_break': ['--tf', 0.02],
          'bingham_poiseuille': ['--tf', 0.05], 'bingham_collapse': ['--tf', 0.02],
+         'bingham_incline': ['--tf', 0.02],
          'l_flow': ['--tf', 0.03, '--tracer-every', 2],
          'slump_flow': ['--tf', 0.02, '--dx', 0.025],
          'l_box': ['--tf', 0.02, '--dx', 0.025, '--tracer-every', 2],
@@ -116,6 +117,10 @@ def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path)
     ('bingham_poiseuille', ['--fx', '0'], '--fx = 0.0 m/s^2 is outside'),
     ('bingham_poiseuille', ['--length-cells', '1'],
      '--length-cells = 1 is outside the allowed range [6, inf)'),
+    ('bingham_incline', ['--angle', '90'], '--angle 90.0 must be in [0, 90) '
+     'degrees'),
+    ('bingham_incline', ['--depth-h', '0.005'], '--depth-h = 0.005 m holds '
+     'fewer than 4 particles'),
     ('bingham_collapse', ['--column-width', '1'],
      '--column-width 1 m must be smaller than --tank-width 0.6 m'),
     ('bingham_collapse', ['--speed-window', '0'], '--speed-window = 0.0 s'),

@@ -1,0 +1,176 @@
+"""A Bingham layer on an incline against its exact solution: the steady
+plug flow above yield, and arrest below it, in dx.
+
+    python benchmarks/incline.py [--jobs 2]
+
+`isph-bingham run bingham_incline` (the paper's material, h = 50 mm,
+periodic along the slope, no-slip floor, free surface) on slopes set by
+the depth of the rigid plug, delta / h = tau_y / (rho0 g sin(angle) h):
+
+- above yield, delta / h = 0.5 and 0.25, from rest, 2 s (the viscous time
+  rho0 h^2 / eta_p is 0.115 s): the largest speed (the plug's) against the
+  exact plug speed, and the RMS of u - u_exact over the particles relative
+  to it, with the walls' mirror ghost velocity (the default) and with
+  `--wall-velocity extrapolate`;
+- below yield, delta / h = 2 and 1.25, set moving at 50 mm/s: the exact
+  state is rest, reached in a finite time; the largest speed at 2 s
+  against the regularisation's own creep bound gamma_c h (docs/theory.md,
+  S15), and the largest speed at the first dump (the lagged viscosity of
+  a layer that starts rigid stops it within the first steps, faster than
+  the exact Bingham layer, which must yield at the floor to slow);
+
+each at h / dx = 6, 12 and 24, with the order of the errors fitted
+through the three; and the scene at its own defaults (its cost, for the
+README). Writes benchmarks/results/incline.json and
+docs/figures/incline.png.
+"""
+import argparse
+import tempfile
+
+import numpy as np
+from common import run_many, save_figure, scene, write_result
+
+H = 0.05
+G = 9.81
+RESOLUTIONS = (6, 12, 24)
+FLOWING = (0.5, 0.25)
+ARRESTED = (2.0, 1.25)
+U0 = 0.05
+TF = 2.0
+WALLS = ('mirror', 'extrapolate')
+
+
+def angle(delta_over_h, tau_y, rho0):
+    """The slope [degrees] whose rigid plug is delta_over_h deep."""
+    return float(np.degrees(np.arcsin(tau_y / (rho0 * G * delta_over_h * H))))
+
+
+def cases():
+    app = scene('bingham_incline')
+    s = app.scheme
+    out = []
+    for k in RESOLUTIONS:
+        base = ['--depth-h', repr(H), '--dx', repr(H / k), '--tf', repr(TF),
+                '--no-vtk', '--pfreq', '25']
+        for d in FLOWING:
+            for wall in WALLS:
+                extra = [] if wall == 'mirror' else ['--wall-velocity',
+                                                     'extrapolate']
+                out.append((dict(kind='flowing', delta_over_h=d, wall=wall,
+                                 h_over_dx=k),
+                            base + ['--angle', repr(angle(d, s.tau_y,
+                                                          s.rho0))] + extra))
+        for d in ARRESTED:
+            out.append((dict(kind='arrest', delta_over_h=d, wall='mirror',
+                             h_over_dx=k),
+                        base + ['--angle', repr(angle(d, s.tau_y, s.rho0)),
+                                '--u0', repr(U0)]))
+    return out
+
+
+def summarise(meta, args, r, p):
+    row = dict(meta, command='isph-bingham run bingham_incline ' +
+               ' '.join(args), returncode=p.returncode)
+    if p.returncode != 0 or not r:
+        row['error'] = (p.stderr or '').strip().splitlines()[-1:] or ['?']
+        return row
+    hist = np.array(r['speed_history'])
+    row.update(angle=r['angle'], steps=r['steps'], t_final=r['t_final'],
+               u_max=r['u_max'], yielded=r['yielded'],
+               gamma_c=r['parameters']['regularisation'][
+                   'critical_shear_rate'],
+               run_time=r['monitor']['run_time'])
+    if meta['kind'] == 'flowing':
+        us = r['u_surface_exact']
+        row.update(u_exact=us, surface_error=r['u_max'] / us - 1,
+                   profile_error=r['profile_rms'] / us,
+                   yielded_exact=max(0.0, 1.0 - meta['delta_over_h']))
+    else:
+        # the first dump after the start: how fast the layer stopped
+        row.update(creep_bound=row['gamma_c'] * H,
+                   first_sample=[float(hist[1, 0]), float(hist[1, 1])])
+    return row
+
+
+def order(rows, key):
+    """The order fitted (least squares in log-log) to |key| against dx."""
+    from isph_bingham.verify import fitted_order
+    pts = [(H / r['h_over_dx'], abs(r[key])) for r in rows
+           if r.get(key) is not None and r[key] != 0]
+    if len(pts) < 3:
+        return None
+    return fitted_order([q[0] for q in pts], [q[1] for q in pts])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--jobs', type=int, default=2)
+    a = ap.parse_args()
+    todo = cases()
+    tmp = tempfile.mkdtemp(prefix='isph_incline_')
+    # the scene's own defaults last, for the README's table
+    runs = run_many('bingham_incline', [c[1] for c in todo] + [['--no-vtk']],
+                    tmp, a.jobs, check=False)
+    rows = [summarise(*c, *rp) for c, rp in zip(todo, runs)]
+    r, p = runs[-1]
+    default = dict(command='isph-bingham run bingham_incline --no-vtk',
+                   returncode=p.returncode)
+    if p.returncode == 0 and r:
+        default.update(angle=r['angle'], run_time=r['monitor']['run_time'],
+                       steps=r['steps'], u_max=r['u_max'],
+                       u_exact=r['u_surface_exact'],
+                       profile_error=r['profile_rms'] / r['u_surface_exact'])
+    ok = [r for r in rows if r['returncode'] == 0]
+    orders = []
+    for d in FLOWING:
+        for wall in WALLS:
+            grp = sorted((r for r in ok if r['kind'] == 'flowing' and
+                          r['delta_over_h'] == d and r['wall'] == wall),
+                         key=lambda r: r['h_over_dx'])
+            orders.append(dict(delta_over_h=d, wall=wall,
+                               surface=order(grp, 'surface_error'),
+                               profile=order(grp, 'profile_error')))
+    write_result('incline', dict(rows=rows, orders=orders, h=H, u0=U0,
+                                 tf=TF, resolutions=list(RESOLUTIONS),
+                                 cases=dict(scene_default=default)))
+    plot(ok)
+
+
+def plot(rows):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    for d in FLOWING:
+        for wall, mark in zip(WALLS, ('o-', 's--')):
+            grp = sorted((r for r in rows if r['kind'] == 'flowing' and
+                          r['delta_over_h'] == d and r['wall'] == wall),
+                         key=lambda r: r['h_over_dx'])
+            ax[0].loglog([r['h_over_dx'] for r in grp],
+                         [abs(r['profile_error']) for r in grp], mark,
+                         label='delta/h %g, %s walls' % (d, wall))
+    for d in ARRESTED:
+        grp = sorted((r for r in rows if r['kind'] == 'arrest' and
+                      r['delta_over_h'] == d), key=lambda r: r['h_over_dx'])
+        ax[1].loglog([r['h_over_dx'] for r in grp],
+                     [1000 * r['u_max'] for r in grp], 'o-',
+                     label='delta/h %g: largest speed at %g s' % (d, TF))
+        ax[1].loglog([r['h_over_dx'] for r in grp],
+                     [1000 * r['creep_bound'] for r in grp], 'k:',
+                     label='gamma_c h' if d == ARRESTED[0] else None)
+    ax[0].set_xlabel('h / dx')
+    ax[0].set_ylabel('RMS(u - u_exact) / u_plug')
+    ax[0].set_title('above yield: steady plug flow', fontsize=10)
+    ax[1].set_xlabel('h / dx')
+    ax[1].set_ylabel('speed [mm/s]')
+    ax[1].set_title('below yield: set moving at %g mm/s' % (1000 * U0),
+                    fontsize=10)
+    for x in ax:
+        x.grid(alpha=0.3, which='both')
+        x.legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, 'incline.png')
+
+
+if __name__ == '__main__':
+    main()
