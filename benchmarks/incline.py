@@ -20,8 +20,11 @@ the depth of the rigid plug, delta / h = tau_y / (rho0 g sin(angle) h):
   the exact Bingham layer, which must yield at the floor to slow);
 
 each at h / dx = 6, 12 and 24, with the order of the errors fitted
-through the three; and the scene at its own defaults (its cost, for the
-README). Writes benchmarks/results/incline.json and
+through the three; at h / dx = 12 the first of each against the dt
+ceiling (0.5 to 10 ms; the adaptive step keeps below the CFL limit), with
+the largest ceiling whose plug speed stays within 1 % of the smallest's
+(and every smaller one too); and the scene at its own defaults (its cost,
+for the README). Writes benchmarks/results/incline.json and
 docs/figures/incline.png.
 """
 import argparse
@@ -38,6 +41,9 @@ ARRESTED = (2.0, 1.25)
 U0 = 0.05
 TF = 2.0
 WALLS = ('mirror', 'extrapolate')
+#: dt ceilings [s] of the sweep at h / dx = 12 (the scene's default dx)
+CEILINGS = (5e-4, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 1e-2)
+DT_RESOLUTION = 12
 
 
 def angle(delta_over_h, tau_y, rho0):
@@ -65,6 +71,15 @@ def cases():
                              h_over_dx=k),
                         base + ['--angle', repr(angle(d, s.tau_y, s.rho0)),
                                 '--u0', repr(U0)]))
+    base = ['--depth-h', repr(H), '--dx', repr(H / DT_RESOLUTION), '--tf',
+            repr(TF), '--no-vtk', '--pfreq', '25']
+    for c in CEILINGS:
+        for kind, d, extra in (('flowing', FLOWING[0], []),
+                               ('arrest', ARRESTED[0], ['--u0', repr(U0)])):
+            out.append((dict(kind=kind, delta_over_h=d, wall='mirror',
+                             h_over_dx=DT_RESOLUTION, ceiling=c, sweep='dt'),
+                        base + ['--angle', repr(angle(d, s.tau_y, s.rho0)),
+                                '--timestep', repr(c)] + extra))
     return out
 
 
@@ -76,6 +91,7 @@ def summarise(meta, args, r, p):
         return row
     hist = np.array(r['speed_history'])
     row.update(angle=r['angle'], steps=r['steps'], t_final=r['t_final'],
+               dt_max=r['ppe']['dt_max'],
                u_max=r['u_max'], yielded=r['yielded'],
                gamma_c=r['parameters']['regularisation'][
                    'critical_shear_rate'],
@@ -121,10 +137,23 @@ def main():
                        u_exact=r['u_surface_exact'],
                        profile_error=r['profile_rms'] / r['u_surface_exact'])
     ok = [r for r in rows if r['returncode'] == 0]
+    sweep = sorted((r for r in ok if r.get('sweep') == 'dt' and
+                    r['kind'] == 'flowing'), key=lambda r: r['ceiling'])
+    for r in sweep:
+        r['diff_from_smallest'] = r['u_max'] / sweep[0]['u_max'] - 1
+    within = [r['ceiling'] for r in sweep
+              if abs(r['diff_from_smallest']) <= 0.01]
+    dt_rule = dict(largest_within_1pct=max(
+        c for c in within if all(abs(q['diff_from_smallest']) <= 0.01
+                                 for q in sweep if q['ceiling'] <= c))
+        if within else None)
+    ok = [r for r in ok if r.get('sweep') != 'dt'] + [
+        r for r in ok if r.get('sweep') == 'dt']
     orders = []
     for d in FLOWING:
         for wall in WALLS:
             grp = sorted((r for r in ok if r['kind'] == 'flowing' and
+                          r.get('sweep') is None and
                           r['delta_over_h'] == d and r['wall'] == wall),
                          key=lambda r: r['h_over_dx'])
             orders.append(dict(delta_over_h=d, wall=wall,
@@ -132,6 +161,7 @@ def main():
                                profile=order(grp, 'profile_error')))
     write_result('incline', dict(rows=rows, orders=orders, h=H, u0=U0,
                                  tf=TF, resolutions=list(RESOLUTIONS),
+                                 dt_rule=dt_rule,
                                  cases=dict(scene_default=default)))
     plot(ok)
 
@@ -140,7 +170,21 @@ def plot(rows):
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, ax = plt.subplots(1, 3, figsize=(15, 3.8))
+    sweep = [r for r in rows if r.get('sweep') == 'dt']
+    rows = [r for r in rows if r.get('sweep') is None]
+    for kind, what in (('flowing', 'above yield: plug speed / exact'),
+                       ('arrest', 'below yield: largest speed at the end '
+                        '/ gamma_c h')):
+        grp = sorted((r for r in sweep if r['kind'] == kind),
+                     key=lambda r: r['ceiling'])
+        ax[2].semilogx([r['dt_max'] for r in grp],
+                       [r['u_max'] / (r['u_exact'] if kind == 'flowing'
+                                      else r['creep_bound']) for r in grp],
+                       'o-', label=what)
+    ax[2].set_xlabel('largest dt taken [s]')
+    ax[2].set_ylabel('ratio')
+    ax[2].set_title('h / dx = %d against dt' % DT_RESOLUTION, fontsize=10)
     for d in FLOWING:
         for wall, mark in zip(WALLS, ('o-', 's--')):
             grp = sorted((r for r in rows if r['kind'] == 'flowing' and

@@ -313,7 +313,8 @@ def incline(out):
                '[m/s] | exact plug speed [m/s] | its error | profile RMS / '
                'plug speed | yielded (exact) |')
     out.append('|---|---|---|---|---|---|---|---|---|')
-    ok = [r for r in d['rows'] if r['returncode'] == 0]
+    ok = [r for r in d['rows'] if r['returncode'] == 0 and
+          r.get('sweep') is None]
     for r in ok:
         if r['kind'] != 'flowing':
             continue
@@ -344,8 +345,47 @@ def incline(out):
             r['delta_over_h'], r['h_over_dx'], r['angle'],
             1000 * r['first_sample'][1], 1000 * r['u_max'],
             1000 * r['creep_bound'], 100 * r['yielded']))
+    sweep = [r for r in d['rows'] if r.get('sweep') == 'dt']
+    if sweep:
+        res = sweep[0]['h_over_dx']
+        out.append('\nAgainst the dt ceiling at h / dx = %d (mirror walls; '
+                   'the adaptive step keeps below the CFL and body-force '
+                   'limits): above yield (delta / h = %g) the plug speed and '
+                   'its difference from the smallest dt\'s, below yield '
+                   '(delta / h = %g, set moving) the largest speed at %g s.\n'
+                   % (res, next(r['delta_over_h'] for r in sweep
+                                if r['kind'] == 'flowing'),
+                      next(r['delta_over_h'] for r in sweep
+                           if r['kind'] == 'arrest'), d['tf']))
+        out.append('| dt ceiling [s] | largest dt taken [s] | plug speed '
+                   '[m/s] | vs the smallest dt | profile RMS / plug speed | '
+                   'below yield: largest speed at the end [mm/s] |')
+        out.append('|---|---|---|---|---|---|')
+        for c in sorted(set(r['ceiling'] for r in sweep)):
+            f = [r for r in sweep if r['ceiling'] == c and
+                 r['kind'] == 'flowing']
+            a = [r for r in sweep if r['ceiling'] == c and
+                 r['kind'] == 'arrest']
+            f = f[0] if f else None
+            a = a[0] if a else None
+
+            def failed(r):
+                return r is None or r['returncode'] != 0
+            out.append('| %g | %s | %s | %s | %s | %s |' % (
+                c, '-' if failed(f) else g3(f['dt_max']),
+                'failed' if failed(f) else '%.4g' % f['u_max'],
+                '-' if failed(f) else pct(f['diff_from_smallest'], 1),
+                '-' if failed(f) else pct(f['profile_error'], 1),
+                ('failed: ' + a['error'][0].split('; last good')[0])
+                if a is not None and failed(a)
+                else '-' if a is None else '%.2g' % (1000 * a['u_max'])))
+        rule = d.get('dt_rule', {}).get('largest_within_1pct')
+        if rule is not None:
+            out.append('\nThe largest ceiling whose plug speed, and every '
+                       'smaller one\'s, is within 1 %% of the smallest '
+                       'dt\'s: %g s.' % rule)
     for r in d['rows']:
-        if r['returncode'] != 0:
+        if r['returncode'] != 0 and r.get('sweep') is None:
             out.append('\nFailed: `%s`: %s' % (r['command'], r['error']))
     out.append('')
     out.append('A layer whose free surface stays flat and whose lattice stays '
@@ -353,7 +393,10 @@ def incline(out):
                'creeps at about the regularisation\'s own bound; the '
                'lagged viscosity of a layer that starts rigid stops it faster '
                'than the exact Bingham layer, which must yield at the floor '
-               'to slow, so the time to rest is not checked here.\n')
+               'to slow, so the time to rest is not checked here. Above '
+               'the 2 ms ceiling of the defaults the steady plug speed moves '
+               'with dt, and the layer below yield does not stay at rest '
+               'at every larger ceiling (the dt table).\n')
     out.append('![incline](figures/incline.png)\n')
     out.append(prov(d, 'python benchmarks/incline.py') + '\n')
 
