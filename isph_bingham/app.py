@@ -532,6 +532,33 @@ class ISPHApp(Application):
         return self.record.monitor_series(volume)
 
 
+
+class PeriodicAlongX(ISPHApp):
+    """A scene periodic along x over ``--length-cells`` particle spacings
+    (the channel and the incline): the option, its check and the domain.
+    A subclass adds its own options and checks after these (``super()``)."""
+    periodic = True
+
+    def add_scene_options(self, group):
+        group.add_argument('--length-cells', type=int, default=12,
+                           help='periodic length in particle spacings')
+
+    def consume_scene_options(self):
+        from .geometry import wall_layers
+        self.ncell = self.options.length_cells
+        # the periodic length must hold two kernel supports
+        require_min('--length-cells', self.ncell, 2 * wall_layers(self.hdx),
+                    strict=False)
+
+    @property
+    def length(self):
+        """The periodic length [m]."""
+        return self.ncell * self.dx
+
+    def create_domain(self):
+        from pysph.base.nnps import DomainManager
+        return DomainManager(xmin=0.0, xmax=self.length, periodic_in_x=True)
+
 def main(app_cls, argv=None, fname=None):
     """Run an example and its post_process; bad input -> one line, exit 2."""
     app = None

@@ -24,9 +24,8 @@ Results:   results.json (u_max, u_surface_exact, profile_rms, plug_depth,
            one).
 """
 import numpy as np
-from pysph.base.nnps import DomainManager
 
-from isph_bingham.app import ISPHApp, require_min
+from isph_bingham.app import PeriodicAlongX
 from isph_bingham.errors import InputError
 from isph_bingham.geometry import (check_fits, lattice, make_array,
                                    wall_layers)
@@ -40,8 +39,7 @@ def incline_profile(y, h, G, tau_y, eta_p):
     return G * (yc * y - 0.5 * y * y) / eta_p
 
 
-class BinghamIncline(ISPHApp):
-    periodic = True
+class BinghamIncline(PeriodicAlongX):
     gravity = None
     scheme_defaults = dict(dx=0.05 / 12, rho0=2300.0, tau_y=150.0,
                            eta_p=50.0, viscous_step='implicit',
@@ -56,31 +54,24 @@ class BinghamIncline(ISPHApp):
                            'the plug about half the depth deep)')
         group.add_argument('--u0', type=float, default=0.0,
                            help='initial speed along the slope [m/s]')
-        group.add_argument('--length-cells', type=int, default=12,
-                           help='periodic length in particle spacings')
+        super().add_scene_options(group)
 
     def consume_scene_options(self):
         o = self.options
         self.h, self.angle, self.u0 = o.depth_h, o.angle, o.u0
-        self.ncell = o.length_cells
+        super().consume_scene_options()
         if not 0.0 <= self.angle < 90.0:
             raise InputError('--angle %r must be in [0, 90) degrees'
                              % self.angle)
         if not np.isfinite(self.u0):
             raise InputError('--u0 %r m/s must be finite' % self.u0)
-        require_min('--length-cells', self.ncell,
-                    2 * wall_layers(self.hdx), strict=False)
         a = np.radians(self.angle)
         # the body force, and the guard's open side (away from gravity)
         self.g_vector = np.array([9.81 * np.sin(a), -9.81 * np.cos(a), 0.0])
 
 
-    def create_domain(self):
-        return DomainManager(xmin=0.0, xmax=self.ncell * self.dx,
-                             periodic_in_x=True)
-
     def create_particles(self):
-        dx, L = self.dx, self.ncell * self.dx
+        dx, L = self.dx, self.length
         check_fits('--depth-h', self.h, dx, minimum=4)
         nl = wall_layers(self.hdx)
         fc = lattice([0.0, 0.0], [L, self.h], dx)

@@ -32,12 +32,11 @@ yielded particles with the fewest misclassified particles.
 import os
 
 import numpy as np
-from pysph.base.nnps import DomainManager
 
-from isph_bingham.app import ISPHApp, main, require_min
+from isph_bingham.app import PeriodicAlongX, main, require_min
 from isph_bingham.exact import (bingham_poiseuille, biviscosity_poiseuille,
                                 biviscosity_yield_surface)
-from isph_bingham.geometry import channel, wall_layers
+from isph_bingham.geometry import channel
 
 
 def yield_surface(ay, yielded):
@@ -58,8 +57,7 @@ def yield_surface(ay, yielded):
     return float(0.5 * (a[k - 1] + a[k]))
 
 
-class BinghamPoiseuille(ISPHApp):
-    periodic = True
+class BinghamPoiseuille(PeriodicAlongX):
     gravity = None
     scheme_defaults = dict(dx=0.0025, rho0=2300.0, tau_y=20.0, eta_p=5.0,
                            beta=0.5, viscous_step='implicit', ppe_relax=0.01,
@@ -71,26 +69,19 @@ class BinghamPoiseuille(ISPHApp):
                            help='channel half-width H [m]')
         group.add_argument('--fx', type=float, default=0.4348,
                            help='body force per unit mass along x [m/s^2]')
-        group.add_argument('--length-cells', type=int, default=12,
-                           help='periodic length in particle spacings')
+        super().add_scene_options(group)
 
     def consume_scene_options(self):
         o = self.options
-        self.H, self.fx, self.ncell = o.half_width, o.fx, o.length_cells
+        self.H, self.fx = o.half_width, o.fx
         require_min('--fx', self.fx, 0, 'm/s^2')
-        # the periodic length must hold two kernel supports
-        require_min('--length-cells', self.ncell,
-                    2 * wall_layers(self.hdx), strict=False)
+        super().consume_scene_options()
 
     def scheme_overrides(self):
         return dict(gx=self.fx)
 
-    def create_domain(self):
-        return DomainManager(xmin=0.0, xmax=self.ncell * self.dx,
-                             periodic_in_x=True)
-
     def create_particles(self):
-        arrays = list(channel(self.H, self.ncell * self.dx, self.dx,
+        arrays = list(channel(self.H, self.length, self.dx,
                               self.rho0, self.hdx, self.dim))
         self.scheme.setup_properties(arrays)
         return arrays
