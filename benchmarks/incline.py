@@ -20,7 +20,10 @@ the depth of the rigid plug, delta / h = tau_y / (rho0 g sin(angle) h):
   the exact Bingham layer, which must yield at the floor to slow);
 
 each at h / dx = 6, 12 and 24, with the order of the errors fitted
-through the three; at h / dx = 12 the first of each against the dt
+through the three; the flowing layer at h / dx = 12 (delta / h = 0.5)
+continued from its last dump on the first slope below yield for 4 s more
+(a layer that has flowed, its lattice sheared, must stop too); at
+h / dx = 12 the first of each against the dt
 ceiling (0.5 to 10 ms; the adaptive step keeps below the CFL limit), with
 the largest ceiling whose plug speed stays within 1 % of the smallest's
 (and every smaller one too); and the scene at its own defaults (its cost,
@@ -40,6 +43,8 @@ FLOWING = (0.5, 0.25)
 ARRESTED = (2.0, 1.25)
 U0 = 0.05
 TF = 2.0
+#: how long the flowing layer runs on once put below yield [s]
+SHEARED_TF = 4.0
 WALLS = ('mirror', 'extrapolate')
 #: dt ceilings [s] of the sweep at h / dx = 12 (the scene's default dx)
 CEILINGS = (5e-4, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 1e-2)
@@ -108,6 +113,37 @@ def summarise(meta, args, r, p):
     return row
 
 
+def sheared_arrest(todo, tmp):
+    """The flowing run at the default dx (delta / h = FLOWING[0], mirror
+    walls), continued from its last dump (`--restart-file`) on the slope
+    of delta / h = ARRESTED[0] for SHEARED_TF more seconds: a layer that
+    has flowed, put below yield, must stop."""
+    import glob
+    import os
+    from common import run_scene
+    k = next(i for i, (m, _) in enumerate(todo) if m['kind'] == 'flowing' and
+             m.get('sweep') is None and m['delta_over_h'] == FLOWING[0] and
+             m['wall'] == 'mirror' and m['h_over_dx'] == DT_RESOLUTION)
+    last = sorted(glob.glob(os.path.join(tmp, 'c%d' % k,
+                                         'bingham_incline_*.npz')))[-1]
+    app = scene('bingham_incline')
+    s = app.scheme
+    args = todo[k][1][:]
+    args[args.index('--angle') + 1] = repr(angle(ARRESTED[0], s.tau_y,
+                                                 s.rho0))
+    args[args.index('--tf') + 1] = repr(TF + SHEARED_TF)
+    args += ['--restart-file', last]
+    r, p = run_scene('bingham_incline', args, os.path.join(tmp, 'sheared'),
+                     check=False)
+    meta = dict(kind='sheared_arrest', delta_over_h=ARRESTED[0],
+                wall='mirror', h_over_dx=DT_RESOLUTION,
+                after=FLOWING[0])
+    row = summarise(meta, args[:-1] + ['THE_FLOWING_RUNS_LAST_DUMP'], r, p)
+    if p.returncode == 0 and r:
+        row['u_start'] = r['speed_history'][0][1]
+    return [row]
+
+
 def order(rows, key):
     """The order fitted (least squares in log-log) to |key| against dx."""
     from isph_bingham.verify import fitted_order
@@ -128,6 +164,7 @@ def main():
     runs = run_many('bingham_incline', [c[1] for c in todo] + [['--no-vtk']],
                     tmp, a.jobs, check=False)
     rows = [summarise(*c, *rp) for c, rp in zip(todo, runs)]
+    rows += sheared_arrest(todo, tmp)
     r, p = runs[-1]
     default = dict(command='isph-bingham run bingham_incline --no-vtk',
                    returncode=p.returncode)

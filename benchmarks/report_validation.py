@@ -345,6 +345,19 @@ def incline(out):
             r['delta_over_h'], r['h_over_dx'], r['angle'],
             1000 * r['first_sample'][1], 1000 * r['u_max'],
             1000 * r['creep_bound'], 100 * r['yielded']))
+    for r in ok:
+        if r['kind'] != 'sheared_arrest':
+            continue
+        out.append('\nThe flowing layer (delta / h = %g, h / dx = %d, mirror '
+                   'walls) continued from its last dump on the slope of '
+                   'delta / h = %g (`--restart-file`): from %.3g mm/s, its '
+                   'largest speed is %.2g mm/s at %s s and %.2g mm/s at %s s '
+                   '(gamma_c h = %.2g mm/s); %.0f %% yielded at the end.' % (
+                       r['after'], r['h_over_dx'], r['delta_over_h'],
+                       1000 * r['u_start'], 1000 * r['first_sample'][1],
+                       g3(r['first_sample'][0]), 1000 * r['u_max'],
+                       g3(r['t_final']), 1000 * r['creep_bound'],
+                       100 * r['yielded']))
     sweep = [r for r in d['rows'] if r.get('sweep') == 'dt']
     if sweep:
         res = sweep[0]['h_over_dx']
@@ -388,9 +401,10 @@ def incline(out):
         if r['returncode'] != 0 and r.get('sweep') is None:
             out.append('\nFailed: `%s`: %s' % (r['command'], r['error']))
     out.append('')
-    out.append('A layer whose free surface stays flat and whose lattice stays '
-               'ordered stops below yield within the first dump and then '
-               'creeps at about the regularisation\'s own bound; the '
+    out.append('A layer whose free surface stays flat stops below yield '
+               'within the first dump and then creeps at about the '
+               'regularisation\'s own bound, set moving from rest or after '
+               'it has flowed above yield; the '
                'lagged viscosity of a layer that starts rigid stops it faster '
                'than the exact Bingham layer, which must yield at the floor '
                'to slow, so the time to rest is not checked here. Above '

@@ -361,11 +361,19 @@ class ISPHApp(Application):
             self._restore_on_ranks(path, saved)
             return self._restore_solver(data)
         for pa in self.particles:
-            src = matching(path, saved, pa.name, pa.get_number_of_particles())
+            # the dump holds the real particles; a periodic scene's copies
+            # beyond them are made again from these at the first step
+            src = matching(path, saved, pa.name,
+                           pa.get_number_of_particles(real=True))
             # load() gives every property, zeros for those not dumped
             for prop in src.output_property_arrays or src.properties:
                 if prop in pa.properties:
-                    pa.get(prop)[:] = src.get(prop)
+                    v = src.get(prop)
+                    pa.get(prop)[:len(v)] = v
+        if self.periodic:
+            # the copies made at the start are of the initial state; a
+            # step updates them only at its end
+            self.solver.integrator.nnps.update_domain()
         self._restore_solver(data)
 
     def _restore_solver(self, data):

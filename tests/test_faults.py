@@ -16,6 +16,8 @@ from isph_bingham.output import read_pvd
     # (user guide, Restarting)
     ('bingham_collapse', ['--tf', 0.06, '--pfreq', 20, '--nnps-skin', 0],
      20),
+    # periodic: the dump holds the real particles, the run their copies too
+    ('bingham_incline', ['--tf', 0.06, '--pfreq', 10, '--nnps-skin', 0], 10),
 ])
 def test_restart_gives_the_uninterrupted_result(name, args, at, tmp_path):
     a, b = tmp_path / 'a', tmp_path / 'b'
