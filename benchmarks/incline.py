@@ -107,9 +107,13 @@ def summarise(meta, args, r, p):
                    profile_error=r['profile_rms'] / us,
                    yielded_exact=max(0.0, 1.0 - meta['delta_over_h']))
     else:
-        # the first dump after the start: how fast the layer stopped
+        # the first dump after the start: how fast the layer stopped; and
+        # the median of the largest speed over the dumps of the run's
+        # second half (a single dump can catch one particle's spike)
+        late = hist[hist[:, 0] >= 0.5 * hist[-1, 0], 1]
         row.update(creep_bound=row['gamma_c'] * H,
-                   first_sample=[float(hist[1, 0]), float(hist[1, 1])])
+                   first_sample=[float(hist[1, 0]), float(hist[1, 1])],
+                   u_max_late_median=float(np.median(late)))
     return row
 
 

@@ -333,18 +333,20 @@ def incline(out):
             '-' if o['profile'] is None else '%.2f' % o['profile'])
         for o in d['orders']) + '.\n')
     out.append('| delta / h | h / dx | slope [deg] | largest speed at %s s '
-               '[mm/s] | largest speed at %g s [mm/s] | gamma_c h [mm/s] | '
-               'yielded at the end |' % (
+               '[mm/s] | largest speed at %g s [mm/s] | its median over the '
+               'second half [mm/s] | gamma_c h [mm/s] | yielded at the end |'
+               % (
                    g3(next(r['first_sample'][0] for r in ok
                            if r['kind'] == 'arrest')), d['tf']))
-    out.append('|---|---|---|---|---|---|---|')
+    out.append('|---|---|---|---|---|---|---|---|')
     for r in ok:
         if r['kind'] != 'arrest':
             continue
-        out.append('| %g | %d | %.3g | %.2g | %.2g | %.2g | %.0f %% |' % (
-            r['delta_over_h'], r['h_over_dx'], r['angle'],
-            1000 * r['first_sample'][1], 1000 * r['u_max'],
-            1000 * r['creep_bound'], 100 * r['yielded']))
+        out.append('| %g | %d | %.3g | %.2g | %.2g | %.2g | %.2g | %.0f %% |'
+                   % (r['delta_over_h'], r['h_over_dx'], r['angle'],
+                      1000 * r['first_sample'][1], 1000 * r['u_max'],
+                      1000 * r['u_max_late_median'],
+                      1000 * r['creep_bound'], 100 * r['yielded']))
     for r in ok:
         if r['kind'] != 'sheared_arrest':
             continue
@@ -372,8 +374,9 @@ def incline(out):
                            if r['kind'] == 'arrest'), d['tf']))
         out.append('| dt ceiling [s] | largest dt taken [s] | plug speed '
                    '[m/s] | vs the smallest dt | profile RMS / plug speed | '
-                   'below yield: largest speed at the end [mm/s] |')
-        out.append('|---|---|---|---|---|---|')
+                   'below yield: largest speed at the end [mm/s] | below '
+                   'yield: its median over the second half [mm/s] |')
+        out.append('|---|---|---|---|---|---|---|')
         for c in sorted(set(r['ceiling'] for r in sweep)):
             f = [r for r in sweep if r['ceiling'] == c and
                  r['kind'] == 'flowing']
@@ -384,14 +387,16 @@ def incline(out):
 
             def failed(r):
                 return r is None or r['returncode'] != 0
-            out.append('| %g | %s | %s | %s | %s | %s |' % (
+            out.append('| %g | %s | %s | %s | %s | %s | %s |' % (
                 c, '-' if failed(f) else g3(f['dt_max']),
                 'failed' if failed(f) else '%.4g' % f['u_max'],
                 '-' if failed(f) else pct(f['diff_from_smallest'], 1),
                 '-' if failed(f) else pct(f['profile_error'], 1),
                 ('failed: ' + a['error'][0].split('; last good')[0])
                 if a is not None and failed(a)
-                else '-' if a is None else '%.2g' % (1000 * a['u_max'])))
+                else '-' if a is None else '%.2g' % (1000 * a['u_max']),
+                '-' if failed(a) else
+                '%.2g' % (1000 * a['u_max_late_median'])))
         rule = d.get('dt_rule', {}).get('largest_within_1pct')
         if rule is not None:
             out.append('\nThe largest ceiling whose plug speed, and every '
@@ -409,8 +414,9 @@ def incline(out):
                'than the exact Bingham layer, which must yield at the floor '
                'to slow, so the time to rest is not checked here. Above '
                'the 2 ms ceiling of the defaults the steady plug speed moves '
-               'with dt, and the layer below yield does not stay at rest '
-               'at every larger ceiling (the dt table).\n')
+               'with dt (the dt table); below yield a single dump can catch '
+               'one particle\'s spike, which the median over the run\'s '
+               'second half leaves out.\n')
     out.append('![incline](figures/incline.png)\n')
     out.append(prov(d, 'python benchmarks/incline.py') + '\n')
 
