@@ -212,6 +212,14 @@ def read_result(name):
         return json.load(f)
 
 
+def correlation(a, b):
+    """sum(a b) / sqrt(sum(a^2) sum(b^2)) over every entry (0 for a zero
+    field)."""
+    import numpy as np
+    den = np.sqrt(np.sum(a * a) * np.sum(b * b))
+    return float(np.sum(a * b) / den) if den > 0 else 0.0
+
+
 def three_point_order(h, v):
     """The order p of v(h) = v_0 + C h^p through three values at h[0] >
     h[1] > h[2] (bisection on p in [0.1, 8]; None if none fits)."""

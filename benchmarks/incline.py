@@ -37,7 +37,6 @@ import numpy as np
 from common import run_many, save_figure, scene, write_result
 
 H = 0.05
-G = 9.81
 RESOLUTIONS = (6, 12, 24)
 FLOWING = (0.5, 0.25)
 ARRESTED = (2.0, 1.25)
@@ -51,9 +50,9 @@ CEILINGS = (5e-4, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 1e-2)
 DT_RESOLUTION = 12
 
 
-def angle(delta_over_h, tau_y, rho0):
+def angle(delta_over_h, tau_y, rho0, g):
     """The slope [degrees] whose rigid plug is delta_over_h deep."""
-    return float(np.degrees(np.arcsin(tau_y / (rho0 * G * delta_over_h * H))))
+    return float(np.degrees(np.arcsin(tau_y / (rho0 * g * delta_over_h * H))))
 
 
 def cases():
@@ -69,12 +68,13 @@ def cases():
                                                      'extrapolate']
                 out.append((dict(kind='flowing', delta_over_h=d, wall=wall,
                                  h_over_dx=k),
-                            base + ['--angle', repr(angle(d, s.tau_y,
-                                                          s.rho0))] + extra))
+                            base + ['--angle', repr(angle(
+                                d, s.tau_y, s.rho0, app.g))] + extra))
         for d in ARRESTED:
             out.append((dict(kind='arrest', delta_over_h=d, wall='mirror',
                              h_over_dx=k),
-                        base + ['--angle', repr(angle(d, s.tau_y, s.rho0)),
+                        base + ['--angle', repr(angle(d, s.tau_y, s.rho0,
+                                                      app.g)),
                                 '--u0', repr(U0)]))
     base = ['--depth-h', repr(H), '--dx', repr(H / DT_RESOLUTION), '--tf',
             repr(TF), '--no-vtk', '--pfreq', '25']
@@ -83,7 +83,8 @@ def cases():
                                ('arrest', ARRESTED[0], ['--u0', repr(U0)])):
             out.append((dict(kind=kind, delta_over_h=d, wall='mirror',
                              h_over_dx=DT_RESOLUTION, ceiling=c, sweep='dt'),
-                        base + ['--angle', repr(angle(d, s.tau_y, s.rho0)),
+                        base + ['--angle', repr(angle(d, s.tau_y, s.rho0,
+                                                      app.g)),
                                 '--timestep', repr(c)] + extra))
     return out
 
@@ -134,7 +135,7 @@ def sheared_arrest(todo, tmp):
     s = app.scheme
     args = todo[k][1][:]
     args[args.index('--angle') + 1] = repr(angle(ARRESTED[0], s.tau_y,
-                                                 s.rho0))
+                                                 s.rho0, app.g))
     args[args.index('--tf') + 1] = repr(TF + SHEARED_TF)
     args += ['--restart-file', last]
     r, p = run_scene('bingham_incline', args, os.path.join(tmp, 'sheared'),

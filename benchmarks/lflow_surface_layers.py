@@ -10,7 +10,7 @@ Each variant (the default; `--surface-ramp 0.03`, docs/theory.md
 (`isph-bingham run l_flow --tf T0 --no-vtk`), then on from that state
 (`--restart-file`) for ``steps`` steps with a dump at every step. Over
 those steps it measures, for the fluid particles of the channel
-(x > 0.1 m, past the gate) in classes of depth (the distance to the
+(past the gate: x beyond the hopper's width) in classes of depth (the distance to the
 nearest particle the free-surface test flags, in dx; class 0 is the
 flagged layer itself):
 
@@ -33,12 +33,11 @@ import os
 import tempfile
 
 import numpy as np
-from common import run_scene, save_figure, scene, write_result
+from common import correlation, run_scene, save_figure, scene, write_result
 
 VARIANTS = (('default', []), ('surface ramp 0.03', ['--surface-ramp', '0.03']))
 #: depth classes [dx]: the flagged layer, then one dx at a time, then the rest
 DEPTHS = ((0.0, 0.5), (0.5, 1.5), (1.5, 2.5), (2.5, 4.0), (4.0, None))
-GATE = 0.1
 
 
 def dumps(folder):
@@ -47,12 +46,7 @@ def dumps(folder):
         folder, 'l_flow_*.npz')))]
 
 
-def correlation(a, b):
-    na, nb = np.linalg.norm(a), np.linalg.norm(b)
-    return float(np.dot(a, b) / (na * nb)) if na > 0 and nb > 0 else None
-
-
-def measure(states, dx):
+def measure(states, dx, gate):
     """The row of one variant from its consecutive dumps ``states``."""
     from scipy.spatial import cKDTree
     fl = [s['arrays']['fluid'] for s in states]
@@ -65,7 +59,7 @@ def measure(states, dx):
     rate = np.sqrt(np.maximum(last.Pi, 0.0))
     speed = np.hypot(last.u, last.v)
     net = np.hypot(last.x - first.x, last.y - first.y) / window
-    channel = last.x > GATE
+    channel = last.x > gate
     classes = []
     for lo, hi in DEPTHS:
         m = channel & (depth >= lo) & (depth < (np.inf if hi is None
@@ -76,11 +70,9 @@ def measure(states, dx):
             speed=float(np.median(speed[m])) if m.any() else None,
             net_speed=float(np.median(net[m])) if m.any() else None))
     toggles = [int((b.surf != a.surf).sum()) for a, b in zip(fl[:-1], fl[1:])]
-    corr = []
-    for a, b, c in zip(fl[:-2], fl[1:-1], fl[2:]):
-        corr.append(correlation(np.r_[b.u - a.u, b.v - a.v],
-                                np.r_[c.u - b.u, c.v - b.v]))
-    corr = [c for c in corr if c is not None]
+    corr = [correlation(np.r_[b.u - a.u, b.v - a.v],
+                        np.r_[c.u - b.u, c.v - b.v])
+            for a, b, c in zip(fl[:-2], fl[1:-1], fl[2:])]
     return dict(t0=t[0], t1=t[-1], steps=len(states) - 1, classes=classes,
                 flag_changes_per_step=float(np.median(toggles)),
                 increment_correlation=float(np.median(corr)) if corr
@@ -120,10 +112,10 @@ def main():
                    ' '.join(args), then='isph-bingham run l_flow ' +
                    ' '.join(more[:-(len(extra) + 2)] +
                             ['--restart-file', 'THAT_STATE'] + extra),
-                   l_flow_at_t0=r['l_flow_last'], **measure(states, dx))
+                   l_flow_at_t0=r['l_flow_last'], **measure(states, dx, app.wh))
         rows.append(row)
     write_result('lflow_surface_layers', dict(
-        rows=rows, dx=dx, t0=a.t0, gate=GATE,
+        rows=rows, dx=dx, t0=a.t0, gate=app.wh,
         depths=[list(d) for d in DEPTHS]))
     plot(rows)
 

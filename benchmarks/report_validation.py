@@ -397,7 +397,7 @@ def incline(out):
                 else '-' if a is None else '%.2g' % (1000 * a['u_max']),
                 '-' if failed(a) else
                 '%.2g' % (1000 * a['u_max_late_median'])))
-        rule = d.get('dt_rule', {}).get('largest_within_1pct')
+        rule = d['dt_rule']['largest_within_1pct']
         if rule is not None:
             out.append('\nThe largest ceiling whose plug speed, and every '
                        'smaller one\'s, is within 1 %% of the smallest '
@@ -405,6 +405,7 @@ def incline(out):
     for r in d['rows']:
         if r['returncode'] != 0 and r.get('sweep') is None:
             out.append('\nFailed: `%s`: %s' % (r['command'], r['error']))
+    rule = d.get('dt_rule', {}).get('largest_within_1pct')
     out.append('')
     out.append('A layer whose free surface stays flat stops below yield '
                'within the first dump and then creeps at about the '
@@ -412,11 +413,12 @@ def incline(out):
                'it has flowed above yield; the '
                'lagged viscosity of a layer that starts rigid stops it faster '
                'than the exact Bingham layer, which must yield at the floor '
-               'to slow, so the time to rest is not checked here. Above '
-               'the 2 ms ceiling of the defaults the steady plug speed moves '
-               'with dt (the dt table); below yield a single dump can catch '
-               'one particle\'s spike, which the median over the run\'s '
-               'second half leaves out.\n')
+               'to slow, so the time to rest is not checked here.%s Below '
+               'yield a single dump can catch one particle\'s spike, which '
+               'the median over the run\'s second half leaves out.\n'
+               % ('' if rule is None else ' Above the %g ms ceiling the '
+                  'steady plug speed moves with dt (the dt table).'
+                  % (1000 * rule)))
     out.append('![incline](figures/incline.png)\n')
     out.append(prov(d, 'python benchmarks/incline.py') + '\n')
 

@@ -55,7 +55,7 @@ import sys
 import tempfile
 
 import numpy as np
-from common import run_here, save_figure, write_result
+from common import correlation, run_here, save_figure, write_result
 
 FIELDS = ('u^n', 'viscous increment', 'projection increment', 'step')
 #: |div u^n| of the same gradient: what the last projection left
@@ -85,13 +85,6 @@ def strain_rates(X, U, h, G=None):
     G = velocity_gradient(X, U, h) if G is None else G
     D = 0.5 * (G + G.transpose(0, 2, 1))
     return np.sqrt(2.0 * (D ** 2).sum(axis=(1, 2)))
-
-
-def correlation(a, b):
-    """sum(a b) / sqrt(sum(a^2) sum(b^2)) over every entry (0 for a zero
-    field)."""
-    den = np.sqrt(np.sum(a * a) * np.sum(b * b))
-    return float(np.sum(a * b) / den) if den > 0 else 0.0
 
 
 def median_or_none(a):

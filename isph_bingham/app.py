@@ -540,7 +540,6 @@ class ISPHApp(Application):
         return self.record.monitor_series(volume)
 
 
-
 class PeriodicAlongX(ISPHApp):
     """A scene periodic along x over ``--length-cells`` particle spacings
     (the channel and the incline): the option, its check and the domain.
@@ -566,6 +565,7 @@ class PeriodicAlongX(ISPHApp):
     def create_domain(self):
         from pysph.base.nnps import DomainManager
         return DomainManager(xmin=0.0, xmax=self.length, periodic_in_x=True)
+
 
 def main(app_cls, argv=None, fname=None):
     """Run an example and its post_process; bad input -> one line, exit 2."""

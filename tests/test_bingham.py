@@ -29,8 +29,9 @@ def test_poiseuille_matches_the_exact_biviscosity_profile(tmp_path):
 
 def test_incline_flows_as_a_plug_above_yield_and_stops_below_it(tmp_path):
     # above yield (15 degrees: a plug about half the depth) the steady
-    # profile is exact; 12 across h: plug speed -3.4 %, RMS 6.7 % of it
-    # (docs/validation.md, "Bingham layer on an incline")
+    # profile is exact; 12 across h, at 1 s: plug speed -3.8 %, RMS 6.8 %
+    # of it (docs/validation.md, "Bingham layer on an incline", charts the
+    # same in dx and dt)
     run_example('bingham_incline', tmp_path / 'flow', '--tf', 1.0,
                 '--pfreq', 100)
     r = results(tmp_path / 'flow')

@@ -25,7 +25,7 @@ Results:   results.json (u_max, u_surface_exact, profile_rms, plug_depth,
 """
 import numpy as np
 
-from isph_bingham.app import PeriodicAlongX
+from isph_bingham.app import ISPHApp, PeriodicAlongX
 from isph_bingham.errors import InputError
 from isph_bingham.geometry import (check_fits, lattice, make_array,
                                    wall_layers)
@@ -66,9 +66,14 @@ class BinghamIncline(PeriodicAlongX):
         if not np.isfinite(self.u0):
             raise InputError('--u0 %r m/s must be finite' % self.u0)
         a = np.radians(self.angle)
+        g = -ISPHApp.gravity[1]
         # the body force, and the guard's open side (away from gravity)
-        self.g_vector = np.array([9.81 * np.sin(a), -9.81 * np.cos(a), 0.0])
+        self.g_vector = np.array([g * np.sin(a), -g * np.cos(a), 0.0])
 
+    @property
+    def driving_gradient(self):
+        """G = rho0 g sin(angle) [Pa/m]: the shear stress is G (h - y)."""
+        return self.scheme.rho0 * float(self.g_vector[0])
 
     def create_particles(self):
         dx, L = self.dx, self.length
@@ -79,22 +84,19 @@ class BinghamIncline(PeriodicAlongX):
         first = sc[1] > -dx
         wd = -sc[1]
         fluid = make_array('fluid', fc, dx, self.rho0, self.hdx, self.dim)
-        fluid.u[:] = self.u0
         arrays = [fluid,
                   make_array('boundary', [c[first] for c in sc], dx,
                              self.rho0, self.hdx, self.dim, wdist=wd[first]),
                   make_array('wall', [c[~first] for c in sc], dx, self.rho0,
                              self.hdx, self.dim, wdist=wd[~first])]
         self.scheme.setup_properties(arrays)
-        # setup_properties may reset velocities
-        arrays[0].u[:] = self.u0
+        fluid.u[:] = self.u0
         return arrays
 
     def velocity_scale(self):
         s = self.scheme
-        G = s.rho0 * 9.81 * np.sin(np.radians(self.angle))
-        return max(self.u0, float(incline_profile(self.h, self.h, G,
-                                                  s.tau_y, s.eta_p)), 1e-3)
+        return max(self.u0, float(incline_profile(
+            self.h, self.h, self.driving_gradient, s.tau_y, s.eta_p)), 1e-3)
 
     def height_scale(self):
         return self.h
@@ -105,7 +107,7 @@ class BinghamIncline(PeriodicAlongX):
         if not self.output_files:
             return
         s = self.scheme
-        G = s.rho0 * 9.81 * np.sin(np.radians(self.angle))
+        G = self.driving_gradient
         hist = []
         for f in self.output_files:
             d = load(f)
