@@ -121,6 +121,7 @@ def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path)
      'degrees'),
     ('bingham_incline', ['--depth-h', '0.005'], '--depth-h = 0.005 m holds '
      'fewer than 4 particles'),
+    ('bingham_incline', ['--depth-h', 'nan'], '--depth-h = nan m is outside'),
     ('bingham_collapse', ['--column-width', '1'],
      '--column-width 1 m must be smaller than --tank-width 0.6 m'),
     ('bingham_collapse', ['--speed-window', '0'], '--speed-window = 0.0 s'),

@@ -25,7 +25,7 @@ Results:   results.json (u_max, u_surface_exact, profile_rms, plug_depth,
 """
 import numpy as np
 
-from isph_bingham.app import ISPHApp, PeriodicAlongX
+from isph_bingham.app import ISPHApp, PeriodicAlongX, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.geometry import (check_fits, lattice, make_array,
                                    wall_layers)
@@ -60,6 +60,8 @@ class BinghamIncline(PeriodicAlongX):
         o = self.options
         self.h, self.angle, self.u0 = o.depth_h, o.angle, o.u0
         super().consume_scene_options()
+        # before the default regularisation reads h (height_scale)
+        require_min('--depth-h', self.h, 0, 'm')
         if not 0.0 <= self.angle < 90.0:
             raise InputError('--angle %r must be in [0, 90) degrees'
                              % self.angle)
