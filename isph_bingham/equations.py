@@ -613,7 +613,13 @@ class PPERows(StridedRows):
     it at the start (beside a free surface at rest its support is cut, and
     n0 would read that as a deficit and suck the contact line into the
     wall), and n0 if it is dry at the start (a floor wetted later would
-    otherwise read the arriving fluid as a compression and lift it off). With ``mixed = 1`` the source is the stabilised mix
+    otherwise read the arriving fluid as a compression and lift it off).
+    With ``cover = 1`` (the scheme's ``wall_reference = 'covered'``) that
+    reference then rises to :math:`\min(n^*_i, n_0)` whenever the fluid
+    covers the particle more than it did: a solid particle cut at the
+    start beside the fluid's edge (a gate's foot, a column's corner) that
+    the flow later covers would otherwise read its cover as a compression
+    of up to a quarter for as long as the run lasts. With ``mixed = 1`` the source is the stabilised mix
     :math:`b_i = -(\rho_0/\Delta t)(\nabla\cdot\mathbf{u}^*)_i +
     \gamma(\rho_0/\Delta t^2)(n^*_i - n_0)/n_0` (divergence-free projection
     plus a relaxed density correction, as in Asai et al. 2012). A particle with :math:`n^*_i < \beta_s n_0` is on the free surface
@@ -639,7 +645,8 @@ class PPERows(StridedRows):
 
     def __init__(self, dest, sources, rho0=1000.0, beta_s=0.97, relax=1.0,
                  mixed=0, solid=0, stride=64, relax_time=0.0,
-                 surface_cut=0.0, n_top=0.0, ramp=0.0):
+                 surface_cut=0.0, n_top=0.0, ramp=0.0, cover=0):
+        self.cover = cover
         self.ramp = ramp
         self.surface_cut = surface_cut
         self.n_top = n_top
@@ -663,6 +670,13 @@ class PPERows(StridedRows):
                 d_n_ref[d_idx] = d_n[d_idx]
             else:
                 d_n_ref[d_idx] = d_n0[0]
+        # cover = 1: a solid particle that the fluid covers more than it
+        # did when its reference was recorded (a floor beyond a gate or a
+        # column's edge, cut at the start, later under the flow) takes that
+        # cover as its reference, up to n0; only a density above n0 then
+        # reads as a compression
+        if self.cover == 1 and d_n[d_idx] > d_n_ref[d_idx]:
+            d_n_ref[d_idx] = min(d_n[d_idx], d_n0[0])
         nref = d_n_ref[d_idx]
         d_surf[d_idx] = 0.0
         # with a ramp, the blended surface's weight: 0 interior, 1 p = 0

@@ -109,6 +109,15 @@ PARAMETERS = {
                       'velocity, negated) or extrapolate (linear through the '
                       'wall surface, Morris et al. 1997)',
                       ('mirror', 'extrapolate')),
+    'wall_reference': (str, 'initial', '-',
+                       'reference number density of a boundary particle in '
+                       'the PPE source: initial (its own at the start if '
+                       'the fluid touches it then, else n0; fixed) or '
+                       'covered (that, raised to min(n*, n0) whenever the '
+                       'fluid covers it more, so that a wall the flow covers '
+                       'later does not read its cover as a compression; '
+                       'docs/theory.md, "Boundary rows")',
+                       ('initial', 'covered')),
     'beta_s': (float, 0.97, '-', 'free surface if n* < beta_s n0',
                (0, 1, True)),
     'surface_ramp': (float, 0.0, '-',
@@ -229,13 +238,20 @@ class ISPHBinghamScheme(Scheme):
     def add_user_options(self, group):
         for name, (typ, default, unit, hlp, check) in PARAMETERS.items():
             flag = '--' + name.replace('_', '-')
-            text = '%s [%s] (default: %s)' % (hlp, unit, getattr(self, name))
+            # argparse's default is None (an option not given leaves the
+            # scheme's value); PySPH's ArgumentDefaultsHelpFormatter would
+            # print that None after the scheme's own default unless the
+            # text names '%(default)', here formatted to nothing
+            text = '%s [%s] (default: %s)%%(default).0s' % (
+                hlp.replace('%', '%%'), unit, getattr(self, name))
             if typ is bool:
                 group.add_argument(flag, action='store_true', dest=name,
                                    default=None, help=text)
                 group.add_argument('--no-' + name.replace('_', '-'),
                                    action='store_false', dest=name,
-                                   default=None, help='do not ' + hlp)
+                                   default=None,
+                                   help='off: %s%%(default).0s'
+                                   % hlp.replace('%', '%%'))
                 continue
             kw = {}
             if isinstance(check, tuple) and check and isinstance(check[0], str):
@@ -509,7 +525,9 @@ class ISPHBinghamScheme(Scheme):
                                    relax_time=self.ppe_relax_time,
                                    surface_cut=cut['cut'],
                                    n_top=cut['n_top'],
-                                   ramp=self.surface_ramp))
+                                   ramp=self.surface_ramp,
+                                   cover=int(solid and self.wall_reference
+                                             == 'covered')))
             if solid:
                 rows.append(eq.WetSolidRows(dest=d, sources=self.boundaries,
                                             stride=self.stride()))

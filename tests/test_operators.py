@@ -335,6 +335,60 @@ def test_wet_solid_rows_are_the_pair_loop_and_dry_boundaries_are_skipped():
     assert not own.n[~wet].any() and pair.n[~wet].min() > 0.0
 
 
+def test_a_boundary_the_flow_covers_later_reads_no_compression_when_covered():
+    """A boundary strip under a fluid block that covers its left half at
+    the start (its particles near the block's edge record a cut reference
+    density) and then, the block's right half moved in, all of it. With
+    the reference kept from the start (``wall_reference = 'initial'``)
+    the particles covered later read their cover as a compression (a
+    large positive source, the gate's foot of the L-flow); with
+    ``'covered'`` their source is that of the particles covered from the
+    start: zero, the lattice being at rest and unstrained."""
+    names = ['initial', 'covered']
+    scheme = ISPHBinghamScheme(['fluid'], names, [], dim=2, dx=DX, hdx=HDX,
+                               rho0=RHO)
+    S = scheme.stride()
+    x, y = lattice([0.0, 0.0], [16 * DX, 6 * DX], DX)
+    later = x > 8 * DX
+    fluid = make_array('fluid', [x, np.where(later, y + 100.0, y)], DX, RHO,
+                       HDX, 2)
+    xb, yb = lattice([-4 * DX, -3 * DX], [20 * DX, 0.0], DX)
+    solids = [make_array(name, [xb, yb], DX, RHO, HDX, 2) for name in names]
+    scheme.setup_properties([fluid] + solids)
+
+    def rows(d, cover):
+        return [eq.NumberDensity(d, ['fluid']), eq.ZeroDivergence(d, None),
+                eq.VelocityDivergence(d, ['fluid'], rest=1),
+                eq.FluidNumberDensity(d, ['fluid']),
+                eq.PPERows(d, ['fluid'], rho0=RHO, mixed=1, solid=1,
+                           stride=S, cover=cover),
+                eq.WetSolidRows(d, [d], stride=S)]
+    ev = SPHEvaluator([fluid] + solids, [
+        Group(name='t_cover_rows', equations=rows('initial', 0) +
+              rows('covered', 1))], dim=2, kernel=CubicSpline(dim=2))
+    ev.evaluate(0.0, 1e-3)
+    initial, covered = solids
+    cut = initial.n_ref < (1.0 - 1e-9) * initial.n_ref.max()
+    assert np.array_equal(initial.n_ref, covered.n_ref) and cut.sum() >= 3
+    fluid.y[later] -= 100.0
+    ev.update()
+    ev.evaluate(0.0, 1e-3)
+    # the top row under the whole block, away from its far edges
+    under = (yb > -DX) & (xb > 3 * DX) & (xb < 13 * DX)
+    rise = under & cut
+    assert rise.sum() >= 2
+    scale = RHO / 1e-3 ** 2
+    # measured: compressions of 2e-4, 0.046, 0.21 and 0.27 (the source
+    # over rho0 / dt^2)
+    assert initial.ppe_rhs[rise].min() > 1e-4 * scale and \
+        initial.ppe_rhs[rise].max() > 0.2 * scale, \
+        initial.ppe_rhs[rise] / scale
+    assert np.abs(covered.ppe_rhs[under]).max() < 1e-9 * scale, \
+        covered.ppe_rhs[under] / scale
+    assert np.array_equal(covered.ppe_rhs[under & ~cut],
+                          initial.ppe_rhs[under & ~cut])
+
+
 def test_wet_wall_pressure_is_the_pair_loop_and_dry_walls_keep_zero():
     """Dummy walls under a boundary strip under a fluid block: the walls'
     boundary sources in their own neighbour loop (eq.WetWallSources after
