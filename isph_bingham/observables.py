@@ -61,3 +61,32 @@ def stop_time(t, z, window, speed=STOP_SPEED):
             break
         stops = t[k]
     return stops
+
+
+def heap_load(x, y, dx, B, body=0.8):
+    """The shear stress a heap's body stands at on its floor, over tau_y.
+
+    In lubrication theory a heap h(x) puts rho0 g h |h'| on its floor, so
+    a heap at a uniform load s has h^2 = 2 s B (x_f - x), B = tau_y /
+    (rho0 g). Its surface is the top of each column of particles (2 dx
+    wide) plus dx/2; the load is the slope of h^2 against x fitted over
+    the body (columns nearer the symmetry plane than ``body`` x the front,
+    and deeper than two particles, where the surface is resolved), over
+    -2B. ``x``: distances from the symmetry plane (or the back wall);
+    None where fewer than three columns qualify."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    xf = float(x.max()) + 0.5 * dx
+    edges = np.arange(0.0, xf + 2 * dx, 2 * dx)
+    k = np.digitize(x, edges) - 1
+    xc, hc = [], []
+    for i in range(len(edges) - 1):
+        sel = k == i
+        if sel.any():
+            xc.append(edges[i] + dx)
+            hc.append(float(y[sel].max()) + 0.5 * dx)
+    xc, hc = np.array(xc), np.array(hc)
+    use = (xc < body * xf) & (hc > 2 * dx)
+    if use.sum() < 3:
+        return None
+    slope = np.polyfit(xc[use], hc[use] ** 2, 1)[0]
+    return float(-slope / (2 * B))

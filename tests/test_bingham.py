@@ -46,6 +46,23 @@ def test_incline_flows_as_a_plug_above_yield_and_stops_below_it(tmp_path):
     assert r['u_max'] < 1e-3, r['u_max']
 
 
+def test_a_heap_below_yield_stays_where_it_is(tmp_path):
+    # the L-flow's material in a heap loaded to 0.8 tau_y all along its
+    # floor: the exact state is rest. Measured at 4 s (default dx): the
+    # largest displacement 0.60 mm, the front where it was; the heap's body
+    # stands at the load it was built with (0.83 as measured on the
+    # lattice, 0.826 at 4 s). With the paper's plug (--beta 0.5, a fluid
+    # of 2 eta_p) the same heap slumps: largest displacement 80 mm, the
+    # front 9 % further out, the body at 0.26
+    run_example('bingham_heap', tmp_path, '--tf', 4.0, '--no-until-stop',
+                '--no-vtk')
+    r = results(tmp_path)
+    assert r['load'] == 0.8 and r['t_final'] >= 4.0 - 1e-9
+    assert r['displacement_max'] < 1e-3, r['displacement_max']
+    assert abs(r['runout_error']) < 0.002, r['runout_error']
+    assert abs(r['load_final'] - r['load_initial']) < 0.01, r
+
+
 def test_collapse_with_a_stiff_plug_arrests_at_the_lubrication_runout(tmp_path):
     run_example('bingham_collapse', tmp_path)
     r = results(tmp_path)

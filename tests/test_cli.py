@@ -14,6 +14,7 @@ from conftest import results, run_example
 SMOKE = {'water_at_rest': ['--tf', 0.02], 'water_dam_break': ['--tf', 0.02],
          'bingham_poiseuille': ['--tf', 0.05], 'bingham_collapse': ['--tf', 0.02],
          'bingham_incline': ['--tf', 0.02],
+         'bingham_heap': ['--tf', 0.02],
          'l_flow': ['--tf', 0.03, '--tracer-every', 2],
          'slump_flow': ['--tf', 0.02, '--dx', 0.025],
          'l_box': ['--tf', 0.02, '--dx', 0.025, '--tracer-every', 2],
@@ -125,6 +126,10 @@ def test_escaping_particles_stop_the_run_with_one_line_and_keep_output(tmp_path)
     ('bingham_collapse', ['--column-width', '1'],
      '--column-width 1 m must be smaller than --tank-width 0.6 m'),
     ('bingham_collapse', ['--speed-window', '0'], '--speed-window = 0.0 s'),
+    ('bingham_heap', ['--load', 'nan'], '--load = nan is outside'),
+    ('bingham_heap', ['--load', '20'], "--tank-width 1 m must exceed the "
+     "heap's arrested front"),
+    ('bingham_heap', ['--tau-y', '0'], 'bingham_heap needs a yield stress'),
     ('l_flow', ['--fill-height', '0.7'], '--fill-height 0.7 m is above'),
     ('l_flow', ['--tracers', '-1'], '--tracers = -1 is outside'),
     ('water_dam_break', ['--tank-width', '0.5'], 'does not fit in the tank'),

@@ -98,7 +98,11 @@ class BinghamCollapse(ISPHApp):
         """The arrested runout of the reference [m] (2D lubrication for the
         column's area)."""
         s = self.scheme
-        return lubrication_runout(self.a * self.b, s.tau_y, s.rho0, self.g)
+        return lubrication_runout(self.half_area(), s.tau_y, s.rho0, self.g)
+
+    def half_area(self):
+        """The material's area on the side x >= 0 [m^2] (the column's)."""
+        return self.a * self.b
 
     def arrested_profile(self, x, x_front):
         """The reference's arrested height at x [m]."""
@@ -130,7 +134,7 @@ class BinghamCollapse(ISPHApp):
             f.x[:] = np.abs(f.x)
         s = self.scheme
         t, z = self.front.series()
-        A = self.a * self.b
+        A = self.half_area()
         xN = self.arrested_runout()
         xf = z[-1]
         fs = self.front.summary()

@@ -1,0 +1,176 @@
+"""A Bingham heap against exact statics: at rest below yield, slumping to
+the critical profile above it, in dx, with both boundary references.
+
+    python benchmarks/heap.py [--jobs 2]
+
+`isph-bingham run bingham_heap` (the L-flow's material, a heap of half
+length x0 = 0.4 m whose floor carries s tau_y all along it, s = --load):
+
+- below yield, s = 0.8, for 20 s without the stop rule: the exact state is
+  rest. The largest and median displacement of the particles at the end,
+  the front's, the largest speed (median over the dumps of the second
+  half) against the regularisation's creep bound gamma_c h(0), and the
+  load the body stands at, as measured on the lattice, at the start and
+  at the end;
+- above yield, s = 2, to rest (at most 60 s): lubrication theory slumps
+  it to the critical profile (load 1) of the same area, whose front is
+  x_N = s^(1/3) x0 (no inertia: Re << 1). The rest position against x_N
+  and the final load against 1, with the boundary rows' reference
+  density kept from the start (`--wall-reference initial`, the default)
+  and raised as the flow covers the floor (`--wall-reference covered`);
+
+each at dx = 12.5, 8.33, 6.25 and 5 mm, with the order fitted through the
+three finest. Writes benchmarks/results/heap.json and
+docs/figures/heap.png.
+"""
+import argparse
+import glob
+import os
+import tempfile
+
+import numpy as np
+from common import run_many, save_figure, write_result
+
+X0 = 0.4
+RESOLUTIONS = (0.0125, 0.025 / 3, 0.00625, 0.005)
+BELOW, ABOVE = 0.8, 2.0
+BELOW_TF, ABOVE_TF = 20.0, 60.0
+REFERENCES = ('initial', 'covered')
+
+
+def cases():
+    out = []
+    for dx in RESOLUTIONS:
+        base = ['--heap-length', repr(X0), '--dx', repr(dx), '--no-vtk',
+                '--pfreq', '250']
+        out.append((dict(kind='below', load=BELOW, dx=dx,
+                         wall_reference='initial'),
+                    base + ['--load', repr(BELOW), '--tf', repr(BELOW_TF),
+                            '--no-until-stop']))
+        for ref in REFERENCES:
+            out.append((dict(kind='above', load=ABOVE, dx=dx,
+                             wall_reference=ref),
+                        base + ['--load', repr(ABOVE), '--tf',
+                                repr(ABOVE_TF), '--wall-reference', ref]))
+    return out
+
+
+def late_speed(out):
+    """Median over the dumps of the run's second half of the largest
+    particle speed [m/s]."""
+    from pysph.solver.utils import load
+    files = sorted(glob.glob(os.path.join(out, 'bingham_heap_*.npz')),
+                   key=lambda f: int(f.rsplit('_', 1)[1][:-4]))
+    t, u = [], []
+    for f in files:
+        d = load(f)
+        a = d['arrays']['fluid']
+        t.append(float(d['solver_data']['t']))
+        u.append(float(np.hypot(a.u, a.v).max()))
+    t, u = np.array(t), np.array(u)
+    return float(np.median(u[t >= 0.5 * t[-1]]))
+
+
+def summarise(meta, args, r, p, out):
+    row = dict(meta, command='isph-bingham run bingham_heap ' +
+               ' '.join(args), returncode=p.returncode)
+    if p.returncode != 0 or not r:
+        row['error'] = (p.stderr or '').strip().splitlines()[-1:] or ['?']
+        return row
+    reg = r['parameters']['regularisation']
+    rest = r['runout_final'] if r['stopped'] and r['runout_final'] else None
+    row.update(runout=r['runout'], reference=r['runout_exact'],
+               runout_error=r['runout_error'], rest=rest,
+               rest_error=None if rest is None else
+               rest / r['runout_exact'] - 1,
+               band=r['runout_band'], stopped=r['stopped'],
+               t_final=r['t_final'], steps=r['monitor']['steps'],
+               run_time=r['monitor']['run_time'],
+               load_initial=r['load_initial'], load_final=r['load_final'],
+               displacement_max=r['displacement_max'],
+               displacement_median=r['displacement_median'],
+               heap_height=r['heap_height'],
+               gamma_c=reg['critical_shear_rate'],
+               creep_bound=reg['critical_shear_rate'] * r['heap_height'],
+               u_max_late_median=late_speed(out),
+               h_over_dx=r['heap_height'] / meta['dx'])
+    return row
+
+
+def orders(rows):
+    from isph_bingham.verify import fitted_order
+    out = []
+    for ref in REFERENCES:
+        grp = sorted((r for r in rows if r['kind'] == 'above' and
+                      r['wall_reference'] == ref and r['returncode'] == 0),
+                     key=lambda r: -r['dx'])[-3:]
+        for key in ('load_final', 'runout'):
+            vals = [abs((r[key] - 1.0) if key == 'load_final'
+                        else r['runout_error']) for r in grp]
+            ok = len(grp) == 3 and all(v > 0 for v in vals)
+            out.append(dict(wall_reference=ref, quantity=key,
+                            dx=[r['dx'] for r in grp], errors=vals,
+                            order=fitted_order([r['dx'] for r in grp], vals)
+                            if ok else None))
+    return out
+
+
+def figure(rows):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
+    below = sorted((r for r in rows if r['kind'] == 'below' and
+                    r['returncode'] == 0), key=lambda r: r['dx'])
+    ax[0].loglog([1e3 * r['dx'] for r in below],
+                 [1e3 * r['displacement_max'] for r in below], 'ko-',
+                 label='largest displacement')
+    ax[0].loglog([1e3 * r['dx'] for r in below],
+                 [1e3 * r['displacement_median'] for r in below], 'ks--',
+                 label='median displacement')
+    ax[0].set_xlabel('dx [mm]')
+    ax[0].set_ylabel('after %g s [mm]' % BELOW_TF)
+    ax[0].set_title('load %g: below yield (exact: rest)' % BELOW,
+                    fontsize=9)
+    ax[0].legend(fontsize=8)
+    for ref, style in zip(REFERENCES, ('o-', 's--')):
+        grp = sorted((r for r in rows if r['kind'] == 'above' and
+                      r['wall_reference'] == ref and r['returncode'] == 0),
+                     key=lambda r: r['dx'])
+        x = [1e3 * r['dx'] for r in grp]
+        ax[1].plot(x, [r['load_final'] for r in grp], style,
+                   label='wall reference %s' % ref)
+        ax[2].plot(x, [r['runout'] / r['reference'] for r in grp], style,
+                   label='wall reference %s' % ref)
+    ax[1].axhline(1.0, color='r', ls=':', label='exact (critical heap)')
+    ax[1].set_xlabel('dx [mm]')
+    ax[1].set_ylabel('final load (body)')
+    ax[1].set_title('load %g: slumped to rest' % ABOVE, fontsize=9)
+    ax[1].legend(fontsize=8)
+    ax[2].axhline(1.0, color='r', ls=':', label='x_N (lubrication)')
+    ax[2].set_xlabel('dx [mm]')
+    ax[2].set_ylabel('front at the end / x_N')
+    ax[2].legend(fontsize=8)
+    fig.tight_layout()
+    save_figure(fig, 'heap.png')
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--jobs', type=int, default=2)
+    a = ap.parse_args()
+    todo = cases()
+    tmp = tempfile.mkdtemp(prefix='isph_heap_')
+    runs = run_many('bingham_heap', [c[1] for c in todo], tmp, a.jobs,
+                    check=False)
+    rows = [summarise(m, args, r, p, os.path.join(tmp, 'c%d' % k))
+            for k, ((m, args), (r, p)) in enumerate(zip(todo, runs))]
+    figure(rows)
+    write_result('heap', dict(rows=rows, orders=orders(rows), x0=X0,
+                              below=BELOW, above=ABOVE, below_tf=BELOW_TF,
+                              above_tf=ABOVE_TF),
+                 command='python benchmarks/heap.py --jobs %d' % a.jobs)
+
+
+if __name__ == '__main__':
+    main()
