@@ -20,7 +20,9 @@ length x0 = 0.4 m whose floor carries s tau_y all along it, s = --load):
   and raised as the flow covers the floor (`--wall-reference covered`);
 
 each at dx = 12.5, 8.33, 6.25 and 5 mm, with the order fitted through the
-three finest. Writes benchmarks/results/heap.json and
+three finest; and above yield a flatter heap at the same load (tau_y = 50
+Pa: h(0) / x0 smaller by sqrt(3)) at 8.33 mm, to tell a departure from
+lubrication theory, which grows with h(0) / x0, from one that does not. Writes benchmarks/results/heap.json and
 docs/figures/heap.png.
 """
 import argparse
@@ -36,6 +38,7 @@ RESOLUTIONS = (0.0125, 0.025 / 3, 0.00625, 0.005)
 BELOW, ABOVE = 0.8, 2.0
 BELOW_TF, ABOVE_TF = 20.0, 60.0
 REFERENCES = ('initial', 'covered')
+FLAT_TAU_Y = 50.0
 
 
 def cases():
@@ -52,6 +55,17 @@ def cases():
                              wall_reference=ref),
                         base + ['--load', repr(ABOVE), '--tf',
                                 repr(ABOVE_TF), '--wall-reference', ref]))
+    # a flatter heap at the same load (a weaker material: h(0) / x0 falls
+    # as sqrt(tau_y)), at the default dx: does the steep final heap follow
+    # the aspect ratio, as a departure from lubrication theory would?
+    dx = RESOLUTIONS[1]
+    for ref in REFERENCES:
+        out.append((dict(kind='above_flat', load=ABOVE, dx=dx,
+                         wall_reference=ref, tau_y=FLAT_TAU_Y),
+                    ['--heap-length', repr(X0), '--dx', repr(dx), '--no-vtk',
+                     '--pfreq', '250', '--load', repr(ABOVE), '--tf',
+                     repr(ABOVE_TF), '--wall-reference', ref, '--tau-y',
+                     repr(FLAT_TAU_Y)]))
     return out
 
 
@@ -93,7 +107,9 @@ def summarise(meta, args, r, p, out):
                gamma_c=reg['critical_shear_rate'],
                creep_bound=reg['critical_shear_rate'] * r['heap_height'],
                u_max_late_median=late_speed(out),
-               h_over_dx=r['heap_height'] / meta['dx'])
+               h_over_dx=r['heap_height'] / meta['dx'],
+               aspect=r['heap_height'] / X0,
+               tau_y=r['parameters']['tau_y'])
     return row
 
 
@@ -161,12 +177,21 @@ def main():
     a = ap.parse_args()
     todo = cases()
     tmp = tempfile.mkdtemp(prefix='isph_heap_')
-    runs = run_many('bingham_heap', [c[1] for c in todo], tmp, a.jobs,
-                    check=False)
+    # the scene at its own defaults last, for the README's table
+    runs = run_many('bingham_heap', [c[1] for c in todo] + [['--no-vtk']],
+                    tmp, a.jobs, check=False)
     rows = [summarise(m, args, r, p, os.path.join(tmp, 'c%d' % k))
             for k, ((m, args), (r, p)) in enumerate(zip(todo, runs))]
+    r, p = runs[-1]
+    default = dict(command='isph-bingham run bingham_heap --no-vtk',
+                   returncode=p.returncode)
+    if p.returncode == 0 and r:
+        default.update(run_time=r['monitor']['run_time'],
+                       steps=r['monitor']['steps'], t_final=r['t_final'],
+                       stopped=r['stopped'], runout_error=r['runout_error'])
     figure(rows)
     write_result('heap', dict(rows=rows, orders=orders(rows), x0=X0,
+                              scene_default=default,
                               below=BELOW, above=ABOVE, below_tf=BELOW_TF,
                               above_tf=ABOVE_TF),
                  command='python benchmarks/heap.py --jobs %d' % a.jobs)

@@ -820,6 +820,9 @@ EXAMPLES = (  # name, scene, reference, (JSON, entry) of its default run
     ('bingham_incline', 'a layer on a slope, periodic along it, free '
      'surface', 'exact Bingham plug flow above yield, rest below',
      ('incline', 'scene_default')),
+    ('bingham_heap', 'a yield-stress heap at a given load on its floor, '
+     'at rest or slumping to rest', 'exact statics: rest below yield, the '
+     'critical profile above it', ('heap', 'scene_default')),
     ('bingham_collapse', 'yield-stress column slumps and arrests (until the '
      'front stops)', 'lubrication-theory runout and shape',
      ('validation_bingham', 'collapse_stiff')),

@@ -423,6 +423,182 @@ def incline(out):
     out.append(prov(d, 'python benchmarks/incline.py') + '\n')
 
 
+def heap(out):
+    d = section(out, 'heap', 'Bingham heap: at rest below yield, slumping '
+                'to the critical profile above it', 'heap.py')
+    if not d:
+        return
+    ok = [r for r in d['rows'] if r['returncode'] == 0]
+    out.append('`python benchmarks/heap.py`: `isph-bingham run bingham_heap`, '
+               'the L-flow\'s material in a heap h = sqrt(s 2B (x0 - |x|)) '
+               '(x0 = %g m, B = tau_y / (rho0 g), symmetric about x = 0) '
+               'whose floor carries s tau_y all along it in lubrication '
+               'theory (s = `--load`), at rest at t = 0. Below yield (s = '
+               '%g, %g s without the stop rule) the exact state is rest. '
+               'Above it (s = %g, to rest) the heap slumps, with no inertia, '
+               'to the critical profile of the same area: front x_N = '
+               's^(1/3) x0, load 1. The load is fitted to the body\'s '
+               'surface (`observables.heap_load`: the top of each column of '
+               'particles, over the inner four fifths of the heap); on the '
+               'lattice it reads the initial heap a little above its '
+               'nominal load (the "at the start" column). The largest speed '
+               'is the median over the dumps of the run\'s second half of '
+               'the fastest particle\'s.\n'
+               % (d['x0'], d['below'], d['below_tf'], d['above']))
+    out.append('| load | tau_y [Pa] | h(0) / x0 | wall reference | dx [mm] | h(0) / dx | load at the '
+               'start | load at the end | front at the end / reference - 1 '
+               '| at rest / reference - 1 | largest / median displacement '
+               '[mm] | largest speed, second half [mm/s] | gamma_c h(0) '
+               '[mm/s] | run ends [s] | steps | time loop [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+    order = {'below': 0, 'above': 1, 'above_flat': 2}
+    for r in sorted(ok, key=lambda r: (order[r['kind']],
+                                       r['wall_reference'], -r['dx'])):
+        out.append('| %g | %g | %.3f | %s | %.3g | %.1f | %.3f | %.3f | %s | %s | %.3g / '
+                   '%.3g | %.3g | %.2g | %.3g | %d | %.0f |' % (
+                       r['load'], r['tau_y'], r['aspect'],
+                       r['wall_reference'], 1000 * r['dx'],
+                       r['h_over_dx'], r['load_initial'],
+                       r['load_final'], pct(r['runout_error'], 1),
+                       'not at rest' if r['rest_error'] is None
+                       else pct(r['rest_error'], 1),
+                       1000 * r['displacement_max'],
+                       1000 * r['displacement_median'],
+                       1000 * r['u_max_late_median'],
+                       1000 * r['creep_bound'], r['t_final'], r['steps'],
+                       r['run_time']))
+    out.append('')
+    words = []
+    for o in d['orders']:
+        words.append('%s reference, %s: %s' % (
+            o['wall_reference'],
+            'final load - 1' if o['quantity'] == 'load_final'
+            else 'front error', 'no order (not monotone or a zero)'
+            if o['order'] is None else 'order %.2f' % o['order']))
+    out.append('Above yield, fitted through the three finest dx: '
+               + '; '.join(words) + '.\n')
+    below = [r for r in ok if r['kind'] == 'below']
+    above = [r for r in ok if r['kind'] == 'above']
+    flat = [r for r in ok if r['kind'] == 'above_flat']
+    if below:
+        out.append('Below yield the heap stays: at every dx the largest '
+                   'displacement over %g s is at most %.2g mm, and its body '
+                   'ends at the load it started at within %.3f.' % (
+                       d['below_tf'],
+                       1000 * max(r['displacement_max'] for r in below),
+                       max(abs(r['load_final'] - r['load_initial'])
+                           for r in below)))
+    if above:
+        for ref in ('covered', 'initial'):
+            grp = sorted((r for r in above if r['wall_reference'] == ref),
+                         key=lambda r: -r['dx'])
+            if len(grp) < 2:
+                continue
+            falls = all(abs(b['load_final'] - 1) < abs(a['load_final'] - 1)
+                        for a, b in zip(grp, grp[1:]))
+            out.append(' Above yield, with the reference %s, the body comes '
+                       'to rest at load %s at dx = %s mm, where lubrication '
+                       'theory has 1: %s, and the front ends %s from x_N.'
+                       % ({'covered': 'raised', 'initial': 'kept'}[ref],
+                          ', '.join('%.2f' % r['load_final'] for r in grp),
+                          ', '.join('%.3g' % (1000 * r['dx']) for r in grp),
+                          'steeper than the yield stress holds, by less at '
+                          'every finer dx' if falls and
+                          grp[-1]['load_final'] > 1 else
+                          'not monotone in dx',
+                          ', '.join(pct(r['runout_error'], 1)
+                                    for r in grp)))
+        by = {ref: sorted((r for r in above if r['wall_reference'] == ref),
+                          key=lambda r: -r['dx']) for ref in
+              ('initial', 'covered')}
+        if all(by.values()):
+            out.append(' The largest speed over the second half of the run '
+                       'is %.3g-%.3g mm/s with the reference kept and '
+                       '%.3g-%.3g mm/s with it raised.' % (
+                           1000 * min(r['u_max_late_median']
+                                      for r in by['initial']),
+                           1000 * max(r['u_max_late_median']
+                                      for r in by['initial']),
+                           1000 * min(r['u_max_late_median']
+                                      for r in by['covered']),
+                           1000 * max(r['u_max_late_median']
+                                      for r in by['covered'])))
+    for r in flat:
+        same = [q for q in above if q['dx'] == r['dx'] and
+                q['wall_reference'] == r['wall_reference']]
+        if same:
+            out.append(' A flatter heap at the same load and dx (tau_y = '
+                       '%g Pa, h(0) / x0 = %.3f against %.3f; reference '
+                       '%s) comes to rest at load %.2f against %.2f: %s; it '
+                       'is also fewer particles deep (h(0) / dx = %.1f '
+                       'against %.1f).' % (
+                           r['tau_y'], r['aspect'], same[0]['aspect'],
+                           {'covered': 'raised', 'initial': 'kept'}[
+                               r['wall_reference']], r['load_final'],
+                           same[0]['load_final'],
+                           'steeper still, so the excess does not follow '
+                           'the aspect ratio, as a departure from '
+                           'lubrication theory would'
+                           if r['load_final'] >= same[0]['load_final'] else
+                           'less steep, as a departure from lubrication '
+                           'theory, which grows with h(0) / x0, would be',
+                           r['h_over_dx'], same[0]['h_over_dx']))
+    out.append('\n')
+    out.append('![heap](figures/heap.png)\n')
+    out.append(prov(d, 'python benchmarks/heap.py') + '\n')
+
+
+def wall_reference(out):
+    d = section(out, 'wall_reference', 'Boundary rows: the reference density',
+                'wall_reference.py')
+    if not d:
+        return
+    out.append('`python benchmarks/wall_reference.py`: each scene with the '
+               'boundary rows\' reference density kept from the start '
+               '(`--wall-reference initial`, the default) and raised as the '
+               'flow covers the wall (`covered`; docs/theory.md, "Boundary '
+               'rows: the reference density", S7b). "cut at the start": the '
+               'boundary particles whose recorded reference was below n0, '
+               'with the smallest reference over n0.\n')
+    out.append('| scene | dx [mm] | wall reference | cut at the start | '
+               'smallest reference / n0 | measure | value | run ends [s] | '
+               'steps | time loop [s] |')
+    out.append('|---|---|---|---|---|---|---|---|---|---|')
+    for r in d['rows']:
+        if r['returncode'] != 0:
+            out.append('| %s | %s | %s | failed: %s | | | | | | |' % (
+                r['scene'], g3(1000 * r['dx']) if 'dx' in r else '-',
+                r['wall_reference'], r['error'][0]))
+            continue
+        s = r['scene']
+        if s == 'water_at_rest':
+            what = ('largest speed / sqrt(gH)',
+                    '%.2g' % r['u_max_over_sqrt_gH'])
+        elif s == 'water_dam_break':
+            what = ('front RMS against the converged reference',
+                    '%.3g' % r['front_rms_vs_reference'])
+        elif s == 'bingham_collapse':
+            what = ('rest position / lubrication - 1',
+                    pct(r['rest'] / r['reference'] - 1, 1)
+                    if r['stopped'] and r['rest'] else
+                    'not at rest (front %s)' % pct(r['error'], 1))
+        else:
+            what = ('rest position [mm] (band); the heap\'s load at the end',
+                    ('%.0f (%.0f-%.0f)' % (1000 * r['rest'],
+                                           1000 * r['band'][0],
+                                           1000 * r['band'][1])
+                     if r['stopped'] and r['rest'] else
+                     'not at rest (last %.0f)' % (1000 * r['last'])) +
+                    '; %s' % g3(r['load_final']))
+        out.append('| %s | %s | %s | %s | %s | %s | %s | %.3g | %d | %.0f |'
+                   % (s, g3(1000 * r['dx']) if 'dx' in r else 'default',
+                      r['wall_reference'], r['cut_at_start'],
+                      g3(r['smallest_reference']), what[0], what[1],
+                      r['t_final'], r['steps'], r['run_time']))
+    out.append('')
+    out.append(prov(d, 'python benchmarks/wall_reference.py') + '\n')
+
+
 def collapse(out):
     vb, cases = bingham_cases('collapse', 'Bingham column collapse', out)
     if not cases:
@@ -2789,7 +2965,8 @@ def build():
            'that made it. All runs are serial but those of the section on '
            'MPI ranks.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille,
-                 poiseuille_operators, incline, collapse, collapse_dx_dt,
+                 poiseuille_operators, incline, heap, wall_reference,
+                 collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, lflow_cfl, small_dt,
                  step_increments, lflow_spikes, converged_step, lflow_surface,

@@ -57,6 +57,7 @@ from isph_bingham.app import ISPHApp, main, require_min
 from isph_bingham.errors import InputError
 from isph_bingham.exact import lubrication_runout
 from isph_bingham.geometry import l_box
+from isph_bingham.observables import heap_load
 
 LAYERS = ('lower', 'middle', 'upper')
 
@@ -240,7 +241,15 @@ class LFlow(ISPHApp):
         xN = (lubrication_runout(A, s.tau_y, s.rho0, self.g)
               if s.tau_y > 0 else None)
         trt, trx, try_, trid = self._tracer_arrays()
-        res = dict(scene='l_flow', n_fluid=len(last.x),
+        # the load the channel's heap stands at on its floor (lubrication:
+        # rho0 g h |h'| / tau_y, fitted to its surface; 1 for a heap that
+        # slowly spread to rest), the material beyond the gate and under
+        # the roof
+        inside = (last.x > self.wh) & (last.y < self.hc)
+        load = (heap_load(last.x[inside], last.y[inside], self.dx,
+                          s.tau_y / (s.rho0 * self.g))
+                if s.tau_y > 0 and inside.sum() > 2 else None)
+        res = dict(scene='l_flow', n_fluid=len(last.x), load_final=load,
                    t_final=float(t[-1]), steps=len(t),
                    l_flow_final=float(final), l_flow_final_band=band,
                    l_flow_last=float(lf[-1]), l_flow_speed=speed,
