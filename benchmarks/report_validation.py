@@ -596,6 +596,27 @@ def wall_reference(out):
                       g3(r['smallest_reference']), what[0], what[1],
                       r['t_final'], r['steps'], r['run_time']))
     out.append('')
+    for ref in ('initial', 'covered'):
+        lf = sorted((r for r in d['rows'] if r['scene'] == 'l_flow' and
+                     r['returncode'] == 0 and r['wall_reference'] == ref and
+                     r.get('load_final') is not None),
+                    key=lambda r: -r['dx'])
+        if len(lf) < 2:
+            continue
+        under = [r for r in lf if r['load_final'] < 0.97]
+        out.append('L-flow, reference %s: the channel\'s heap ends at load '
+                   '%s at dx = %s mm (1: a heap that spread slowly to the '
+                   'yield stress and stopped there)%s' % (
+                       {'initial': 'kept', 'covered': 'raised'}[ref],
+                       ', '.join('%.2f' % r['load_final'] for r in lf),
+                       ', '.join('%.3g' % (1000 * r['dx']) for r in lf),
+                       '; below 1 at dx = %s mm: there the heap spread '
+                       'flatter than the yield stress holds, so its '
+                       'material went on flowing below yield (or was '
+                       'carried there by inertia).' % ', '.join(
+                           '%.3g' % (1000 * r['dx']) for r in under)
+                       if under else '.'))
+    out.append('')
     out.append(prov(d, 'python benchmarks/wall_reference.py') + '\n')
 
 

@@ -63,6 +63,33 @@ def cut_at_start(out, scene):
             float(ref.min() / ref.max()))
 
 
+def load_history(out):
+    """[(t, load)] of the L-flow's channel heap at every dump
+    (observables.heap_load, as the scene's load_final): whether a heap
+    that ends below load 1 got there in the fast early flow (inertia) or
+    crept there late."""
+    import glob
+    import os
+    from pysph.solver.utils import load
+    from common import scene
+    from isph_bingham.observables import heap_load
+    app = scene('l_flow')
+    s = app.scheme
+    B = s.tau_y / (s.rho0 * app.g)
+    files = sorted(glob.glob(os.path.join(out, 'l_flow_*.npz')),
+                   key=lambda f: int(f.rsplit('_', 1)[1][:-4]))
+    hist = []
+    for f in files[1:]:
+        d = load(f)
+        a = d['arrays']['fluid']
+        dx = float(np.sqrt(a.m[0] / a.rho[0]))
+        inside = (a.x > app.wh) & (a.y < app.hc)
+        if inside.sum() > 2:
+            hist.append((float(d['solver_data']['t']),
+                         heap_load(a.x[inside], a.y[inside], dx, B)))
+    return hist
+
+
 def summarise(meta, args, r, p, out):
     row = dict(meta, command='isph-bingham run %s %s' % (
         meta['scene'], ' '.join(args)), returncode=p.returncode)
@@ -87,7 +114,8 @@ def summarise(meta, args, r, p, out):
     else:
         row.update(rest=r['l_flow_final'], band=r['l_flow_final_band'],
                    stopped=r['stopped'], last=r['l_flow_last'],
-                   time_to_500=r['time_to_500'], load_final=r['load_final'])
+                   time_to_500=r['time_to_500'], load_final=r['load_final'],
+                   load_history=load_history(out))
     return row
 
 
