@@ -616,6 +616,27 @@ def wall_reference(out):
                        'carried there by inertia).' % ', '.join(
                            '%.3g' % (1000 * r['dx']) for r in under)
                        if under else '.'))
+        passes = []
+        for r in lf:
+            h = [(t, v) for t, v in r.get('load_history') or []
+                 if v is not None]
+            first = next((t for t, v in h if v <= 1.0), None)
+            if first is not None and h[-1][1] < 1.0:
+                t, z = (np.array(a) for a in r['front'])
+                near = np.abs(t - first) <= 1.0
+                v = np.polyfit(t[near], z[near], 1)[0] if near.sum() > 2 \
+                    else None
+                passes.append('at dx = %.3g mm it passes 1 at t = %.3g s, '
+                              'the front then moving at %s mm/s, and is '
+                              '%.2f at %.3g s, the run\'s end' % (
+                                  1000 * r['dx'], first, g3(
+                                      None if v is None else 1000 * v),
+                                  h[-1][1], h[-1][0]))
+        if passes:
+            out.append(' Its history (the load at every dump): ' +
+                       '; '.join(passes) + '. The heap goes on spreading '
+                       'below yield long after the fast flow.')
+        out.append('')
     out.append('')
     out.append(prov(d, 'python benchmarks/wall_reference.py') + '\n')
 

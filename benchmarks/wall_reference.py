@@ -115,7 +115,8 @@ def summarise(meta, args, r, p, out):
         row.update(rest=r['l_flow_final'], band=r['l_flow_final_band'],
                    stopped=r['stopped'], last=r['l_flow_last'],
                    time_to_500=r['time_to_500'], load_final=r['load_final'],
-                   load_history=load_history(out))
+                   load_history=load_history(out),
+                   front=[list(r['time']), list(r['l_flow'])])
     return row
 
 
