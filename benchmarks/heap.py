@@ -12,14 +12,17 @@ length x0 = 0.4 m whose floor carries s tau_y all along it, s = --load):
   half) against the regularisation's creep bound gamma_c h(0), and the
   load the body stands at, as measured on the lattice, at the start and
   at the end;
-- above yield, s = 2, to rest (at most 60 s): lubrication theory slumps
+- above yield, s = 2 and s = 6, to rest (at most 60 s): lubrication theory slumps
   it to the critical profile (load 1) of the same area, whose front is
   x_N = s^(1/3) x0 (no inertia: Re << 1). The rest position against x_N
   and the final load against 1, with the boundary rows' reference
   density kept from the start (`--wall-reference initial`, the default)
   and raised as the flow covers the floor (`--wall-reference covered`);
 
-each at dx = 12.5, 8.33, 6.25 and 5 mm, with the order fitted through the
+each at dx = 12.5, 8.33, 6.25 and 5 mm (s = 6: 12.5 and 8.33 mm with both
+references and 6.25 mm raised; its load at every dump tells a heap
+carried below load 1 by its fast slump from one that creeps there
+late), with the order fitted through the
 three finest; and above yield a flatter heap at the same load (tau_y = 50
 Pa: h(0) / x0 smaller by sqrt(3)) at 8.33 mm, to tell a departure from
 lubrication theory, which grows with h(0) / x0, from one that does not. Writes benchmarks/results/heap.json and
@@ -35,7 +38,7 @@ from common import run_many, save_figure, write_result
 
 X0 = 0.4
 RESOLUTIONS = (0.0125, 0.025 / 3, 0.00625, 0.005)
-BELOW, ABOVE = 0.8, 2.0
+BELOW, ABOVE, STRONG = 0.8, 2.0, 6.0
 BELOW_TF, ABOVE_TF = 20.0, 60.0
 REFERENCES = ('initial', 'covered')
 FLAT_TAU_Y = 50.0
@@ -55,6 +58,16 @@ def cases():
                              wall_reference=ref),
                         base + ['--load', repr(ABOVE), '--tf',
                                 repr(ABOVE_TF), '--wall-reference', ref]))
+    # a heap loaded far above yield: it slumps fast and far, and its
+    # material is sheared as the L-flow's is before it comes to rest
+    for dx in RESOLUTIONS[:3]:
+        for ref in REFERENCES if dx > RESOLUTIONS[2] else ('covered',):
+            out.append((dict(kind='strong', load=STRONG, dx=dx,
+                             wall_reference=ref),
+                        ['--heap-length', repr(X0), '--dx', repr(dx),
+                         '--no-vtk', '--pfreq', '250', '--load',
+                         repr(STRONG), '--tf', repr(ABOVE_TF),
+                         '--wall-reference', ref]))
     # a flatter heap at the same load (a weaker material: h(0) / x0 falls
     # as sqrt(tau_y)), at the default dx: does the steep final heap follow
     # the aspect ratio, as a departure from lubrication theory would?
@@ -69,20 +82,26 @@ def cases():
     return out
 
 
-def late_speed(out):
-    """Median over the dumps of the run's second half of the largest
-    particle speed [m/s]."""
+def history(out, B, dx):
+    """(median over the dumps of the run's second half of the largest
+    particle speed [m/s], [(t, load, front, median speed)] at every
+    dump)."""
     from pysph.solver.utils import load
+    from isph_bingham.observables import heap_load
     files = sorted(glob.glob(os.path.join(out, 'bingham_heap_*.npz')),
                    key=lambda f: int(f.rsplit('_', 1)[1][:-4]))
-    t, u = [], []
+    t, u, rows = [], [], []
     for f in files:
         d = load(f)
         a = d['arrays']['fluid']
         t.append(float(d['solver_data']['t']))
-        u.append(float(np.hypot(a.u, a.v).max()))
+        speed = np.hypot(a.u, a.v)
+        u.append(float(speed.max()))
+        x = np.abs(a.x)
+        rows.append((t[-1], heap_load(x, a.y, dx, B),
+                     float(x.max()) + 0.5 * dx, float(np.median(speed))))
     t, u = np.array(t), np.array(u)
-    return float(np.median(u[t >= 0.5 * t[-1]]))
+    return float(np.median(u[t >= 0.5 * t[-1]])), rows
 
 
 def summarise(meta, args, r, p, out):
@@ -92,6 +111,7 @@ def summarise(meta, args, r, p, out):
         row['error'] = (p.stderr or '').strip().splitlines()[-1:] or ['?']
         return row
     reg = r['parameters']['regularisation']
+    late, hist = history(out, r['B'], meta['dx'])
     rest = r['runout_final'] if r['stopped'] and r['runout_final'] else None
     row.update(runout=r['runout'], reference=r['runout_exact'],
                runout_error=r['runout_error'], rest=rest,
@@ -106,7 +126,7 @@ def summarise(meta, args, r, p, out):
                heap_height=r['heap_height'],
                gamma_c=reg['critical_shear_rate'],
                creep_bound=reg['critical_shear_rate'] * r['heap_height'],
-               u_max_late_median=late_speed(out),
+               u_max_late_median=late, history=hist,
                h_over_dx=r['heap_height'] / meta['dx'],
                aspect=r['heap_height'] / X0,
                tau_y=r['parameters']['tau_y'])
@@ -149,24 +169,27 @@ def figure(rows):
     ax[0].set_title('load %g: below yield (exact: rest)' % BELOW,
                     fontsize=9)
     ax[0].legend(fontsize=8)
-    for ref, style in zip(REFERENCES, ('o-', 's--')):
-        grp = sorted((r for r in rows if r['kind'] == 'above' and
-                      r['wall_reference'] == ref and r['returncode'] == 0),
-                     key=lambda r: r['dx'])
-        x = [1e3 * r['dx'] for r in grp]
-        ax[1].plot(x, [r['load_final'] for r in grp], style,
-                   label='wall reference %s' % ref)
-        ax[2].plot(x, [r['runout'] / r['reference'] for r in grp], style,
-                   label='wall reference %s' % ref)
+    for kind, load, colour in (('above', ABOVE, 'C0'),
+                               ('strong', STRONG, 'C3')):
+        for ref, style in zip(REFERENCES, ('o-', 's--')):
+            grp = sorted((r for r in rows if r['kind'] == kind and
+                          r['wall_reference'] == ref and
+                          r['returncode'] == 0), key=lambda r: r['dx'])
+            x = [1e3 * r['dx'] for r in grp]
+            label = 'load %g, wall reference %s' % (load, ref)
+            ax[1].plot(x, [r['load_final'] for r in grp], style,
+                       color=colour, label=label)
+            ax[2].plot(x, [r['runout'] / r['reference'] for r in grp], style,
+                       color=colour, label=label)
     ax[1].axhline(1.0, color='r', ls=':', label='exact (critical heap)')
     ax[1].set_xlabel('dx [mm]')
     ax[1].set_ylabel('final load (body)')
-    ax[1].set_title('load %g: slumped to rest' % ABOVE, fontsize=9)
-    ax[1].legend(fontsize=8)
+    ax[1].set_title('above yield: slumped to rest', fontsize=9)
+    ax[1].legend(fontsize=7)
     ax[2].axhline(1.0, color='r', ls=':', label='x_N (lubrication)')
     ax[2].set_xlabel('dx [mm]')
     ax[2].set_ylabel('front at the end / x_N')
-    ax[2].legend(fontsize=8)
+    ax[2].legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, 'heap.png')
 
@@ -192,7 +215,8 @@ def main():
     figure(rows)
     write_result('heap', dict(rows=rows, orders=orders(rows), x0=X0,
                               scene_default=default,
-                              below=BELOW, above=ABOVE, below_tf=BELOW_TF,
+                              below=BELOW, above=ABOVE, strong=STRONG,
+                              below_tf=BELOW_TF,
                               above_tf=ABOVE_TF),
                  command='python benchmarks/heap.py --jobs %d' % a.jobs)
 

@@ -451,7 +451,7 @@ def heap(out):
                '[mm] | largest speed, second half [mm/s] | gamma_c h(0) '
                '[mm/s] | run ends [s] | steps | time loop [s] |')
     out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
-    order = {'below': 0, 'above': 1, 'above_flat': 2}
+    order = {'below': 0, 'above': 1, 'strong': 2, 'above_flat': 3}
     for r in sorted(ok, key=lambda r: (order[r['kind']],
                                        r['wall_reference'], -r['dx'])):
         out.append('| %g | %g | %.3f | %s | %.3g | %.1f | %.3f | %.3f | %s | %s | %.3g / '
@@ -523,6 +523,34 @@ def heap(out):
                                       for r in by['covered']),
                            1000 * max(r['u_max_late_median']
                                       for r in by['covered'])))
+    strong = sorted((r for r in ok if r['kind'] == 'strong'),
+                    key=lambda r: (r['wall_reference'], -r['dx']))
+    words = []
+    for r in strong:
+        h = [q for q in r['history'] if q[1] is not None]
+        first = next((q for q in h if q[1] <= 1.0), None)
+        words.append('reference %s, dx = %.3g mm: load %.2f at the end%s' % (
+            {'covered': 'raised', 'initial': 'kept'}[r['wall_reference']],
+            1000 * r['dx'], r['load_final'],
+            '' if first is None else ', passing 1 at t = %.3g s with the '
+            'median particle speed then %.2g mm/s, the front %s from x_N at '
+            'the end' % (first[0], 1000 * first[3],
+                         pct(r['runout_error'], 1))))
+    if words:
+        out.append(' Loaded to %g, the heap slumps fast and far before it '
+                   'slows: %s.' % (d.get('strong', 6), '; '.join(words)))
+        def late_pass(r):
+            h = [q for q in r['history'] if q[1] is not None]
+            first = next((q for q in h if q[1] <= 1.0), None)
+            return (r['load_final'] < 0.97 and first is not None and
+                    first[0] > 5.0 and first[3] < 5e-3)
+        if any(late_pass(r) for r in strong):
+            out.append(' Where it ends below load 1 it passed 1 long after '
+                       'its fast slump, at slow speeds, and went on '
+                       'flattening: its material, sheared as far as the '
+                       'L-flow\'s, creeps below yield, as the L-flow\'s '
+                       'heap does ("Boundary rows: the reference density"), '
+                       'with no hopper, gate or roof.')
     for r in flat:
         same = [q for q in above if q['dx'] == r['dx'] and
                 q['wall_reference'] == r['wall_reference']]

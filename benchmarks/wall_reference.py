@@ -99,7 +99,7 @@ def summarise(meta, args, r, p, out):
     mon = r['monitor']
     cut, smallest = cut_at_start(out, meta['scene'])
     row.update(steps=mon['steps'], run_time=mon['run_time'],
-               t_final=r['t_final'], cut_at_start=cut,
+               t_final=mon['t_end'], cut_at_start=cut,
                smallest_reference=smallest)
     s = meta['scene']
     if s == 'water_at_rest':
