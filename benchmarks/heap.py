@@ -12,7 +12,9 @@ length x0 = 0.4 m whose floor carries s tau_y all along it, s = --load):
   half) against the regularisation's creep bound gamma_c h(0), and the
   load the body stands at, as measured on the lattice, at the start and
   at the end;
-- above yield, s = 2 and s = 6, to rest (at most 60 s): lubrication theory slumps
+- above yield, s = 2 and s = 6 (s = 6 also with the blended and the cut
+  free-surface tests at 12.5 and 8.33 mm), to rest (at most 60 s):
+  lubrication theory slumps
   it to the critical profile (load 1) of the same area, whose front is
   x_N = s^(1/3) x0 (no inertia: Re << 1). The rest position against x_N
   and the final load against 1, with the boundary rows' reference
@@ -42,6 +44,8 @@ BELOW, ABOVE, STRONG = 0.8, 2.0, 6.0
 BELOW_TF, ABOVE_TF = 20.0, 60.0
 REFERENCES = ('initial', 'covered')
 FLAT_TAU_Y = 50.0
+SURFACES = (('ramp 0.03', ['--surface-ramp', '0.03']),
+            ('cut', ['--surface-test', 'cut']))
 
 
 def cases():
@@ -68,6 +72,17 @@ def cases():
                          '--no-vtk', '--pfreq', '250', '--load',
                          repr(STRONG), '--tf', repr(ABOVE_TF),
                          '--wall-reference', ref]))
+    # the same with the two free-surface tests that do not change flags
+    # from step to step as the density test does (docs/theory.md,
+    # "Free-surface test")
+    for dx in RESOLUTIONS[:2]:
+        for surface, extra in SURFACES:
+            out.append((dict(kind='strong', load=STRONG, dx=dx,
+                             wall_reference='covered', surface=surface),
+                        ['--heap-length', repr(X0), '--dx', repr(dx),
+                         '--no-vtk', '--pfreq', '250', '--load',
+                         repr(STRONG), '--tf', repr(ABOVE_TF),
+                         '--wall-reference', 'covered'] + extra))
     # a flatter heap at the same load (a weaker material: h(0) / x0 falls
     # as sqrt(tau_y)), at the default dx: does the steep final heap follow
     # the aspect ratio, as a departure from lubrication theory would?
@@ -105,6 +120,7 @@ def history(out, B, dx):
 
 
 def summarise(meta, args, r, p, out):
+    meta = dict(meta, surface=meta.get('surface', 'density'))
     row = dict(meta, command='isph-bingham run bingham_heap ' +
                ' '.join(args), returncode=p.returncode)
     if p.returncode != 0 or not r:
@@ -174,6 +190,7 @@ def figure(rows):
         for ref, style in zip(REFERENCES, ('o-', 's--')):
             grp = sorted((r for r in rows if r['kind'] == kind and
                           r['wall_reference'] == ref and
+                          r.get('surface') == 'density' and
                           r['returncode'] == 0), key=lambda r: r['dx'])
             x = [1e3 * r['dx'] for r in grp]
             label = 'load %g, wall reference %s' % (load, ref)

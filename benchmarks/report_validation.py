@@ -445,18 +445,18 @@ def heap(out):
                'is the median over the dumps of the run\'s second half of '
                'the fastest particle\'s.\n'
                % (d['x0'], d['below'], d['below_tf'], d['above']))
-    out.append('| load | tau_y [Pa] | h(0) / x0 | wall reference | dx [mm] | h(0) / dx | load at the '
+    out.append('| load | tau_y [Pa] | h(0) / x0 | free surface | wall reference | dx [mm] | h(0) / dx | load at the '
                'start | load at the end | front at the end / reference - 1 '
                '| at rest / reference - 1 | largest / median displacement '
                '[mm] | largest speed, second half [mm/s] | gamma_c h(0) '
                '[mm/s] | run ends [s] | steps | time loop [s] |')
-    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+    out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
     order = {'below': 0, 'above': 1, 'strong': 2, 'above_flat': 3}
-    for r in sorted(ok, key=lambda r: (order[r['kind']],
+    for r in sorted(ok, key=lambda r: (order[r['kind']], r['surface'],
                                        r['wall_reference'], -r['dx'])):
-        out.append('| %g | %g | %.3f | %s | %.3g | %.1f | %.3f | %.3f | %s | %s | %.3g / '
+        out.append('| %g | %g | %.3f | %s | %s | %.3g | %.1f | %.3f | %.3f | %s | %s | %.3g / '
                    '%.3g | %.3g | %.2g | %.3g | %d | %.0f |' % (
-                       r['load'], r['tau_y'], r['aspect'],
+                       r['load'], r['tau_y'], r['aspect'], r['surface'],
                        r['wall_reference'], 1000 * r['dx'],
                        r['h_over_dx'], r['load_initial'],
                        r['load_final'], pct(r['runout_error'], 1),
@@ -480,6 +480,7 @@ def heap(out):
     below = [r for r in ok if r['kind'] == 'below']
     above = [r for r in ok if r['kind'] == 'above']
     flat = [r for r in ok if r['kind'] == 'above_flat']
+    above = [r for r in above if r['surface'] == 'density']
     if below:
         out.append('Below yield the heap stays: at every dx the largest '
                    'displacement over %g s is at most %.2g mm, and its body '
@@ -523,8 +524,12 @@ def heap(out):
                                       for r in by['covered']),
                            1000 * max(r['u_max_late_median']
                                       for r in by['covered'])))
-    strong = sorted((r for r in ok if r['kind'] == 'strong'),
+    strong = sorted((r for r in ok if r['kind'] == 'strong' and
+                     r['surface'] == 'density'),
                     key=lambda r: (r['wall_reference'], -r['dx']))
+    others = sorted((r for r in ok if r['kind'] == 'strong' and
+                     r['surface'] != 'density'),
+                    key=lambda r: (r['surface'], -r['dx']))
     words = []
     for r in strong:
         h = [q for q in r['history'] if q[1] is not None]
@@ -551,6 +556,20 @@ def heap(out):
                        'L-flow\'s, creeps below yield, as the L-flow\'s '
                        'heap does ("Boundary rows: the reference density"), '
                        'with no hopper, gate or roof.')
+    if others:
+        out.append(' With the free-surface tests that do not change flags '
+                   'from step to step, the same heap ends at load %s: '
+                   'steeper than critical, whatever the dx, where the '
+                   'density test\'s heap goes below 1 at the finer dx.' % (
+                       '; '.join('%s %.2f at %.3g mm (front %s)' % (
+                           r['surface'], r['load_final'], 1000 * r['dx'],
+                           pct(r['runout_error'], 1)) for r in others))
+                   if all(r['load_final'] > 1.05 for r in others) else
+                   ' With the free-surface tests that do not change flags '
+                   'from step to step, the same heap ends at load %s.' % (
+                       '; '.join('%s %.2f at %.3g mm (front %s)' % (
+                           r['surface'], r['load_final'], 1000 * r['dx'],
+                           pct(r['runout_error'], 1)) for r in others)))
     for r in flat:
         same = [q for q in above if q['dx'] == r['dx'] and
                 q['wall_reference'] == r['wall_reference']]
