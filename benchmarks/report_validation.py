@@ -435,8 +435,8 @@ def heap(out):
                'whose floor carries s tau_y all along it in lubrication '
                'theory (s = `--load`), at rest at t = 0. Below yield (s = '
                '%g, %g s without the stop rule) the exact state is rest. '
-               'Above it (s = %g, to rest) the heap slumps, with no inertia, '
-               'to the critical profile of the same area: front x_N = '
+               'Above it (s = %g and %g, to rest) the heap slumps to the '
+               'critical profile of the same area: front x_N = '
                's^(1/3) x0, load 1. The load is fitted to the body\'s '
                'surface (`observables.heap_load`: the top of each column of '
                'particles, over the inner four fifths of the heap); on the '
@@ -444,7 +444,8 @@ def heap(out):
                'nominal load (the "at the start" column). The largest speed '
                'is the median over the dumps of the run\'s second half of '
                'the fastest particle\'s.\n'
-               % (d['x0'], d['below'], d['below_tf'], d['above']))
+               % (d['x0'], d['below'], d['below_tf'], d['above'],
+                  d['strong']))
     out.append('| load | tau_y [Pa] | h(0) / x0 | free surface | wall reference | dx [mm] | h(0) / dx | load at the '
                'start | load at the end | front at the end / reference - 1 '
                '| at rest / reference - 1 | largest / median displacement '
@@ -573,23 +574,40 @@ def heap(out):
     for r in flat:
         same = [q for q in above if q['dx'] == r['dx'] and
                 q['wall_reference'] == r['wall_reference']]
-        if same:
-            out.append(' A flatter heap at the same load and dx (tau_y = '
-                       '%g Pa, h(0) / x0 = %.3f against %.3f; reference '
-                       '%s) comes to rest at load %.2f against %.2f: %s; it '
-                       'is also fewer particles deep (h(0) / dx = %.1f '
-                       'against %.1f).' % (
-                           r['tau_y'], r['aspect'], same[0]['aspect'],
-                           {'covered': 'raised', 'initial': 'kept'}[
-                               r['wall_reference']], r['load_final'],
-                           same[0]['load_final'],
-                           'steeper still, so the excess does not follow '
-                           'the aspect ratio, as a departure from '
-                           'lubrication theory would'
-                           if r['load_final'] >= same[0]['load_final'] else
-                           'less steep, as a departure from lubrication '
-                           'theory, which grows with h(0) / x0, would be',
-                           r['h_over_dx'], same[0]['h_over_dx']))
+        if not same:
+            continue
+        q = same[0]
+        ref = {'covered': 'raised', 'initial': 'kept'}[r['wall_reference']]
+        if r['stopped'] and r['displacement_max'] < r['dx']:
+            out.append(' The flatter heap at the same load and dx (tau_y = '
+                       '%g Pa, h(0) / x0 = %.3f against %.3f; reference %s) '
+                       'was ended by the stop rule at t = %.3g s with its '
+                       'largest displacement %.2g mm, less than dx: its '
+                       'front had not started to move, which the rule, '
+                       'reading the front alone, takes for rest; not '
+                       'compared.' % (r['tau_y'], r['aspect'], q['aspect'],
+                                      ref, r['t_final'],
+                                      1000 * r['displacement_max']))
+            continue
+        if r['load_final'] < 0.97:
+            why = ('below 1%s: it went on flowing below yield, which no '
+                   'departure from lubrication theory explains (that '
+                   'shrinks as the heap flattens)' % (
+                       '' if r['stopped'] else
+                       ', still moving at the end'))
+        elif r['load_final'] > q['load_final']:
+            why = ('steeper still, so the excess does not follow the '
+                   'aspect ratio, as a departure from lubrication theory '
+                   'would')
+        else:
+            why = ('closer to 1, as a departure from lubrication theory, '
+                   'which shrinks as the heap flattens, would be')
+        out.append(' The flatter heap at the same load and dx (tau_y = %g '
+                   'Pa, h(0) / x0 = %.3f against %.3f, h(0) / dx = %.1f '
+                   'against %.1f; reference %s) ends at load %.2f against '
+                   '%.2f: %s.' % (r['tau_y'], r['aspect'], q['aspect'],
+                                  r['h_over_dx'], q['h_over_dx'], ref,
+                                  r['load_final'], q['load_final'], why))
     out.append('\n')
     out.append('![heap](figures/heap.png)\n')
     out.append(prov(d, 'python benchmarks/heap.py') + '\n')
@@ -604,10 +622,12 @@ def wall_reference(out):
                'boundary rows\' reference density kept from the start '
                '(`--wall-reference initial`, the default) and raised as the '
                'flow covers the wall (`covered`; docs/theory.md, "Boundary '
-               'rows: the reference density", S7b). "cut at the start": the '
-               'boundary particles whose recorded reference was below n0, '
-               'with the smallest reference over n0.\n')
-    out.append('| scene | dx [mm] | wall reference | cut at the start | '
+               'rows: the reference density", S7b). "Below n0": the '
+               'boundary particles whose reference is below n0 at the first '
+               'dump after the start, with the smallest reference over n0: '
+               'with the reference kept, the particles cut at the start; '
+               'raised, those the fluid has not covered more by then.\n')
+    out.append('| scene | dx [mm] | wall reference | below n0 | '
                'smallest reference / n0 | measure | value | run ends [s] | '
                'steps | time loop [s] |')
     out.append('|---|---|---|---|---|---|---|---|---|---|')

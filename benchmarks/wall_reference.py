@@ -19,8 +19,9 @@ Each scene with `--wall-reference initial` (the default) and `covered`
   where nothing covers a wall that was cut at the start and the two must
   agree;
 
-with, for each, the boundary particles whose recorded reference was below
-n0 at the start (the particles the choice concerns). Writes
+with, for each, the boundary particles whose reference is below n0 at the
+first dump after the start (with the reference kept: those cut at the
+start, the particles the choice concerns). Writes
 benchmarks/results/wall_reference.json.
 """
 import argparse
