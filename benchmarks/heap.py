@@ -13,7 +13,9 @@ length x0 = 0.4 m whose floor carries s tau_y all along it, s = --load):
   load the body stands at, as measured on the lattice, at the start and
   at the end;
 - above yield, s = 2 and s = 6 (s = 6 also with the blended and the cut
-  free-surface tests at 12.5 and 8.33 mm), to rest (at most 60 s):
+  free-surface tests at 12.5 and 8.33 mm), for 30 s without the stop
+  rule (it reads the front alone, and the thin tip of a slumping heap
+  stalls while its body still moves: the rule ended such runs early):
   lubrication theory slumps
   it to the critical profile (load 1) of the same area, whose front is
   x_N = s^(1/3) x0 (no inertia: Re << 1). The rest position against x_N
@@ -41,7 +43,7 @@ from common import run_many, save_figure, write_result
 X0 = 0.4
 RESOLUTIONS = (0.0125, 0.025 / 3, 0.00625, 0.005)
 BELOW, ABOVE, STRONG = 0.8, 2.0, 6.0
-BELOW_TF, ABOVE_TF = 20.0, 60.0
+BELOW_TF, ABOVE_TF = 20.0, 30.0
 REFERENCES = ('initial', 'covered')
 FLAT_TAU_Y = 50.0
 SURFACES = (('ramp 0.03', ['--surface-ramp', '0.03']),
@@ -61,7 +63,8 @@ def cases():
             out.append((dict(kind='above', load=ABOVE, dx=dx,
                              wall_reference=ref),
                         base + ['--load', repr(ABOVE), '--tf',
-                                repr(ABOVE_TF), '--wall-reference', ref]))
+                                repr(ABOVE_TF), '--no-until-stop',
+                                '--wall-reference', ref]))
     # a heap loaded far above yield: it slumps fast and far, and its
     # material is sheared as the L-flow's is before it comes to rest
     for dx in RESOLUTIONS[:3]:
@@ -71,7 +74,7 @@ def cases():
                         ['--heap-length', repr(X0), '--dx', repr(dx),
                          '--no-vtk', '--pfreq', '250', '--load',
                          repr(STRONG), '--tf', repr(ABOVE_TF),
-                         '--wall-reference', ref]))
+                         '--no-until-stop', '--wall-reference', ref]))
     # the same with the two free-surface tests that do not change flags
     # from step to step as the density test does (docs/theory.md,
     # "Free-surface test")
@@ -82,7 +85,8 @@ def cases():
                         ['--heap-length', repr(X0), '--dx', repr(dx),
                          '--no-vtk', '--pfreq', '250', '--load',
                          repr(STRONG), '--tf', repr(ABOVE_TF),
-                         '--wall-reference', 'covered'] + extra))
+                         '--no-until-stop', '--wall-reference',
+                         'covered'] + extra))
     # a flatter heap at the same load (a weaker material: h(0) / x0 falls
     # as sqrt(tau_y)), at the default dx: does the steep final heap follow
     # the aspect ratio, as a departure from lubrication theory would?
@@ -92,7 +96,8 @@ def cases():
                          wall_reference=ref, tau_y=FLAT_TAU_Y),
                     ['--heap-length', repr(X0), '--dx', repr(dx), '--no-vtk',
                      '--pfreq', '250', '--load', repr(ABOVE), '--tf',
-                     repr(ABOVE_TF), '--wall-reference', ref, '--tau-y',
+                     repr(ABOVE_TF), '--no-until-stop', '--wall-reference',
+                     ref, '--tau-y',
                      repr(FLAT_TAU_Y)]))
     return out
 
@@ -201,7 +206,7 @@ def figure(rows):
     ax[1].axhline(1.0, color='r', ls=':', label='exact (critical heap)')
     ax[1].set_xlabel('dx [mm]')
     ax[1].set_ylabel('final load (body)')
-    ax[1].set_title('above yield: slumped to rest', fontsize=9)
+    ax[1].set_title('above yield: after %g s' % ABOVE_TF, fontsize=9)
     ax[1].legend(fontsize=7)
     ax[2].axhline(1.0, color='r', ls=':', label='x_N (lubrication)')
     ax[2].set_xlabel('dx [mm]')

@@ -435,7 +435,9 @@ def heap(out):
                'whose floor carries s tau_y all along it in lubrication '
                'theory (s = `--load`), at rest at t = 0. Below yield (s = '
                '%g, %g s without the stop rule) the exact state is rest. '
-               'Above it (s = %g and %g, to rest) the heap slumps to the '
+               'Above it (s = %g and %g, %g s without the stop rule, which '
+               'reads the front alone: the thin tip of a slumping heap '
+               'stalls while its body still moves) the heap slumps to the '
                'critical profile of the same area: front x_N = '
                's^(1/3) x0, load 1. The load is fitted to the body\'s '
                'surface (`observables.heap_load`: the top of each column of '
@@ -445,10 +447,10 @@ def heap(out):
                'is the median over the dumps of the run\'s second half of '
                'the fastest particle\'s.\n'
                % (d['x0'], d['below'], d['below_tf'], d['above'],
-                  d['strong']))
+                  d['strong'], d['above_tf']))
     out.append('| load | tau_y [Pa] | h(0) / x0 | free surface | wall reference | dx [mm] | h(0) / dx | load at the '
                'start | load at the end | front at the end / reference - 1 '
-               '| at rest / reference - 1 | largest / median displacement '
+               '| median speed at the end [mm/s] | largest / median displacement '
                '[mm] | largest speed, second half [mm/s] | gamma_c h(0) '
                '[mm/s] | run ends [s] | steps | time loop [s] |')
     out.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
@@ -461,8 +463,7 @@ def heap(out):
                        r['wall_reference'], 1000 * r['dx'],
                        r['h_over_dx'], r['load_initial'],
                        r['load_final'], pct(r['runout_error'], 1),
-                       'not at rest' if r['rest_error'] is None
-                       else pct(r['rest_error'], 1),
+                       '%.3g' % (1000 * r['history'][-1][3]),
                        1000 * r['displacement_max'],
                        1000 * r['displacement_median'],
                        1000 * r['u_max_late_median'],
@@ -498,12 +499,14 @@ def heap(out):
                 continue
             falls = all(abs(b['load_final'] - 1) < abs(a['load_final'] - 1)
                         for a, b in zip(grp, grp[1:]))
-            out.append(' Above yield, with the reference %s, the body comes '
-                       'to rest at load %s at dx = %s mm, where lubrication '
-                       'theory has 1: %s, and the front ends %s from x_N.'
+            out.append(' Above yield, with the reference %s, the body is '
+                       'at load %s at dx = %s mm after %g s, where '
+                       'lubrication theory has 1 at rest: %s, and the front '
+                       'is %s from x_N.'
                        % ({'covered': 'raised', 'initial': 'kept'}[ref],
                           ', '.join('%.2f' % r['load_final'] for r in grp),
                           ', '.join('%.3g' % (1000 * r['dx']) for r in grp),
+                          d['above_tf'],
                           'steeper than the yield stress holds, by less at '
                           'every finer dx' if falls and
                           grp[-1]['load_final'] > 1 else
@@ -535,16 +538,16 @@ def heap(out):
     for r in strong:
         h = [q for q in r['history'] if q[1] is not None]
         first = next((q for q in h if q[1] <= 1.0), None)
-        words.append('reference %s, dx = %.3g mm: load %.2f at the end%s' % (
+        words.append('reference %s, dx = %.3g mm: load %.2f at %g s%s' % (
             {'covered': 'raised', 'initial': 'kept'}[r['wall_reference']],
-            1000 * r['dx'], r['load_final'],
+            1000 * r['dx'], r['load_final'], d['above_tf'],
             '' if first is None else ', passing 1 at t = %.3g s with the '
             'median particle speed then %.2g mm/s, the front %s from x_N at '
             'the end' % (first[0], 1000 * first[3],
                          pct(r['runout_error'], 1))))
     if words:
         out.append(' Loaded to %g, the heap slumps fast and far before it '
-                   'slows: %s.' % (d.get('strong', 6), '; '.join(words)))
+                   'slows: %s.' % (d['strong'], '; '.join(words)))
         def late_pass(r):
             h = [q for q in r['history'] if q[1] is not None]
             first = next((q for q in h if q[1] <= 1.0), None)
@@ -560,7 +563,7 @@ def heap(out):
     if others:
         out.append(' With the free-surface tests that do not change flags '
                    'from step to step, the same heap ends at load %s: '
-                   'steeper than critical, whatever the dx, where the '
+                   'steeper than critical at every dx charted, where the '
                    'density test\'s heap goes below 1 at the finer dx.' % (
                        '; '.join('%s %.2f at %.3g mm (front %s)' % (
                            r['surface'], r['load_final'], 1000 * r['dx'],
