@@ -592,12 +592,21 @@ def heap(out):
                                       ref, r['t_final'],
                                       1000 * r['displacement_max']))
             continue
-        if r['load_final'] < 0.97:
+        moving = r['history'][-1][3] > 1e-4 and \
+            r['history'][-1][3] > q['history'][-1][3]
+        if moving and r['load_final'] >= 0.97:
+            why = ('but it is still moving at the end, faster than the '
+                   'other (median speed %.2g against %.2g mm/s), so the two '
+                   'are not at the same stage: not compared' % (
+                       1000 * r['history'][-1][3],
+                       1000 * q['history'][-1][3]))
+        elif r['load_final'] < 0.97:
             why = ('below 1%s: it went on flowing below yield, which no '
                    'departure from lubrication theory explains (that '
                    'shrinks as the heap flattens)' % (
-                       '' if r['stopped'] else
-                       ', still moving at the end'))
+                       ', still moving at the end (median speed %.2g mm/s)'
+                       % (1000 * r['history'][-1][3])
+                       if r['history'][-1][3] > 1e-4 else ''))
         elif r['load_final'] > q['load_final']:
             why = ('steeper still, so the excess does not follow the '
                    'aspect ratio, as a departure from lubrication theory '
