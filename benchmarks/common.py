@@ -203,6 +203,14 @@ def failure(p):
     return (p.stderr.strip().splitlines() or [''])[-1]
 
 
+def dumps(out, scene_name):
+    """The output files of the run of ``scene_name`` in ``out``, in step
+    order."""
+    import glob
+    return sorted(glob.glob(os.path.join(out, scene_name + '_*.npz')),
+                  key=lambda f: int(f.rsplit('_', 1)[1][:-4]))
+
+
 def read_result(name):
     """benchmarks/results/NAME.json, or None."""
     path = os.path.join(RESULTS, name + '.json')

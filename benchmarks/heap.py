@@ -29,16 +29,15 @@ carried below load 1 by its fast slump from one that creeps there
 late), with the order fitted through the
 three finest; and above yield a flatter heap at the same load (tau_y = 50
 Pa: h(0) / x0 smaller by sqrt(3)) at 8.33 mm, to tell a departure from
-lubrication theory, which grows with h(0) / x0, from one that does not. Writes benchmarks/results/heap.json and
-docs/figures/heap.png.
+lubrication theory, which grows with h(0) / x0, from one that does not.
+Writes benchmarks/results/heap.json and docs/figures/heap.png.
 """
 import argparse
-import glob
 import os
 import tempfile
 
 import numpy as np
-from common import run_many, save_figure, write_result
+from common import dumps, run_many, save_figure, write_result
 
 X0 = 0.4
 RESOLUTIONS = (0.0125, 0.025 / 3, 0.00625, 0.005)
@@ -108,10 +107,8 @@ def history(out, B, dx):
     dump)."""
     from pysph.solver.utils import load
     from isph_bingham.observables import heap_load
-    files = sorted(glob.glob(os.path.join(out, 'bingham_heap_*.npz')),
-                   key=lambda f: int(f.rsplit('_', 1)[1][:-4]))
     t, u, rows = [], [], []
-    for f in files:
+    for f in dumps(out, 'bingham_heap'):
         d = load(f)
         a = d['arrays']['fluid']
         t.append(float(d['solver_data']['t']))

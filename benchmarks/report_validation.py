@@ -492,9 +492,11 @@ def heap(out):
                        max(abs(r['load_final'] - r['load_initial'])
                            for r in below)))
     if above:
+        by = {ref: sorted((r for r in above if r['wall_reference'] == ref),
+                          key=lambda r: -r['dx']) for ref in
+              ('initial', 'covered')}
         for ref in ('covered', 'initial'):
-            grp = sorted((r for r in above if r['wall_reference'] == ref),
-                         key=lambda r: -r['dx'])
+            grp = by[ref]
             if len(grp) < 2:
                 continue
             falls = all(abs(b['load_final'] - 1) < abs(a['load_final'] - 1)
@@ -513,9 +515,6 @@ def heap(out):
                           'not monotone in dx',
                           ', '.join(pct(r['runout_error'], 1)
                                     for r in grp)))
-        by = {ref: sorted((r for r in above if r['wall_reference'] == ref),
-                          key=lambda r: -r['dx']) for ref in
-              ('initial', 'covered')}
         if all(by.values()):
             out.append(' The largest speed over the second half of the run '
                        'is %.3g-%.3g mm/s with the reference kept and '

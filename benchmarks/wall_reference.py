@@ -25,10 +25,11 @@ start, the particles the choice concerns). Writes
 benchmarks/results/wall_reference.json.
 """
 import argparse
+import os
 import tempfile
 
 import numpy as np
-from common import run_many, write_result
+from common import dumps, run_many, scene, write_result
 
 REFERENCES = ('initial', 'covered')
 COLLAPSE_DX = (0.01, 0.005, 0.0025)
@@ -47,15 +48,12 @@ def cases():
             for m, args in out for ref in REFERENCES]
 
 
-def cut_at_start(out, scene):
+def cut_at_start(out, name):
     """(count, smallest / n0) of the boundary particles that recorded a
     reference below n0 at the first evaluation (read from the first dump
     after it; n0 is the largest reference, that of a covered wall)."""
-    import glob
-    import os
     from pysph.solver.utils import load
-    files = sorted(glob.glob(os.path.join(out, scene + '_*.npz')),
-                   key=lambda f: int(f.rsplit('_', 1)[1][:-4]))
+    files = dumps(out, name)
     if len(files) < 2:
         return None, None
     b = load(files[1])['arrays']['boundary']
@@ -69,26 +67,18 @@ def load_history(out):
     (observables.heap_load, as the scene's load_final): whether a heap
     that ends below load 1 got there in the fast early flow (inertia) or
     crept there late."""
-    import glob
-    import os
     from pysph.solver.utils import load
-    from common import scene
-    from isph_bingham.observables import heap_load
     app = scene('l_flow')
-    s = app.scheme
-    B = s.tau_y / (s.rho0 * app.g)
-    files = sorted(glob.glob(os.path.join(out, 'l_flow_*.npz')),
-                   key=lambda f: int(f.rsplit('_', 1)[1][:-4]))
     hist = []
-    for f in files[1:]:
+    for f in dumps(out, 'l_flow')[1:]:
         d = load(f)
         a = d['arrays']['fluid']
         dx = float(np.sqrt(a.m[0] / a.rho[0]))
-        inside = (a.x > app.wh) & (a.y < app.hc)
-        if inside.sum() > 2:
-            hist.append((float(d['solver_data']['t']),
-                         heap_load(a.x[inside], a.y[inside], dx, B)))
+        v = app.channel_load(a.x, a.y, dx)
+        if v is not None:
+            hist.append((float(d['solver_data']['t']), v))
     return hist
+
 
 
 def summarise(meta, args, r, p, out):
@@ -129,11 +119,10 @@ def main():
     tmp = tempfile.mkdtemp(prefix='isph_wallref_')
     rows = []
     # one scene at a time: run_many runs one scene's argument lists
-    import os
-    for scene in dict.fromkeys(m['scene'] for m, _ in todo):
-        mine = [(m, args) for m, args in todo if m['scene'] == scene]
-        sub = os.path.join(tmp, scene)
-        runs = run_many(scene, [args for _, args in mine], sub, a.jobs,
+    for name in dict.fromkeys(m['scene'] for m, _ in todo):
+        mine = [(m, args) for m, args in todo if m['scene'] == name]
+        sub = os.path.join(tmp, name)
+        runs = run_many(name, [args for _, args in mine], sub, a.jobs,
                         check=False)
         rows += [summarise(m, args, r, p, os.path.join(sub, 'c%d' % k))
                  for k, ((m, args), (r, p)) in enumerate(zip(mine, runs))]

@@ -61,11 +61,11 @@ class BinghamHeap(BinghamCollapse):
         require_min('--tank-width', o.tank_width, 0.0, 'm')
         self.load, self.x0, self.W = o.load, o.heap_length, o.tank_width
         self.symmetric = True
-        if max(self.load, 1.0) ** (1 / 3) * self.x0 >= self.W:
+        front = max(self.load, 1.0) ** (1 / 3) * self.x0
+        if front >= self.W:
             raise InputError(
                 '--tank-width %g m must exceed the heap\'s arrested front '
-                'max(1, load)^(1/3) x0 = %g m' % (
-                    self.W, max(self.load, 1.0) ** (1 / 3) * self.x0))
+                'max(1, load)^(1/3) x0 = %g m' % (self.W, front))
 
     @property
     def B(self):

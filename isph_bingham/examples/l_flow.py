@@ -241,15 +241,8 @@ class LFlow(ISPHApp):
         xN = (lubrication_runout(A, s.tau_y, s.rho0, self.g)
               if s.tau_y > 0 else None)
         trt, trx, try_, trid = self._tracer_arrays()
-        # the load the channel's heap stands at on its floor (lubrication:
-        # rho0 g h |h'| / tau_y, fitted to its surface; 1 for a heap that
-        # slowly spread to rest), the material beyond the gate and under
-        # the roof
-        inside = (last.x > self.wh) & (last.y < self.hc)
-        load = (heap_load(last.x[inside], last.y[inside], self.dx,
-                          s.tau_y / (s.rho0 * self.g))
-                if s.tau_y > 0 and inside.sum() > 2 else None)
-        res = dict(scene='l_flow', n_fluid=len(last.x), load_final=load,
+        res = dict(scene='l_flow', n_fluid=len(last.x),
+                   load_final=self.channel_load(last.x, last.y, self.dx),
                    t_final=float(t[-1]), steps=len(t),
                    l_flow_final=float(final), l_flow_final_band=band,
                    l_flow_last=float(lf[-1]), l_flow_speed=speed,
@@ -282,6 +275,19 @@ class LFlow(ISPHApp):
                             trx, try_, trid, layer=tr_layer)
         self._plots(data, times, t, lf, trx, try_, trid, last, res)
         self._displacement_plot(x0, disp, still, last)
+
+    def channel_load(self, x, y, dx):
+        """The load the channel's heap stands at on its floor, rho0 g h |h'|
+        / tau_y fitted to its surface (observables.heap_load; 1 for a heap
+        that slowly spread to rest), of the material at ``x, y`` beyond
+        the gate and under the roof; None without a yield stress or a
+        heap."""
+        s = self.scheme
+        inside = (x > self.wh) & (y < self.hc)
+        if s.tau_y <= 0 or inside.sum() <= 2:
+            return None
+        return heap_load(x[inside], y[inside], dx,
+                         s.tau_y / (s.rho0 * self.g))
 
     def rest_value(self, arrest, lf):
         """(final, band) from the gate [m]: where the front comes to rest
