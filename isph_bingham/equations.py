@@ -233,6 +233,57 @@ class WetStrainRateStress(StrainRateLaw):
                             Vj * uji[a] * dwij[b]
 
 
+class WallViscosity(Equation):
+    r"""**Viscosity of a wet solid particle: that of the fluid beside it**
+
+    .. math::
+        \eta_w = \sum_f \eta_f W_{wf} \Big/ \sum_f W_{wf},
+        \qquad \tau_w = \eta_w (L_w + L_w^T)
+
+    A solid particle's own strain rate is that of the ghost velocity
+    field, which is no flow's: the mirror gives the layers of a wall
+    nearly the same velocity, so the deeper ones read almost no strain
+    rate and, under a yield stress, the plug viscosity. The pair
+    viscosity of a fluid particle and a solid one (the harmonic mean of
+    the viscous rows, the stress sum of :class:`StressDivergence`) then
+    approaches twice the fluid's near yield, and the wall holds material
+    whose floor stress exceeds tau_y (a heap stops at about 1.5 times its
+    critical slope; docs/theory.md, "Wall viscosity"). The wall's
+    viscosity is instead the Shepard average of the fluid's next to it,
+    the fluid's viscosity continued through the wall surface as the
+    velocity is. Runs after :class:`StrainRateStress` (the fluid's
+    ``eta_eff`` of this pass) and reuses ``wsum`` of
+    :class:`GhostVelocity` (the same kernel sum over the same fluid). A
+    dry solid particle (``wsum`` zero) leaves at once, as in
+    :class:`WetStrainRateStress`.
+    """
+
+    def _get_helpers_(self):
+        return [separation]
+
+    def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_eta_eff, d_wsum,
+                 d_gradv, d_tau, s_x, s_y, s_z, s_h, s_eta_eff,
+                 SPH_KERNEL, NBRS, N_NBRS):
+        a, b, k, s_idx = declare('int', 4)
+        xij = declare('matrix(3)')
+        if d_wsum[d_idx] > 1e-12:
+            eta = 0.0
+            for k in range(N_NBRS):
+                s_idx = NBRS[k]
+                rij = sqrt(separation(d_x[d_idx], d_y[d_idx], d_z[d_idx],
+                                      s_x[s_idx], s_y[s_idx], s_z[s_idx],
+                                      xij))
+                hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
+                eta += s_eta_eff[s_idx] * SPH_KERNEL.kernel(xij, rij, hij)
+            eta = eta / d_wsum[d_idx]
+            d_eta_eff[d_idx] = eta
+            for a in range(3):
+                for b in range(3):
+                    d_tau[9 * d_idx + 3 * a + b] = eta * (
+                        d_gradv[9 * d_idx + 3 * a + b] +
+                        d_gradv[9 * d_idx + 3 * b + a])
+
+
 class BodyForce(Equation):
     """**Gravity only**: ``au = gx`` etc., for runs without a viscous term."""
 

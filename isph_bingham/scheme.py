@@ -109,6 +109,14 @@ PARAMETERS = {
                       'velocity, negated) or extrapolate (linear through the '
                       'wall surface, Morris et al. 1997)',
                       ('mirror', 'extrapolate')),
+    'wall_viscosity': (str, 'ghost', '-',
+                       'viscosity of a solid particle in the fluid\'s '
+                       'viscous terms: ghost (the law at the strain rate of '
+                       'the ghost velocities) or fluid (the Shepard average '
+                       'of the fluid\'s next to it, so that near yield the '
+                       'wall does not hold more than the yield stress; '
+                       'docs/theory.md, "Wall viscosity")',
+                       ('ghost', 'fluid')),
     'wall_reference': (str, 'initial', '-',
                        'reference number density of a boundary particle in '
                        'the PPE source: initial (its own at the start if '
@@ -475,6 +483,12 @@ class ISPHBinghamScheme(Scheme):
                             eta_p=self.eta_p, beta=self.beta, law=law,
                             m_reg=self.m_reg, dim=self.dim)
                         for d in everything]))
+                if self.solids and self.wall_viscosity == 'fluid':
+                    viscous.append(Group(
+                        name='wall_viscosity', real=not self.copies,
+                        equations=[eq.WallViscosity(dest=s,
+                                                    sources=self.fluids)
+                                   for s in self.solids]))
             if self.viscous_step == 'explicit':
                 viscous.append(Group(name='stress_divergence', equations=[
                     eq.StressDivergence(dest=f, sources=everything,
