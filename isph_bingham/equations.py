@@ -233,57 +233,6 @@ class WetStrainRateStress(StrainRateLaw):
                             Vj * uji[a] * dwij[b]
 
 
-class WallViscosity(Equation):
-    r"""**Viscosity of a wet solid particle: that of the fluid beside it**
-
-    .. math::
-        \eta_w = \sum_f \eta_f W_{wf} \Big/ \sum_f W_{wf},
-        \qquad \tau_w = \eta_w (L_w + L_w^T)
-
-    A solid particle's own strain rate is that of the ghost velocity
-    field, which is no flow's: the mirror gives the layers of a wall
-    nearly the same velocity, so the deeper ones read almost no strain
-    rate and, under a yield stress, the plug viscosity. The pair
-    viscosity of a fluid particle and a solid one (the harmonic mean of
-    the viscous rows, the stress sum of :class:`StressDivergence`) then
-    approaches twice the fluid's near yield, and the wall holds material
-    whose floor stress exceeds tau_y (a heap stops at about 1.5 times its
-    critical slope; docs/theory.md, "Wall viscosity"). The wall's
-    viscosity is instead the Shepard average of the fluid's next to it,
-    the fluid's viscosity continued through the wall surface as the
-    velocity is. Runs after :class:`StrainRateStress` (the fluid's
-    ``eta_eff`` of this pass) and reuses ``wsum`` of
-    :class:`GhostVelocity` (the same kernel sum over the same fluid). A
-    dry solid particle (``wsum`` zero) leaves at once, as in
-    :class:`WetStrainRateStress`.
-    """
-
-    def _get_helpers_(self):
-        return [separation]
-
-    def loop_all(self, d_idx, d_x, d_y, d_z, d_h, d_eta_eff, d_wsum,
-                 d_gradv, d_tau, s_x, s_y, s_z, s_h, s_eta_eff,
-                 SPH_KERNEL, NBRS, N_NBRS):
-        a, b, k, s_idx = declare('int', 4)
-        xij = declare('matrix(3)')
-        if d_wsum[d_idx] > 1e-12:
-            eta = 0.0
-            for k in range(N_NBRS):
-                s_idx = NBRS[k]
-                rij = sqrt(separation(d_x[d_idx], d_y[d_idx], d_z[d_idx],
-                                      s_x[s_idx], s_y[s_idx], s_z[s_idx],
-                                      xij))
-                hij = 0.5 * (d_h[d_idx] + s_h[s_idx])
-                eta += s_eta_eff[s_idx] * SPH_KERNEL.kernel(xij, rij, hij)
-            eta = eta / d_wsum[d_idx]
-            d_eta_eff[d_idx] = eta
-            for a in range(3):
-                for b in range(3):
-                    d_tau[9 * d_idx + 3 * a + b] = eta * (
-                        d_gradv[9 * d_idx + 3 * a + b] +
-                        d_gradv[9 * d_idx + 3 * b + a])
-
-
 class BodyForce(Equation):
     """**Gravity only**: ``au = gx`` etc., for runs without a viscous term."""
 
@@ -312,11 +261,17 @@ class StressDivergence(BodyForce):
 
     Sets ``au, av, aw`` to this plus the body force ``(gx, gy, gz)``
     (``initialize`` from :class:`BodyForce`). Only the leading ``dim``
-    components are summed (the others are zero in 2D).
+    components are summed (the others are zero in 2D). With ``wall = 1``
+    (solid sources, the scheme's ``wall_viscosity = 'fluid'``) a source
+    carries the destination's own stress, :math:`\tau_j = \tau_i`: the
+    fluid's stress continued through the wall (docs/theory.md, "Wall
+    viscosity").
     """
 
-    def __init__(self, dest, sources=None, gx=0.0, gy=0.0, gz=0.0, dim=3):
+    def __init__(self, dest, sources=None, gx=0.0, gy=0.0, gz=0.0, dim=3,
+                 wall=0):
         self.dim = dim
+        self.wall = wall
         super().__init__(dest, sources, gx, gy, gz)
 
     def loop(self, d_idx, s_idx, d_rho, s_rho, s_m, d_tau, s_tau, d_au, d_av,
@@ -329,8 +284,12 @@ class StressDivergence(BodyForce):
             acc[a] = 0.0
         for a in range(self.dim):
             for b in range(self.dim):
-                acc[a] += (d_tau[9 * d_idx + 3 * a + b] * ri +
-                           s_tau[9 * s_idx + 3 * a + b] * rj) * DWIJ[b]
+                if self.wall == 1:
+                    acc[a] += d_tau[9 * d_idx + 3 * a + b] * (ri + rj) * \
+                        DWIJ[b]
+                else:
+                    acc[a] += (d_tau[9 * d_idx + 3 * a + b] * ri +
+                               s_tau[9 * s_idx + 3 * a + b] * rj) * DWIJ[b]
         d_au[d_idx] += s_m[s_idx] * acc[0]
         d_av[d_idx] += s_m[s_idx] * acc[1]
         d_aw[d_idx] += s_m[s_idx] * acc[2]
@@ -449,12 +408,16 @@ class StridedRows(Equation):
 
     with ``w = 2`` for the PPE (eq. (13)) and
     ``w = 4 eta_i eta_j / ((eta_i + eta_j) rho_i)`` for the viscous rows
-    (``viscous = 1``).
+    (``viscous = 1``); with ``wall = 1`` (solid sources, the scheme's
+    ``wall_viscosity = 'fluid'``) eta_j is the destination's own eta_i,
+    so that the pair's viscosity is the fluid particle's (docs/theory.md,
+    "Wall viscosity").
     """
 
-    def __init__(self, dest, sources, stride=64, viscous=0):
+    def __init__(self, dest, sources, stride=64, viscous=0, wall=0):
         self.stride = stride
         self.viscous = viscous
+        self.wall = wall
         super().__init__(dest, sources)
 
     def _get_helpers_(self):
@@ -470,9 +433,10 @@ class StridedRows(Equation):
         k = declare('int')
         if R2IJ > 1e-24:
             xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
-            c = row_coefficient(self.viscous, d_eta_eff[d_idx],
-                                s_eta_eff[s_idx], d_rho[d_idx], s_m[s_idx],
-                                s_rho[s_idx], xdw, R2IJ, HIJ)
+            ej = d_eta_eff[d_idx] if self.wall == 1 else s_eta_eff[s_idx]
+            c = row_coefficient(self.viscous, d_eta_eff[d_idx], ej,
+                                d_rho[d_idx], s_m[s_idx], s_rho[s_idx], xdw,
+                                R2IJ, HIJ)
             # c = 0 beyond the kernel support (neighbours.py lists pairs
             # out to a skin): no entry, as if the pair were not listed
             if c != 0.0:
@@ -502,8 +466,8 @@ class ViscousRows(StridedRows):
     are global numbers over fluid, boundary and wall arrays.
     """
 
-    def __init__(self, dest, sources, stride=64):
-        super().__init__(dest, sources, stride, viscous=1)
+    def __init__(self, dest, sources, stride=64, wall=0):
+        super().__init__(dest, sources, stride, viscous=1, wall=wall)
 
 
 class StressRows(ViscousRows):
@@ -533,7 +497,7 @@ class StressRows(ViscousRows):
         if R2IJ > 1e-24:
             xdw = XIJ[0] * DWIJ[0] + XIJ[1] * DWIJ[1] + XIJ[2] * DWIJ[2]
             ei = d_eta_eff[d_idx]
-            ej = s_eta_eff[s_idx]
+            ej = ei if self.wall == 1 else s_eta_eff[s_idx]
             c = row_coefficient(1, ei, ej, d_rho[d_idx], s_m[s_idx],
                                 s_rho[s_idx], xdw, R2IJ, HIJ)
             if c != 0.0:

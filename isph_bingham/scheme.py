@@ -110,12 +110,13 @@ PARAMETERS = {
                       'wall surface, Morris et al. 1997)',
                       ('mirror', 'extrapolate')),
     'wall_viscosity': (str, 'ghost', '-',
-                       'viscosity of a solid particle in the fluid\'s '
-                       'viscous terms: ghost (the law at the strain rate of '
-                       'the ghost velocities) or fluid (the Shepard average '
-                       'of the fluid\'s next to it, so that near yield the '
-                       'wall does not hold more than the yield stress; '
-                       'docs/theory.md, "Wall viscosity")',
+                       'viscosity of a fluid particle\'s pair with a solid '
+                       'one in its viscous terms: ghost (the harmonic mean '
+                       'with the law at the strain rate of the ghost '
+                       'velocities) or fluid (the fluid particle\'s own, '
+                       'so that near yield the floor holds no more than '
+                       'the law gives the fluid beside it; docs/theory.md, '
+                       '"Wall viscosity")',
                        ('ghost', 'fluid')),
     'wall_reference': (str, 'initial', '-',
                        'reference number density of a boundary particle in '
@@ -451,6 +452,15 @@ class ISPHBinghamScheme(Scheme):
         too what their neighbours read off them."""
         return self.periodic or self.parallel
 
+    def viscous_sources(self):
+        """[(sources, wall)] of the fluid's viscous terms: one source list
+        (wall = 0), or with ``wall_viscosity = 'fluid'`` the fluids and,
+        apart, the solids with wall = 1 (the pair takes the fluid
+        particle's own viscosity; docs/theory.md, "Wall viscosity")."""
+        if self.wall_viscosity == 'fluid' and self.solids:
+            return [(self.fluids, 0), (self.solids, 1)]
+        return [(self.fluids + self.solids, 0)]
+
     # Equations -------------------------------------------------------------
     def get_equations(self):
         everything = self.fluids + self.solids
@@ -483,17 +493,12 @@ class ISPHBinghamScheme(Scheme):
                             eta_p=self.eta_p, beta=self.beta, law=law,
                             m_reg=self.m_reg, dim=self.dim)
                         for d in everything]))
-                if self.solids and self.wall_viscosity == 'fluid':
-                    viscous.append(Group(
-                        name='wall_viscosity', real=not self.copies,
-                        equations=[eq.WallViscosity(dest=s,
-                                                    sources=self.fluids)
-                                   for s in self.solids]))
             if self.viscous_step == 'explicit':
                 viscous.append(Group(name='stress_divergence', equations=[
-                    eq.StressDivergence(dest=f, sources=everything,
-                                        dim=self.dim, **g)
-                    for f in self.fluids]))
+                    eq.StressDivergence(dest=f, sources=srcs, dim=self.dim,
+                                        wall=wall, **g)
+                    for f in self.fluids
+                    for srcs, wall in self.viscous_sources()]))
             else:
                 body = [eq.BodyForce(dest=f, sources=None, **g)
                         for f in self.fluids]
@@ -505,8 +510,9 @@ class ISPHBinghamScheme(Scheme):
         if self.viscous_step == 'implicit':
             rows = eq.StressRows if self.coupled else eq.ViscousRows
             viscous.append(Group(name='viscous_rows', equations=[
-                rows(dest=f, sources=everything, stride=self.stride())
-                for f in self.fluids]))
+                rows(dest=f, sources=srcs, stride=self.stride(), wall=wall)
+                for f in self.fluids
+                for srcs, wall in self.viscous_sources()]))
 
         ppe_members = self.fluids + self.boundaries
         rows = []

@@ -48,20 +48,21 @@ def test_incline_flows_as_a_plug_above_yield_and_stops_below_it(tmp_path):
 
 def test_the_floor_holds_no_more_than_the_yield_stress(tmp_path):
     # a layer on an incline whose plug is 0.7 of its depth: the floor
-    # stress is 1.43 tau_y, and the yielded layer under the plug is 1.8 dx
-    # thick at 6 particles across h. With the wall's viscosity taken from
-    # the fluid next to it, measured at 1 s: plug speed -12 %. With the
-    # wall's own (--wall-viscosity ghost, the default), whose mirrored
-    # velocities read almost no strain rate and so the plug viscosity, the
-    # floor holds the layer: -94 %.
+    # stress is 1.43 tau_y, and the yielded layer under the plug is 3.6 dx
+    # thick at the scene's 12 particles across h. With the pair of a fluid
+    # and a solid particle at the fluid's own viscosity, measured at 1 s:
+    # plug speed +1.3 %. With the harmonic mean against the wall's own
+    # (--wall-viscosity ghost, the default), whose mirrored velocities read
+    # almost no strain rate and so the plug viscosity, the floor holds the
+    # layer back: -24 %.
     h = 0.05
     angle = np.degrees(np.arcsin(150.0 / (2300.0 * 9.81 * 0.7 * h)))
-    run_example('bingham_incline', tmp_path, '--dx', h / 6, '--angle', angle,
-                '--tf', 1.0, '--pfreq', 100, '--wall-viscosity', 'fluid')
+    run_example('bingham_incline', tmp_path, '--angle', angle, '--tf', 1.0,
+                '--pfreq', 100, '--wall-viscosity', 'fluid')
     r = results(tmp_path)
     assert abs(r['plug_depth'] / r['h'] - 0.7) < 1e-3, r['plug_depth']
     assert r['parameters']['wall_viscosity'] == 'fluid'
-    assert abs(r['u_max'] / r['u_surface_exact'] - 1) < 0.2, r['u_max']
+    assert abs(r['u_max'] / r['u_surface_exact'] - 1) < 0.1, r['u_max']
 
 
 def test_a_heap_below_yield_stays_where_it_is(tmp_path):
