@@ -9,9 +9,10 @@ Each case with `--wall-viscosity ghost` (the default) and `fluid`
 
 - `bingham_incline`, above yield from rest for 2 s, the plug delta / h =
   0.85, 0.7 and 0.5 of the depth (floor stress 1.18, 1.43 and 2 tau_y) at
-  h / dx = 6, 12, 24 and 48: the largest speed against the exact plug
+  h / dx = 6, 12 and 24: the largest speed against the exact plug
   speed, and the profile's RMS error over it, with the order fitted
-  through the finest three;
+  through the three (the scene loses particles through its floor in the
+  first steps at h / dx = 48, with either choice);
 - `bingham_poiseuille` (its defaults): the profile's error against the
   bi-viscosity solution;
 - `bingham_heap` loaded to 2 at dx = 12.5, 8.33 and 6.25 mm and to 6 at
@@ -39,7 +40,7 @@ from wall_reference import summarise as rest_row
 
 CHOICES = ('ghost', 'fluid')
 PLUGS = (0.85, 0.7, 0.5)
-INCLINE_RES = (6, 12, 24, 48)
+INCLINE_RES = (6, 12, 24)
 INCLINE_TF = 2.0
 HEAPS = ((2.0, (0.0125, 0.025 / 3, 0.00625)), (6.0, (0.0125, 0.025 / 3)))
 HEAP_TF = 30.0
@@ -109,7 +110,7 @@ def summarise(name, meta, args, r, p, out):
 
 def orders(rows):
     """The incline's plug-speed and profile errors' orders through the
-    finest three resolutions, per plug depth and choice."""
+    three resolutions, per plug depth and choice."""
     from isph_bingham.verify import fitted_order
     out = []
     for d in PLUGS:
