@@ -719,6 +719,145 @@ def wall_reference(out):
     out.append(prov(d, 'python benchmarks/wall_reference.py') + '\n')
 
 
+def wall_viscosity(out):
+    d = section(out, 'wall_viscosity', 'Wall viscosity',
+                'wall_viscosity.py')
+    if not d:
+        return
+    rows = d['rows']
+    out.append('`python benchmarks/wall_viscosity.py`: each case with the '
+               'viscosity of a fluid particle\'s pair with a solid one the '
+               'harmonic mean with the law at the strain rate of the ghost '
+               'velocities (`--wall-viscosity ghost`, the default) and the '
+               'fluid particle\'s own (`fluid`; docs/theory.md, "Wall '
+               'viscosity", S11b). The incline (the '
+               'L-flow\'s material, h = 50 mm, periodic along the slope, '
+               'from rest for 2 s) has the exact plug speed; its plug delta '
+               '/ h sets the floor stress, h / delta times tau_y, and the '
+               'yielded layer under the plug is (1 - delta / h) h / dx '
+               'particles thick.\n')
+    out.append('| delta / h | floor stress / tau_y | h / dx | yielded layer '
+               '/ dx | ghost: plug speed error | ghost: profile RMS / plug '
+               'speed | fluid: plug speed error | fluid: profile RMS / plug '
+               'speed |')
+    out.append('|---|---|---|---|---|---|---|---|')
+    inc = [r for r in rows if r['scene'] == 'bingham_incline']
+    keys = sorted({(r['delta_over_h'], r['h_over_dx']) for r in inc},
+                  key=lambda k: (-k[0], k[1]))
+
+    def cell(r, key):
+        if r is None:
+            return '-'
+        if r['returncode'] != 0:
+            return 'failed'
+        return pct(r[key], 1)
+    for dh, k in keys:
+        pair = {r['wall_viscosity']: r for r in inc
+                if r['delta_over_h'] == dh and r['h_over_dx'] == k}
+        g, f = pair.get('ghost'), pair.get('fluid')
+        out.append('| %g | %.3g | %d | %.3g | %s | %s | %s | %s |' % (
+            dh, 1 / dh, k, (1 - dh) * k, cell(g, 'surface_error'),
+            cell(g, 'profile_error'), cell(f, 'surface_error'),
+            cell(f, 'profile_error')))
+    out.append('')
+    if d.get('orders'):
+        out.append('Orders fitted through the three resolutions: ' +
+                   '; '.join('delta / h = %g, %s: plug speed %s, profile %s'
+                             % (o['delta_over_h'], o['wall_viscosity'],
+                                g3(o['surface_error']),
+                                g3(o['profile_error']))
+                             for o in d['orders']) + '.\n')
+    out.append('| scene | case | dx [mm] | measure | ghost | fluid |')
+    out.append('|---|---|---|---|---|---|')
+
+    def pair_of(scene, match):
+        return {r['wall_viscosity']: r for r in rows
+                if r['scene'] == scene and match(r)}
+
+    def show(r, fmt):
+        if r is None:
+            return '-'
+        if r['returncode'] != 0:
+            return 'failed: %s' % r['error'][0]
+        return fmt(r)
+    for r0 in [r for r in rows if r['scene'] == 'bingham_poiseuille' and
+               r['wall_viscosity'] == 'ghost']:
+        pr = pair_of('bingham_poiseuille', lambda r: True)
+        out.append('| bingham_poiseuille | defaults, H / dx = %s | %s | '
+                   'profile RMS against the bi-viscosity solution | %s | '
+                   '%s |' % (g3(r0.get('H_over_dx')), '-', *(
+                       show(pr.get(w), lambda r: pct(r['profile_error']))
+                       for w in ('ghost', 'fluid'))))
+    for load, dx in sorted({(r['load'], r['dx']) for r in rows
+                            if r['scene'] == 'bingham_heap'},
+                           key=lambda k: (k[0], -k[1])):
+        pr = pair_of('bingham_heap', lambda r: r['load'] == load and
+                     r['dx'] == dx)
+        out.append('| bingham_heap | load %g, %g s | %.3g | load at the '
+                   'end; front / critical heap\'s - 1 | %s | %s |' % (
+                       load, pr['ghost']['t_final'] if 'ghost' in pr and
+                       pr['ghost']['returncode'] == 0 else 0, 1000 * dx, *(
+                           show(pr.get(w), lambda r: '%.3f; %s' % (
+                               r['load_final'], pct(r['runout_error'], 1)))
+                           for w in ('ghost', 'fluid'))))
+    for dx in sorted({r['dx'] for r in rows
+                      if r['scene'] == 'bingham_collapse'}, reverse=True):
+        pr = pair_of('bingham_collapse', lambda r: r['dx'] == dx)
+        out.append('| bingham_collapse | defaults, to rest | %.3g | rest '
+                   'position / lubrication - 1 | %s | %s |' % (
+                       1000 * dx, *(show(pr.get(w), lambda r: pct(
+                           r['rest'] / r['reference'] - 1, 1)
+                           if r['stopped'] and r['rest'] else
+                           'not at rest (front %s)' % pct(r['error'], 1))
+                                   for w in ('ghost', 'fluid'))))
+    for dx in sorted({r['dx'] for r in rows if r['scene'] == 'l_flow'},
+                     reverse=True):
+        pr = pair_of('l_flow', lambda r: r['dx'] == dx)
+        out.append('| l_flow | defaults, to rest | %.3g | rest position '
+                   '[mm]; the channel heap\'s load at the end | %s | %s |' % (
+                       1000 * dx, *(show(pr.get(w), lambda r: (
+                           '%.0f' % (1000 * r['rest'])
+                           if r['stopped'] and r['rest'] else
+                           'not at rest (last %.0f)' % (1000 * r['last'])) +
+                           '; %s' % g3(r['load_final']))
+                                    for w in ('ghost', 'fluid'))))
+    out.append('')
+    notes = []
+    for w in ('ghost', 'fluid'):
+        col = sorted((r for r in rows if r['scene'] == 'bingham_collapse' and
+                      r['wall_viscosity'] == w and r['returncode'] == 0 and
+                      r['stopped'] and r['rest']), key=lambda r: -r['dx'])
+        if col:
+            e = [r['rest'] / r['reference'] - 1 for r in col]
+            notes.append('the collapse at rest, %s: %s to %s of lubrication '
+                         'over dx = %s mm' % (
+                             w, pct(min(e), 1), pct(max(e), 1), ', '.join(
+                                 '%.3g' % (1000 * r['dx']) for r in col)))
+        lf = sorted((r for r in rows if r['scene'] == 'l_flow' and
+                     r['wall_viscosity'] == w and r['returncode'] == 0 and
+                     r['stopped'] and r['rest']), key=lambda r: -r['dx'])
+        if len(lf) >= 2:
+            a, b = lf[-2], lf[-1]
+            notes.append('the L-flow at rest, %s: %.0f and %.0f mm at dx = '
+                         '%.3g and %.3g mm, %s apart%s' % (
+                             w, 1000 * a['rest'], 1000 * b['rest'],
+                             1000 * a['dx'], 1000 * b['dx'],
+                             pct(abs(b['rest'] / a['rest'] - 1), 1),
+                             '' if len(lf) == len({r['dx'] for r in rows
+                                                   if r['scene'] == 'l_flow'})
+                             else ' (at a coarser dx it was still moving '
+                             'at the end)'))
+    if notes:
+        out.append('In sum: ' + '; '.join(notes) + '. The floor holds a '
+                   'layer near yield back with the wall\'s own viscosity '
+                   '(the incline\'s plug at 0.85 and 0.7 of the depth); '
+                   'with the fluid\'s, the plug speed overshoots by a few '
+                   'per cent where the yielded layer is resolved (0.5 of '
+                   'the depth), converging more slowly there.\n')
+    out.append('![wall viscosity](figures/wall_viscosity.png)\n')
+    out.append(prov(d, 'python benchmarks/wall_viscosity.py') + '\n')
+
+
 def collapse(out):
     vb, cases = bingham_cases('collapse', 'Bingham column collapse', out)
     if not cases:
@@ -3086,6 +3225,7 @@ def build():
            'MPI ranks.', '']
     for part in (tank, rest_state, dam_break, operators, poiseuille,
                  poiseuille_operators, incline, heap, wall_reference,
+                 wall_viscosity,
                  collapse, collapse_dx_dt,
                  collapse_references, l_flow,
                  l_flow_converged, dt_relax, late_dt, lflow_cfl, small_dt,
