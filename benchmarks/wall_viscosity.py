@@ -20,7 +20,7 @@ Each case with `--wall-viscosity ghost` (the default) and `fluid`
   at (1: the critical heap) and its front against the critical heap's;
 - `bingham_collapse` at dx = 10, 5 and 2.5 mm, to rest: the rest position
   against the lubrication runout;
-- `l_flow` at dx = 12.5, 8.33 and 6.25 mm, to rest: the rest position and
+- `l_flow` at dx = 12.5, 8.33, 6.25 and 5 mm, to rest: the rest position and
   the channel heap's load at the end.
 
 Writes benchmarks/results/wall_viscosity.json and
@@ -45,7 +45,7 @@ INCLINE_TF = 2.0
 HEAPS = ((2.0, (0.0125, 0.025 / 3, 0.00625)), (6.0, (0.0125, 0.025 / 3)))
 HEAP_TF = 30.0
 COLLAPSE_DX = (0.01, 0.005, 0.0025)
-LFLOW_DX = (0.0125, 0.025 / 3, 0.00625)
+LFLOW_DX = (0.0125, 0.025 / 3, 0.00625, 0.005)
 
 
 def cases():
