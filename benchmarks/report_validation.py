@@ -834,19 +834,17 @@ def wall_viscosity(out):
                              w, pct(min(e), 1), pct(max(e), 1), ', '.join(
                                  '%.3g' % (1000 * r['dx']) for r in col)))
         lf = sorted((r for r in rows if r['scene'] == 'l_flow' and
-                     r['wall_viscosity'] == w and r['returncode'] == 0 and
-                     r['stopped'] and r['rest']), key=lambda r: -r['dx'])
-        if len(lf) >= 2:
-            a, b = lf[-2], lf[-1]
-            notes.append('the L-flow at rest, %s: %.0f and %.0f mm at dx = '
-                         '%.3g and %.3g mm, %s apart%s' % (
-                             w, 1000 * a['rest'], 1000 * b['rest'],
-                             1000 * a['dx'], 1000 * b['dx'],
-                             pct(abs(b['rest'] / a['rest'] - 1), 1),
-                             '' if len(lf) == len({r['dx'] for r in rows
-                                                   if r['scene'] == 'l_flow'})
-                             else ' (at a coarser dx it was still moving '
-                             'at the end)'))
+                     r['wall_viscosity'] == w and r['returncode'] == 0),
+                    key=lambda r: -r['dx'])
+        if lf:
+            notes.append('the L-flow\'s rest position, %s: %s mm at dx = '
+                         '%s mm' % (w, ', '.join(
+                             '%.0f' % (1000 * r['rest'])
+                             if r['stopped'] and r['rest'] else
+                             'not at rest (%.0f at the end)'
+                             % (1000 * r['last']) for r in lf),
+                             ', '.join('%.3g' % (1000 * r['dx'])
+                                       for r in lf)))
     if notes:
         out.append('In sum: ' + '; '.join(notes) + '. The floor holds a '
                    'layer near yield back with the wall\'s own viscosity '

@@ -113,10 +113,10 @@ PARAMETERS = {
                        'viscosity of a fluid particle\'s pair with a solid '
                        'one in its viscous terms: ghost (the harmonic mean '
                        'with the law at the strain rate of the ghost '
-                       'velocities) or fluid (the fluid particle\'s own, '
-                       'so that near yield the floor holds no more than '
-                       'the law gives the fluid beside it; docs/theory.md, '
-                       '"Wall viscosity")',
+                       'velocities, which near yield is the plug\'s) or '
+                       'fluid (the fluid particle\'s own, so that the wall '
+                       'passes on the stress the fluid\'s law gives the '
+                       'shear; docs/theory.md, "Wall viscosity")',
                        ('ghost', 'fluid')),
     'wall_reference': (str, 'initial', '-',
                        'reference number density of a boundary particle in '
