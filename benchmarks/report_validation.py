@@ -3123,6 +3123,47 @@ def stability(out):
     out.append(prov(sm, 'python benchmarks/stability_map.py') + '\n')
 
 
+def pressure_limit(out):
+    d = section(out, 'pressure_limit', 'The pressure limit of the step',
+                'pressure_limit.py')
+    if not d:
+        return
+    out.append('`python benchmarks/pressure_limit.py`: `bingham_incline` '
+               'from rest for %g s, with the pressure limit off '
+               '(`--pressure-cfl 0`) and the step\'s ceiling fixed, and then '
+               'with the limit at its default C = %g and the scene\'s ceiling '
+               '(docs/theory.md, "The pressure limit of the step"). Each run '
+               'is placed at C = dt sqrt(p_floor / rho0) / h, p_floor = rho0 '
+               'g H cos(angle) the hydrostatic pressure at the floor; a run '
+               'is unstable when it fails or its largest speed grows beyond '
+               '%g times that of the smallest ceiling of its series. The '
+               'layer is 50 mm deep unless named; the depths and '
+               'viscosities are at h / dx = 48 of the 50 mm layer.\n'
+               % (d['tf'], d['default_pressure_cfl'], d['growth']))
+    out.append('| series | largest stable C | smallest unstable C | with '
+               'the limit: stable | steps | C of its last step |')
+    out.append('|---|---|---|---|---|---|')
+    for x in d['summary']:
+        out.append('| %s | %s | %s | %s | %d | %s |' % (
+            x['series'], g3(x['largest_stable_C']),
+            g3(x['smallest_unstable_C']),
+            'yes' if x['default_stable'] else 'no', x['default_steps'],
+            g3(x['default_C'])))
+    out.append('')
+    out.append('The smallest unstable C of the map is %s; with the limit '
+               'every case is %s. A frozen pressure would allow C up to '
+               '2 / (hdx sqrt(lambda)) = %s, lambda = %s the largest '
+               'eigenvalue of the symmetric gradient\'s stiffness on the '
+               'lattice (in units of p / (rho0 dx^2), hdx = %g): the step '
+               'fails below it.\n' % (
+                   g3(d['smallest_unstable_C']),
+                   'stable' if d['defaults_all_stable'] else
+                   'not stable', g3(d['frozen_pressure_C']),
+                   g3(d['lattice_stiffness']), d['hdx']))
+    out.append('![pressure limit](figures/pressure_limit.png)\n')
+    out.append(prov(d, 'python benchmarks/pressure_limit.py') + '\n')
+
+
 def f4(x):
     return '-' if x is None else '%.4f' % x
 
@@ -3231,6 +3272,6 @@ def build():
                  surface_layers, lag_model, surface_test, openfoam_lflow,
                  outer, tau_sweep, materials,
                  slump, channel_collapse, l_box, rheology_fit, long_runs,
-                 stability, mpi_agreement, faults):
+                 stability, pressure_limit, mpi_agreement, faults):
         part(out)
     return out

@@ -11,8 +11,7 @@ Each case with `--wall-viscosity ghost` (the default) and `fluid`
   0.85, 0.7 and 0.5 of the depth (floor stress 1.18, 1.43 and 2 tau_y) at
   h / dx = 6, 12 and 24: the largest speed against the exact plug
   speed, and the profile's RMS error over it, with the order fitted
-  through the three (the scene loses particles through its floor in the
-  first steps at h / dx = 48, with either choice);
+  through the three;
 - `bingham_poiseuille` (its defaults): the profile's error against the
   bi-viscosity solution;
 - `bingham_heap` loaded to 2 at dx = 12.5, 8.33 and 6.25 mm and to 6 at

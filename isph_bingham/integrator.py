@@ -13,6 +13,13 @@ from pysph.sph.integrator import Integrator
 from pysph.sph.integrator_step import IntegratorStep
 
 from .parallel import ranks_of
+
+#: the pressure limit reads the largest fluid pressure of this many steps:
+#: the PPE's pressure carries a part that scales as 1 / dt (the correction
+#: of the step's own divergence), so a limit on the present pressure alone
+#: makes the steps alternate between short and long ones
+#: (docs/theory.md, "The pressure limit of the step")
+PRESSURE_WINDOW = 10
 from .ppe import number_rows
 
 
@@ -27,7 +34,8 @@ class StepSettings:
     order; ``dim``; ``h``: smoothing length [m]; ``dt_force``: the body-
     force limit 0.25 sqrt(h / |g|) [s] (inf without one); ``dt_visc``: explicit
     viscous limit [s] (inf when implicit); ``dt_max``: the largest time
-    step [s]; ``skin``: keep the neighbour lists with this skin (0: no);
+    step [s]; ``pressure_cfl``: C of the pressure limit C h / sqrt(p_max /
+    rho0) (0: none) and ``rho0`` its density [kg/m^3]; ``skin``: keep the neighbour lists with this skin (0: no);
     ``outer``: passes of the viscous solve and the projection per step;
     ``picard``: at most this many viscous solves per pass, eta_eff taken
     again from each solve's velocities, until a solve changes them by
@@ -45,6 +53,8 @@ class StepSettings:
     dt_force: float
     dt_max: float
     skin: float
+    pressure_cfl: float = 0.0
+    rho0: float = 1.0
     outer: int = 1
     outer_tol: float = 0.0
     outer_anderson: int = 0
@@ -154,6 +164,8 @@ class ProjectionIntegrator(Integrator):
 
     def configure(self, settings):
         self.settings = settings
+        # the largest fluid pressure of the last PRESSURE_WINDOW steps
+        self.recent_pressure = []
 
     def set_parallel_manager(self, pm):
         super().set_parallel_manager(pm)
@@ -420,9 +432,10 @@ class ProjectionIntegrator(Integrator):
 
     def compute_time_step(self, dt, cfl):
         """dt = min(dt_max, cfl h / max|u|, explicit viscous limit,
-        body-force limit)."""
+        body-force limit, pressure limit C h / sqrt(p_max / rho0)), p_max
+        the largest fluid pressure of the last PRESSURE_WINDOW steps."""
         st = self.settings
-        umax = 0.0
+        umax = pmax = 0.0
         arrays = self._arrays()
         for name in st.fluids:
             pa = arrays[name]
@@ -430,8 +443,15 @@ class ProjectionIntegrator(Integrator):
             if n:
                 u2 = pa.u[:n] ** 2 + pa.v[:n] ** 2 + pa.w[:n] ** 2
                 umax = max(umax, float(np.sqrt(u2.max())))
+                pmax = max(pmax, float(pa.p[:n].max()))
         dt_cfl = cfl * st.h / umax if umax > 0 else np.inf
-        return float(min(st.dt_max, dt_cfl, st.dt_visc, st.dt_force))
+        dt_p = np.inf
+        self.recent_pressure = (self.recent_pressure +
+                                [pmax])[-PRESSURE_WINDOW:]
+        pmax = max(self.recent_pressure)
+        if st.pressure_cfl > 0 and pmax > 0:
+            dt_p = st.pressure_cfl * st.h / np.sqrt(pmax / st.rho0)
+        return float(min(st.dt_max, dt_cfl, st.dt_visc, st.dt_force, dt_p))
 
     # Report ----------------------------------------------------------------
     def last_ppe_system(self):

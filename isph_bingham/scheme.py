@@ -190,6 +190,14 @@ PARAMETERS = {
                   'positions)', (0, 1, False)),
     'clamp_negative': (bool, False, '-', 'clamp negative pressure to 0',
                        None),
+    'pressure_cfl': (float, 0.4, '-',
+                     'the adaptive step keeps dt <= C h / sqrt(p_max / '
+                     'rho0), p_max the largest fluid pressure: the '
+                     'symmetric pressure gradient holds the particles in '
+                     'place with a stiffness p / (rho0 dx^2), which the '
+                     'step integrates explicitly (docs/theory.md, "The '
+                     'pressure limit of the step"; 0: off)',
+                     (0, None, False)),
 }
 
 
@@ -401,6 +409,7 @@ class ISPHBinghamScheme(Scheme):
             solids=list(self.solids), dim=self.dim, h=self.h,
             dt_visc=self.viscous_dt_limit(), dt_max=float(dt_max),
             dt_force=self.body_force_dt_limit(),
+            pressure_cfl=self.pressure_cfl, rho0=self.rho0,
             skin=self.nnps_skin if keep_neighbours else 0.0,
             outer=self.outer_correctors if viscous is not None else 1,
             outer_tol=self.outer_tol, outer_anderson=self.outer_anderson,

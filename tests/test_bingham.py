@@ -65,6 +65,22 @@ def test_the_floor_holds_no_more_than_the_yield_stress(tmp_path):
     assert abs(r['u_max'] / r['u_surface_exact'] - 1) < 0.1, r['u_max']
 
 
+def test_a_finely_resolved_layer_starts_without_blowing_up(tmp_path):
+    # the incline's layer from rest at 48 particles across its depth: at
+    # the 2 ms ceiling the symmetric pressure gradient's hold on the
+    # particles (stiffness p / (rho0 dx^2)) is integrated past its limit,
+    # and with --pressure-cfl 0 the run fails before t = 0.02 s, particles
+    # thrown through the floor. The pressure limit keeps the step below
+    # C h / sqrt(p_max / rho0); the layer then starts to slide, slower than
+    # its steady surface speed and along the slope
+    run_example('bingham_incline', tmp_path, '--dx', 0.05 / 48, '--tf',
+                0.05, '--pfreq', 1000)
+    r = results(tmp_path)
+    assert r['t_final'] >= 0.05 - 1e-9
+    assert r['u_max'] < r['u_surface_exact'], r['u_max']
+    assert abs(r['v_max']) < 0.05 * r['u_surface_exact'], r['v_max']
+
+
 def test_a_heap_below_yield_stays_where_it_is(tmp_path):
     # the L-flow's material in a heap loaded to 0.8 tau_y all along its
     # floor: the exact state is rest. Measured at 4 s (default dx): the

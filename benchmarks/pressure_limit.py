@@ -1,0 +1,212 @@
+"""Where the step's ceiling makes a layer at rest unstable, in units of the
+pressure limit dt <= C h / sqrt(p / rho0) (docs/theory.md, "The pressure
+limit of the step"), and what the default C does there.
+
+    python benchmarks/pressure_limit.py [--jobs 2]
+
+`bingham_incline` starts at rest and is run for TF seconds, with the
+pressure limit off (`--pressure-cfl 0`) and the step's ceiling fixed
+(`--timestep`), at each ceiling of CEILINGS, in these series:
+
+- the scene's defaults at h / dx = 24, 36, 48 and 72 (depth 0.05 m);
+- depth 0.025 and 0.1 m at h / dx = 48 of the 0.05 m layer;
+- eta_p = 5 and 500 Pa s there;
+- a Newtonian fluid of water's viscosity there.
+
+Each run is put at C = dt sqrt(p_floor / rho0) / h, p_floor = rho0 g H
+cos(angle) the layer's hydrostatic pressure at the floor. A run is
+unstable when it fails (particles leave the box) or when its largest
+speed exceeds GROWTH times that of the smallest ceiling of its series.
+Then each series' case runs with the defaults (the limit on) and the
+scene's 2 ms ceiling for the same time. Writes benchmarks/results/pressure_limit.json and
+docs/figures/pressure_limit.png.
+"""
+import argparse
+import os
+import tempfile
+
+import numpy as np
+from common import failure, run_many, save_figure, scene, write_result
+
+H = 0.05
+TF = 0.2
+CEILINGS = (0.5e-3, 0.75e-3, 1e-3, 1.25e-3, 1.5e-3, 2e-3, 2.5e-3, 3e-3)
+#: a speed this many times the smallest ceiling's is a growing mode
+GROWTH = 2.0
+#: the scene's ceiling [s]
+DEFAULT = 2e-3
+
+
+def series():
+    """[(label, depth, h/dx of the 0.05 m layer, extra args)]."""
+    out = [('h/dx = %d' % k, H, k, []) for k in (24, 36, 48, 72)]
+    out += [('depth %g m' % d, d, 48, []) for d in (0.025, 0.1)]
+    out += [('eta_p = %g Pa s' % e, H, 48, ['--eta-p', repr(e)])
+            for e in (5.0, 500.0)]
+    out += [('water (tau_y = 0, eta_p = 1e-3)', H, 48,
+             ['--tau-y', '0', '--eta-p', '0.001'])]
+    return out
+
+
+def args_of(depth, k, extra):
+    return (['--depth-h', repr(depth), '--dx', repr(H / k), '--tf', repr(TF),
+             '--no-vtk', '--pfreq', '100000'] + list(extra))
+
+
+def speeds(out):
+    """Largest speed at each step of the run in ``out`` (its monitor)."""
+    import json
+    path = os.path.join(out, 'bingham_incline_history.jsonl')
+    if not os.path.exists(path):
+        return np.zeros(0), np.zeros(0)
+    rows = []
+    for line in open(path):
+        rows += json.loads(line)['rows']['monitor']
+    rows = np.array(rows).reshape(-1, 4)
+    return rows[:, 1], rows[:, 2]
+
+
+def lattice_stiffness(hdx, dim=2):
+    """The largest eigenvalue lambda of the symmetric pressure gradient's
+    restoring stiffness on the square lattice, in units of p / (rho0
+    dx^2): a particle pattern displaced by delta exp(i k.x) in a uniform
+    pressure p is pulled back at (p / rho0) 2 V sum_j (1 - cos k.x_ij)
+    Hess W(x_ij) delta, maximised over k. With that pressure frozen, an
+    explicit (symplectic Euler) step is stable for dt < 2 / omega, omega^2
+    = lambda p / (rho0 dx^2), that is C < 2 / (hdx sqrt(lambda))."""
+    from pysph.base.kernels import CubicSpline
+    kern = CubicSpline(dim=dim)
+    h, e = hdx, 1e-5
+    reach = int(np.ceil(2 * h)) + 1
+
+    def grad(x, y):
+        out = [0.0, 0.0, 0.0]
+        kern.gradient([x, y, 0.0], float(np.hypot(x, y)), h, out)
+        return np.array(out[:2])
+    pairs = []
+    for i in range(-reach, reach + 1):
+        for j in range(-reach, reach + 1):
+            if (i, j) != (0, 0) and np.hypot(i, j) < 2 * h:
+                hess = np.column_stack([
+                    (grad(i + e, j) - grad(i - e, j)) / (2 * e),
+                    (grad(i, j + e) - grad(i, j - e)) / (2 * e)])
+                pairs.append((i, j, hess))
+    best = 0.0
+    for kx in np.linspace(0, np.pi, 61):
+        for ky in np.linspace(0, np.pi, 61):
+            D = sum((1 - np.cos(kx * i + ky * j)) * hs for i, j, hs in pairs)
+            best = max(best, float(np.linalg.eigvalsh(2 * D).max()))
+    return best
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--jobs', type=int, default=2)
+    a = ap.parse_args()
+    app = scene('bingham_incline')
+    s = app.scheme
+    # the floor-normal body force: p_floor = rho0 g_n H
+    g_n = -float(app.g_vector[1])
+    tmp = tempfile.mkdtemp(prefix='pressure_limit_')
+    todo, meta = [], []
+    for label, depth, k, extra in series():
+        for dt in CEILINGS:
+            todo.append(args_of(depth, k, extra) + [
+                '--pressure-cfl', '0', '--timestep', repr(dt),
+                '--no-dt-check'])
+            meta.append(dict(series=label, depth=depth, h_over_dx=k,
+                             ceiling=dt, limit=False))
+        # the scene's own ceiling, given: a Newtonian layer's velocity
+        # scale (its steady surface speed) would otherwise cap it far lower
+        todo.append(args_of(depth, k, extra) + ['--timestep', repr(DEFAULT)])
+        meta.append(dict(series=label, depth=depth, h_over_dx=k,
+                         ceiling=None, limit=True))
+    done = run_many('bingham_incline', todo, tmp, jobs=a.jobs, check=False)
+    rows = []
+    for i, (m, args, (r, p)) in enumerate(zip(meta, todo, done)):
+        dts, v = speeds(os.path.join(tmp, 'c%d' % i))
+        dx = H / m['h_over_dx']
+        h = s.hdx * dx
+        c_p = np.sqrt(g_n * m['depth'])   # sqrt(p_floor / rho0)
+        row = dict(m, command='isph-bingham run bingham_incline ' +
+                   ' '.join(args), returncode=p.returncode,
+                   steps=int(len(dts)), dx=dx, h=h,
+                   pressure_speed=float(c_p),
+                   v_max=float(v.max()) if len(v) else None,
+                   dt_min=float(dts.min()) if len(dts) else None,
+                   dt_max=float(dts.max()) if len(dts) else None)
+        if p.returncode != 0:
+            row['error'] = failure(p)
+        if len(dts):
+            # a fixed ceiling: that step; with the limit: the last step's
+            # (the first takes the ceiling, before there is any pressure)
+            row['C'] = float((dts[-1] if m['limit'] else m['ceiling']) *
+                             c_p / h)
+        rows.append(row)
+    for label in {r['series'] for r in rows}:
+        grp = [r for r in rows if r['series'] == label]
+        ref = min((r for r in grp if not r['limit']),
+                  key=lambda r: r['ceiling'])
+        for r in grp:
+            r['v_over_smallest_ceiling'] = (
+                r['v_max'] / ref['v_max'] if r['v_max'] and ref['v_max']
+                else None)
+            r['stable'] = bool(r['returncode'] == 0 and
+                               r['v_over_smallest_ceiling'] is not None and
+                               r['v_over_smallest_ceiling'] <= GROWTH)
+    summary = []
+    for label, *_ in series():
+        grp = [r for r in rows if r['series'] == label and not r['limit']]
+        ok = [r['C'] for r in grp if r['stable'] and 'C' in r]
+        bad = [r['C'] for r in grp if not r['stable'] and 'C' in r]
+        dflt = [r for r in rows if r['series'] == label and r['limit']][0]
+        summary.append(dict(series=label, largest_stable_C=max(ok, default=None),
+                            smallest_unstable_C=min(bad, default=None),
+                            default_stable=dflt['stable'],
+                            default_C=dflt.get('C'),
+                            default_steps=dflt['steps']))
+    unstable = [x['smallest_unstable_C'] for x in summary
+                if x['smallest_unstable_C'] is not None]
+    lam = lattice_stiffness(s.hdx)
+    data = dict(rows=rows, summary=summary, tf=TF, growth=GROWTH,
+                lattice_stiffness=lam, hdx=s.hdx,
+                frozen_pressure_C=2.0 / (s.hdx * np.sqrt(lam)),
+                ceilings=list(CEILINGS), default_pressure_cfl=s.pressure_cfl,
+                smallest_unstable_C=min(unstable, default=None),
+                defaults_all_stable=all(x['default_stable'] for x in summary))
+    write_result('pressure_limit', data)
+    figure(data)
+
+
+def figure(data):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    labels = [x['series'] for x in data['summary']]
+    fig, ax = plt.subplots(figsize=(8, 0.45 * len(labels) + 1.6))
+    for y, label in enumerate(labels):
+        for r in data['rows']:
+            if r['series'] != label or 'C' not in r:
+                continue
+            if r['limit']:
+                ax.plot(r['C'], y, 'D', mfc='none', mec='C0', ms=9,
+                        label='defaults (limit on)' if y == 0 else None)
+            elif r['stable']:
+                ax.plot(r['C'], y, 'o', color='C2',
+                        label='stable (limit off)' if y == 0 else None)
+            else:
+                ax.plot(r['C'], y, 'x', color='C3', ms=8,
+                        label='unstable (limit off)' if y == 0 else None)
+    ax.axvline(data['default_pressure_cfl'], color='k', ls='--', lw=1,
+               label='default C = %g' % data['default_pressure_cfl'])
+    ax.set_yticks(range(len(labels)), labels)
+    ax.set_xscale('log')
+    ax.set_xlabel('C = dt sqrt(p_floor / rho0) / h of the ceiling')
+    ax.set_title('bingham_incline from rest, %g s' % data['tf'])
+    ax.legend(fontsize=8, loc='lower right')
+    fig.tight_layout()
+    save_figure(fig, 'pressure_limit.png')
+
+
+if __name__ == '__main__':
+    main()
