@@ -3,6 +3,7 @@ pressure limit dt <= C h / sqrt(p / rho0) (docs/theory.md, "The pressure
 limit of the step"), and what the default C does there.
 
     python benchmarks/pressure_limit.py [--jobs 2]
+    python benchmarks/pressure_limit.py --defaults [--jobs 2]
 
 `bingham_incline` starts at rest and is run for TF seconds, with the
 pressure limit off (`--pressure-cfl 0`) and the step's ceiling fixed
@@ -16,10 +17,20 @@ pressure limit off (`--pressure-cfl 0`) and the step's ceiling fixed
 Each run is put at C = dt sqrt(p_floor / rho0) / h, p_floor = rho0 g H
 cos(angle) the layer's hydrostatic pressure at the floor. A run is
 unstable when it fails (particles leave the box) or when its largest
-speed exceeds GROWTH times that of the smallest ceiling of its series.
+speed over the second half of the run exceeds GROWTH times that of the
+smallest ceiling of its series (over the first half the start's own
+transient dominates a layer below yield: its first steps, before the
+pressure holds it, set it moving at a speed that grows with dt and then
+decays).
 Then each series' case runs with the defaults (the limit on) and the
 scene's 2 ms ceiling for the same time. Writes benchmarks/results/pressure_limit.json and
 docs/figures/pressure_limit.png.
+
+With --defaults: every scene at its defaults for STEPS steps, with the
+limit and without it (`--pressure-cfl 0`), and whether the two end in the
+same state to the bit (positions and velocities of every fluid
+particle): where they do, the limit never bound. Writes
+benchmarks/results/pressure_limit_defaults.json.
 """
 import argparse
 import os
@@ -58,12 +69,12 @@ def speeds(out):
     import json
     path = os.path.join(out, 'bingham_incline_history.jsonl')
     if not os.path.exists(path):
-        return np.zeros(0), np.zeros(0)
+        return np.zeros(0), np.zeros(0), np.zeros(0)
     rows = []
     for line in open(path):
         rows += json.loads(line)['rows']['monitor']
     rows = np.array(rows).reshape(-1, 4)
-    return rows[:, 1], rows[:, 2]
+    return rows[:, 0], rows[:, 1], rows[:, 2]
 
 
 def lattice_stiffness(hdx, dim=2):
@@ -99,10 +110,54 @@ def lattice_stiffness(hdx, dim=2):
     return best
 
 
+SCENES = ('water_at_rest', 'water_dam_break', 'bingham_poiseuille',
+          'bingham_incline', 'bingham_heap', 'bingham_collapse',
+          'channel_collapse', 'l_flow', 'l_box', 'slump_flow')
+STEPS = 400
+
+
+def last_state(out, name):
+    """{array: (x, y, z, u, v, w) stacked} of the last output in ``out``."""
+    from common import dumps
+    from pysph.solver.utils import load
+    files = dumps(out, name)
+    if not files:
+        return None, None
+    d = load(files[-1])
+    return d['solver_data'], {
+        k: np.vstack([getattr(pa, c) for c in ('x', 'y', 'z', 'u', 'v', 'w')])
+        for k, pa in d['arrays'].items()}
+
+
+def defaults(jobs):
+    tmp = tempfile.mkdtemp(prefix='pressure_limit_defaults_')
+    rows = []
+    base = ['--max-steps', str(STEPS), '--no-vtk', '--pfreq', '100000']
+    for name in SCENES:
+        runs = run_many(name, [base + ['--pressure-cfl', '0'], base],
+                        os.path.join(tmp, name), jobs=jobs, check=False)
+        states = [last_state(os.path.join(tmp, name, 'c%d' % k), name)
+                  for k in range(2)]
+        (sd0, a0), (sd1, a1) = states
+        same = bool(a0 is not None and a1 is not None and sd0 == sd1 and
+                    a0.keys() == a1.keys() and
+                    all(np.array_equal(a0[k], a1[k]) for k in a0))
+        rows.append(dict(scene=name, steps=STEPS, same_to_the_bit=same,
+                         returncodes=[p.returncode for _, p in runs],
+                         t_without=sd0 and sd0['t'], t_with=sd1 and sd1['t'],
+                         count_without=sd0 and sd0['count'],
+                         count_with=sd1 and sd1['count']))
+        print(rows[-1], flush=True)
+    write_result('pressure_limit_defaults', dict(rows=rows, steps=STEPS))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--defaults', action='store_true')
     a = ap.parse_args()
+    if a.defaults:
+        return defaults(a.jobs)
     app = scene('bingham_incline')
     s = app.scheme
     # the floor-normal body force: p_floor = rho0 g_n H
@@ -124,7 +179,9 @@ def main():
     done = run_many('bingham_incline', todo, tmp, jobs=a.jobs, check=False)
     rows = []
     for i, (m, args, (r, p)) in enumerate(zip(meta, todo, done)):
-        dts, v = speeds(os.path.join(tmp, 'c%d' % i))
+        t, dts, v = speeds(os.path.join(tmp, 'c%d' % i))
+        if len(t):
+            v = v[t >= 0.5 * t[-1]]
         dx = H / m['h_over_dx']
         h = s.hdx * dx
         c_p = np.sqrt(g_n * m['depth'])   # sqrt(p_floor / rho0)
@@ -138,10 +195,11 @@ def main():
         if p.returncode != 0:
             row['error'] = failure(p)
         if len(dts):
-            # a fixed ceiling: that step; with the limit: the last step's
-            # (the first takes the ceiling, before there is any pressure)
-            row['C'] = float((dts[-1] if m['limit'] else m['ceiling']) *
-                             c_p / h)
+            # a fixed ceiling: that step; with the limit: the median step
+            # (the first takes the ceiling, before there is any pressure,
+            # and the last is cut to end at TF)
+            row['C'] = float((np.median(dts) if m['limit'] else
+                              m['ceiling']) * c_p / h)
         rows.append(row)
     for label in {r['series'] for r in rows}:
         grp = [r for r in rows if r['series'] == label]

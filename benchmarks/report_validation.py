@@ -3135,13 +3135,14 @@ def pressure_limit(out):
                '(docs/theory.md, "The pressure limit of the step"). Each run '
                'is placed at C = dt sqrt(p_floor / rho0) / h, p_floor = rho0 '
                'g H cos(angle) the hydrostatic pressure at the floor; a run '
-               'is unstable when it fails or its largest speed grows beyond '
-               '%g times that of the smallest ceiling of its series. The '
+               'is unstable when it fails or its largest speed over the second '
+               'half of the run is more than %g times that of the smallest '
+               'ceiling of its series. The '
                'layer is 50 mm deep unless named; the depths and '
                'viscosities are at h / dx = 48 of the 50 mm layer.\n'
                % (d['tf'], d['default_pressure_cfl'], d['growth']))
     out.append('| series | largest stable C | smallest unstable C | with '
-               'the limit: stable | steps | C of its last step |')
+               'the limit: stable | steps | C of its median step |')
     out.append('|---|---|---|---|---|---|')
     for x in d['summary']:
         out.append('| %s | %s | %s | %s | %d | %s |' % (
@@ -3162,6 +3163,25 @@ def pressure_limit(out):
                    g3(d['lattice_stiffness']), d['hdx']))
     out.append('![pressure limit](figures/pressure_limit.png)\n')
     out.append(prov(d, 'python benchmarks/pressure_limit.py') + '\n')
+    dd = read_result('pressure_limit_defaults')
+    if not dd:
+        out.append(STALE % 'python benchmarks/pressure_limit.py --defaults')
+        return
+    out.append('`python benchmarks/pressure_limit.py --defaults`: every '
+               'scene at its defaults for %d steps with the limit and '
+               'without it; where the two end in the same state to the bit '
+               '(positions and velocities), the limit never bound.\n'
+               % dd['steps'])
+    out.append('| scene | same to the bit | time reached, without / with '
+               '[s] |')
+    out.append('|---|---|---|')
+    for r in dd['rows']:
+        out.append('| %s | %s | %s / %s |' % (
+            r['scene'], 'yes' if r['same_to_the_bit'] else 'no',
+            g3(r['t_without']), g3(r['t_with'])))
+    out.append('')
+    out.append(prov(dd, 'python benchmarks/pressure_limit.py --defaults') +
+               '\n')
 
 
 def f4(x):
