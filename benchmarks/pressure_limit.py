@@ -18,10 +18,12 @@ Each run is put at C = dt sqrt(p_floor / rho0) / h, p_floor = rho0 g H
 cos(angle) the layer's hydrostatic pressure at the floor. A run is
 unstable when it fails (particles leave the box) or when its largest
 speed over the second half of the run exceeds GROWTH times that of the
-smallest ceiling of its series (over the first half the start's own
+smallest ceiling of its series and the stop rule's speed (a layer below
+yield whose noise stays under that speed is at rest by the code's own
+measure). Over the first half the start's own
 transient dominates a layer below yield: its first steps, before the
 pressure holds it, set it moving at a speed that grows with dt and then
-decays).
+decays.
 Then each series' case runs with the defaults (the limit on) and the
 scene's 2 ms ceiling for the same time. Writes benchmarks/results/pressure_limit.json and
 docs/figures/pressure_limit.png.
@@ -38,6 +40,7 @@ import tempfile
 
 import numpy as np
 from common import failure, run_many, save_figure, scene, write_result
+from isph_bingham.observables import STOP_SPEED
 
 H = 0.05
 TF = 0.2
@@ -210,8 +213,9 @@ def main():
                 r['v_max'] / ref['v_max'] if r['v_max'] and ref['v_max']
                 else None)
             r['stable'] = bool(r['returncode'] == 0 and
-                               r['v_over_smallest_ceiling'] is not None and
-                               r['v_over_smallest_ceiling'] <= GROWTH)
+                               r['v_max'] is not None and
+                               r['v_max'] <= max(GROWTH * ref['v_max'],
+                                                 STOP_SPEED))
     summary = []
     for label, *_ in series():
         grp = [r for r in rows if r['series'] == label and not r['limit']]
@@ -227,6 +231,7 @@ def main():
                 if x['smallest_unstable_C'] is not None]
     lam = lattice_stiffness(s.hdx)
     data = dict(rows=rows, summary=summary, tf=TF, growth=GROWTH,
+                stop_speed=STOP_SPEED,
                 lattice_stiffness=lam, hdx=s.hdx,
                 frozen_pressure_C=2.0 / (s.hdx * np.sqrt(lam)),
                 ceilings=list(CEILINGS), default_pressure_cfl=s.pressure_cfl,
@@ -241,27 +246,37 @@ def figure(data):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     labels = [x['series'] for x in data['summary']]
-    fig, ax = plt.subplots(figsize=(8, 0.45 * len(labels) + 1.6))
+    from matplotlib.ticker import FixedLocator, NullLocator
+    fig, ax = plt.subplots(figsize=(9, 0.45 * len(labels) + 1.8))
+    seen = set()
+
+    def mark(x, y, label, **kw):
+        ax.plot(x, y, label=None if label in seen else label, **kw)
+        seen.add(label)
     for y, label in enumerate(labels):
         for r in data['rows']:
             if r['series'] != label or 'C' not in r:
                 continue
             if r['limit']:
-                ax.plot(r['C'], y, 'D', mfc='none', mec='C0', ms=9,
-                        label='defaults (limit on)' if y == 0 else None)
+                mark(r['C'], y, 'defaults (limit on), median step',
+                     marker='D', ls='', mfc='none', mec='C0', ms=10)
             elif r['stable']:
-                ax.plot(r['C'], y, 'o', color='C2',
-                        label='stable (limit off)' if y == 0 else None)
+                mark(r['C'], y, 'stable (limit off)', marker='o', ls='',
+                     color='C2')
             else:
-                ax.plot(r['C'], y, 'x', color='C3', ms=8,
-                        label='unstable (limit off)' if y == 0 else None)
+                mark(r['C'], y, 'unstable (limit off)', marker='x', ls='',
+                     color='C3', ms=8)
     ax.axvline(data['default_pressure_cfl'], color='k', ls='--', lw=1,
                label='default C = %g' % data['default_pressure_cfl'])
     ax.set_yticks(range(len(labels)), labels)
     ax.set_xscale('log')
-    ax.set_xlabel('C = dt sqrt(p_floor / rho0) / h of the ceiling')
+    ticks = [0.1, 0.2, 0.4, 0.8, 1.6, 3.2]
+    ax.xaxis.set_major_locator(FixedLocator(ticks))
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.set_xticklabels(['%g' % x for x in ticks])
+    ax.set_xlabel('C = dt sqrt(p_floor / rho0) / h')
     ax.set_title('bingham_incline from rest, %g s' % data['tf'])
-    ax.legend(fontsize=8, loc='lower right')
+    ax.legend(fontsize=8, loc='upper left', bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     save_figure(fig, 'pressure_limit.png')
 

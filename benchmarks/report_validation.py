@@ -3137,10 +3137,12 @@ def pressure_limit(out):
                'g H cos(angle) the hydrostatic pressure at the floor; a run '
                'is unstable when it fails or its largest speed over the second '
                'half of the run is more than %g times that of the smallest '
-               'ceiling of its series. The '
+               'ceiling of its series and more than the stop rule\'s %g '
+               'm/s. The '
                'layer is 50 mm deep unless named; the depths and '
                'viscosities are at h / dx = 48 of the 50 mm layer.\n'
-               % (d['tf'], d['default_pressure_cfl'], d['growth']))
+               % (d['tf'], d['default_pressure_cfl'], d['growth'],
+                  d['stop_speed']))
     out.append('| series | largest stable C | smallest unstable C | with '
                'the limit: stable | steps | C of its median step |')
     out.append('|---|---|---|---|---|---|')
