@@ -12,20 +12,23 @@ pressure limit off (`--pressure-cfl 0`) and the step's ceiling fixed
 - the scene's defaults at h / dx = 24, 36, 48 and 72 (depth 0.05 m);
 - depth 0.025 and 0.1 m at h / dx = 48 of the 0.05 m layer;
 - eta_p = 5 and 500 Pa s there;
-- a Newtonian fluid of water's viscosity there.
+- a Newtonian fluid of water's viscosity there;
 
-Each run is put at C = dt sqrt(p_floor / rho0) / h, p_floor = rho0 g H
-cos(angle) the layer's hydrostatic pressure at the floor. A run is
-unstable when it fails (particles leave the box) or when its largest
-speed over the second half of the run exceeds GROWTH times that of the
-smallest ceiling of its series and the stop rule's speed (a layer below
-yield whose noise stays under that speed is at rest by the code's own
-measure). Over the first half the start's own
-transient dominates a layer below yield: its first steps, before the
-pressure holds it, set it moving at a speed that grows with dt and then
-decays.
-Then each series' case runs with the defaults (the limit on) and the
-scene's 2 ms ceiling for the same time. Writes benchmarks/results/pressure_limit.json and
+and, a scene of another kind, `water_at_rest` in a 0.25 m tank at
+H / dx = 80.
+
+Each run is put at C = dt sqrt(p_floor / rho0) / h, p_floor the
+hydrostatic pressure at the floor (rho0 g H cos(angle) on the incline,
+rho0 g H in the tank). A run is unstable when it fails (particles leave
+the box) or when its largest speed over the second half of the run
+exceeds GROWTH times that of the smallest ceiling of its series and the
+stop rule's speed (a layer below yield whose noise stays under that
+speed is at rest by the code's own measure). Over the first half the
+start's own transient dominates a layer below yield: its first steps,
+before the pressure holds it, set it moving at a speed that grows with
+dt and then decays. Then each series' case runs with the defaults (the
+limit on) and the scenes' 2 ms ceiling for the same time. Writes
+benchmarks/results/pressure_limit.json and
 docs/figures/pressure_limit.png.
 
 With --defaults: every scene at its defaults for STEPS steps, with the
@@ -47,30 +50,39 @@ TF = 0.2
 CEILINGS = (0.5e-3, 0.75e-3, 1e-3, 1.25e-3, 1.5e-3, 2e-3, 2.5e-3, 3e-3)
 #: a speed this many times the smallest ceiling's is a growing mode
 GROWTH = 2.0
-#: the scene's ceiling [s]
+#: the scenes' ceiling [s]
 DEFAULT = 2e-3
+#: the tank's depth and width [m] and H / dx
+TANK, TANK_RES = 0.25, 80
 
 
-def series():
-    """[(label, depth, h/dx of the 0.05 m layer, extra args)]."""
-    out = [('h/dx = %d' % k, H, k, []) for k in (24, 36, 48, 72)]
-    out += [('depth %g m' % d, d, 48, []) for d in (0.025, 0.1)]
-    out += [('eta_p = %g Pa s' % e, H, 48, ['--eta-p', repr(e)])
-            for e in (5.0, 500.0)]
-    out += [('water (tau_y = 0, eta_p = 1e-3)', H, 48,
-             ['--tau-y', '0', '--eta-p', '0.001'])]
+def series(g_n):
+    """[(label, scene, args, dx, sqrt(p_floor / rho0))]; ``g_n`` the
+    incline's floor-normal body force."""
+    out = []
+    for label, depth, k, extra in (
+            [('h/dx = %d' % k, H, k, []) for k in (24, 36, 48, 72)] +
+            [('depth %g m' % d, d, 48, []) for d in (0.025, 0.1)] +
+            [('eta_p = %g Pa s' % e, H, 48, ['--eta-p', repr(e)])
+             for e in (5.0, 500.0)] +
+            [('water (tau_y = 0, eta_p = 1e-3)', H, 48,
+              ['--tau-y', '0', '--eta-p', '0.001'])]):
+        out.append((label, 'bingham_incline',
+                    ['--depth-h', repr(depth), '--dx', repr(H / k)] + extra,
+                    H / k, float(np.sqrt(g_n * depth))))
+    # a scene of another kind: water at rest in a tank, H / dx = 80
+    out.append(('tank at rest, H = %g m, H/dx = %d' % (TANK, TANK_RES),
+                'water_at_rest', ['--height', repr(TANK), '--width',
+                                  repr(TANK), '--dx', repr(TANK / TANK_RES)],
+                TANK / TANK_RES, float(np.sqrt(9.81 * TANK))))
     return out
 
 
-def args_of(depth, k, extra):
-    return (['--depth-h', repr(depth), '--dx', repr(H / k), '--tf', repr(TF),
-             '--no-vtk', '--pfreq', '100000'] + list(extra))
-
-
-def speeds(out):
-    """Largest speed at each step of the run in ``out`` (its monitor)."""
+def speeds(out, name):
+    """(t, dt, largest speed) at each step of the run of scene ``name`` in
+    ``out`` (its monitor)."""
     import json
-    path = os.path.join(out, 'bingham_incline_history.jsonl')
+    path = os.path.join(out, name + '_history.jsonl')
     if not os.path.exists(path):
         return np.zeros(0), np.zeros(0), np.zeros(0)
     rows = []
@@ -154,6 +166,29 @@ def defaults(jobs):
     write_result('pressure_limit_defaults', dict(rows=rows, steps=STEPS))
 
 
+def row_of(m, args, p, out, hdx):
+    """The JSON row of one run of case ``m`` into ``out``."""
+    t, dts, v = speeds(out, m['scene'])
+    if len(t):
+        v = v[t >= 0.5 * t[-1]]
+    h = hdx * m['dx']
+    row = dict(m, command='isph-bingham run %s %s' % (m['scene'],
+                                                      ' '.join(args)),
+               returncode=p.returncode, steps=int(len(dts)), h=h,
+               v_max=float(v.max()) if len(v) else None,
+               dt_min=float(dts.min()) if len(dts) else None,
+               dt_max=float(dts.max()) if len(dts) else None)
+    if p.returncode != 0:
+        row['error'] = failure(p)
+    if len(dts):
+        # a fixed ceiling: that step; with the limit: the median step
+        # (the first takes the ceiling, before there is any pressure, and
+        # the last is cut to end at TF)
+        row['C'] = float((np.median(dts) if m['limit'] else m['ceiling']) *
+                         m['pressure_speed'] / h)
+    return row
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--jobs', type=int, default=2)
@@ -166,44 +201,28 @@ def main():
     # the floor-normal body force: p_floor = rho0 g_n H
     g_n = -float(app.g_vector[1])
     tmp = tempfile.mkdtemp(prefix='pressure_limit_')
-    todo, meta = [], []
-    for label, depth, k, extra in series():
+    cases = []
+    for label, name, args, dx, c_p in series(g_n):
+        base = args + ['--tf', repr(TF), '--no-vtk', '--pfreq', '100000']
         for dt in CEILINGS:
-            todo.append(args_of(depth, k, extra) + [
-                '--pressure-cfl', '0', '--timestep', repr(dt),
-                '--no-dt-check'])
-            meta.append(dict(series=label, depth=depth, h_over_dx=k,
-                             ceiling=dt, limit=False))
+            cases.append((dict(series=label, scene=name, ceiling=dt,
+                               limit=False, dx=dx, pressure_speed=c_p),
+                          base + ['--pressure-cfl', '0', '--timestep',
+                                  repr(dt), '--no-dt-check']))
         # the scene's own ceiling, given: a Newtonian layer's velocity
         # scale (its steady surface speed) would otherwise cap it far lower
-        todo.append(args_of(depth, k, extra) + ['--timestep', repr(DEFAULT)])
-        meta.append(dict(series=label, depth=depth, h_over_dx=k,
-                         ceiling=None, limit=True))
-    done = run_many('bingham_incline', todo, tmp, jobs=a.jobs, check=False)
+        cases.append((dict(series=label, scene=name, ceiling=None,
+                           limit=True, dx=dx, pressure_speed=c_p),
+                      base + ['--timestep', repr(DEFAULT)]))
     rows = []
-    for i, (m, args, (r, p)) in enumerate(zip(meta, todo, done)):
-        t, dts, v = speeds(os.path.join(tmp, 'c%d' % i))
-        if len(t):
-            v = v[t >= 0.5 * t[-1]]
-        dx = H / m['h_over_dx']
-        h = s.hdx * dx
-        c_p = np.sqrt(g_n * m['depth'])   # sqrt(p_floor / rho0)
-        row = dict(m, command='isph-bingham run bingham_incline ' +
-                   ' '.join(args), returncode=p.returncode,
-                   steps=int(len(dts)), dx=dx, h=h,
-                   pressure_speed=float(c_p),
-                   v_max=float(v.max()) if len(v) else None,
-                   dt_min=float(dts.min()) if len(dts) else None,
-                   dt_max=float(dts.max()) if len(dts) else None)
-        if p.returncode != 0:
-            row['error'] = failure(p)
-        if len(dts):
-            # a fixed ceiling: that step; with the limit: the median step
-            # (the first takes the ceiling, before there is any pressure,
-            # and the last is cut to end at TF)
-            row['C'] = float((np.median(dts) if m['limit'] else
-                              m['ceiling']) * c_p / h)
-        rows.append(row)
+    for name in dict.fromkeys(m['scene'] for m, _ in cases):
+        mine = [(m, a) for m, a in cases if m['scene'] == name]
+        sub = os.path.join(tmp, name)
+        done = run_many(name, [a for _, a in mine], sub, jobs=a.jobs,
+                        check=False)
+        for i, ((m, args), (r, p)) in enumerate(zip(mine, done)):
+            rows.append(row_of(m, args, p, os.path.join(sub, 'c%d' % i),
+                               s.hdx))
     for label in {r['series'] for r in rows}:
         grp = [r for r in rows if r['series'] == label]
         ref = min((r for r in grp if not r['limit']),
@@ -217,7 +236,7 @@ def main():
                                r['v_max'] <= max(GROWTH * ref['v_max'],
                                                  STOP_SPEED))
     summary = []
-    for label, *_ in series():
+    for label, *_ in series(g_n):
         grp = [r for r in rows if r['series'] == label and not r['limit']]
         ok = [r['C'] for r in grp if r['stable'] and 'C' in r]
         bad = [r['C'] for r in grp if not r['stable'] and 'C' in r]

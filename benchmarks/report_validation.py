@@ -3129,18 +3129,21 @@ def pressure_limit(out):
     if not d:
         return
     out.append('`python benchmarks/pressure_limit.py`: `bingham_incline` '
-               'from rest for %g s, with the pressure limit off '
+               '(and a tank of water) from rest for %g s, with the pressure limit off '
                '(`--pressure-cfl 0`) and the step\'s ceiling fixed, and then '
                'with the limit at its default C = %g and the scene\'s ceiling '
                '(docs/theory.md, "The pressure limit of the step"). Each run '
-               'is placed at C = dt sqrt(p_floor / rho0) / h, p_floor = rho0 '
-               'g H cos(angle) the hydrostatic pressure at the floor; a run '
+               'is placed at C = dt sqrt(p_floor / rho0) / h, p_floor the '
+               'hydrostatic pressure at the floor (rho0 g H cos(angle) on '
+               'the incline, rho0 g H in the tank); a run '
                'is unstable when it fails or its largest speed over the second '
                'half of the run is more than %g times that of the smallest '
                'ceiling of its series and more than the stop rule\'s %g '
                'm/s. The '
                'layer is 50 mm deep unless named; the depths and '
-               'viscosities are at h / dx = 48 of the 50 mm layer.\n'
+               'viscosities are at h / dx = 48 of the 50 mm layer. The '
+               'last series is a scene of another kind, `water_at_rest` '
+               '(water in a square tank).\n'
                % (d['tf'], d['default_pressure_cfl'], d['growth'],
                   d['stop_speed']))
     out.append('| series | largest stable C | smallest unstable C | with '
