@@ -20,6 +20,10 @@ from .parallel import ranks_of
 #: makes the steps alternate between short and long ones
 #: (docs/theory.md, "The pressure limit of the step")
 PRESSURE_WINDOW = 10
+#: the last steps of a run share the time left to tf equally once it is
+#: within this many steps: each is then within 1 / END_STEPS of the step
+#: the rules allow
+END_STEPS = 50
 from .ppe import number_rows
 
 
@@ -94,11 +98,27 @@ class Anderson:
 class ProjectionSolver(Solver):
     """PySPH's Solver, telling ``dump_listeners`` (callables taking the
     solver) after every dump: the VTK writer and the run record's
-    history follow PySPH's own output times and files."""
+    history follow PySPH's own output times and files.
+
+    Within ``END_STEPS`` steps of ``tf`` the time left is shared equally
+    among the steps it needs, instead of PySPH's last step cut to land
+    on ``tf``: a step much shorter than the one before it sets material
+    at rest moving (docs/theory.md, "The pressure limit of the step").
+    A dt that divides the time left takes the same steps as before."""
 
     def __init__(self, *args, **kw):
         super().__init__(*args, **kw)
         self.dump_listeners = []
+
+    def _get_timestep(self):
+        dt = super()._get_timestep()
+        left = self.tf - self.t
+        if dt <= 0 or left <= dt + self._epsilon:
+            return dt
+        n = int(np.ceil(left / dt - 1e-9))
+        if n <= END_STEPS and n * dt - left > 1e-6 * dt:
+            dt = left / n
+        return dt
 
     def dump_output(self):
         super().dump_output()

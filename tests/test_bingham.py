@@ -81,6 +81,21 @@ def test_a_finely_resolved_layer_starts_without_blowing_up(tmp_path):
     assert abs(r['v_max']) < 0.05 * r['u_surface_exact'], r['v_max']
 
 
+def test_a_layer_at_rest_stays_at_rest_to_an_end_time_off_the_steps(tmp_path):
+    # the incline below yield (delta / h = 2), set moving at 50 mm/s: it
+    # stops within the first steps and then creeps at about the
+    # regularisation's bound (0.1 mm/s). An end time 0.1 ms past a whole
+    # number of 2 ms steps: with PySPH's last step cut to 0.1 ms the layer
+    # ends at 10.7 mm/s; the last steps sharing the time left keep it at
+    # rest (measured 0.03 mm/s)
+    angle = np.degrees(np.arcsin(150.0 / (2300.0 * 9.81 * 2.0 * 0.05)))
+    run_example('bingham_incline', tmp_path, '--angle', angle, '--u0', 0.05,
+                '--tf', 1.0001, '--pfreq', 1000)
+    r = results(tmp_path)
+    assert abs(r['t_final'] - 1.0001) < 1e-9
+    assert r['u_max'] < 1e-3, r['u_max']
+
+
 def test_a_heap_below_yield_stays_where_it_is(tmp_path):
     # the L-flow's material in a heap loaded to 0.8 tau_y all along its
     # floor: the exact state is rest. Measured at 4 s (default dx): the
