@@ -197,7 +197,10 @@ def test_outer_correctors_repeat_the_step_from_the_same_state(tmp_path):
                     '--outer-correctors', k)
     ra, rb = results(a), results(b)
     assert rb['parameters']['outer_correctors'] == 2
-    assert rb['escaped'] == 0 and rb['steps'] == ra['steps']
+    # the same steps but for the last few: the time left to tf is shared
+    # among the steps it needs (integrator.END_STEPS), and the passes'
+    # pressures may set a step's pressure limit apart
+    assert rb['escaped'] == 0 and abs(rb['steps'] - ra['steps']) <= 1
     assert rb['l_flow_last'] != ra['l_flow_last']
     assert abs(rb['l_flow_last'] - ra['l_flow_last']) < 0.1 * ra['l_flow_last']
 
@@ -250,9 +253,10 @@ def test_coupled_step_removes_the_lag_of_a_large_step(tmp_path):
 
 def test_adaptive_step_keeps_below_the_body_force_limit(tmp_path):
     # a ceiling far above every limit: at rest the CFL limit is infinite,
-    # and the first steps are set by 0.25 sqrt(h / g) alone
+    # and the first steps are set by 0.25 sqrt(h / g) alone (tf far enough
+    # that they are not among the last steps, which share the time left)
     run_example('bingham_collapse', tmp_path, '--timestep', 0.05,
-                '--no-dt-check', '--tf', 0.05, '--no-vtk', '--pfreq', 1000)
+                '--no-dt-check', '--tf', 0.5, '--no-vtk', '--pfreq', 1000)
     r = results(tmp_path)
     h = 1.2 * 0.01                                 # hdx dx of the scene
     assert r['monitor']['dt_max'] == pytest.approx(0.25 * (h / 9.81) ** 0.5)
