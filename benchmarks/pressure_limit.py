@@ -43,6 +43,7 @@ import tempfile
 
 import numpy as np
 from common import failure, run_many, save_figure, scene, write_result
+from isph_bingham.app import ISPHApp
 from isph_bingham.observables import STOP_SPEED
 
 H = 0.05
@@ -56,9 +57,9 @@ DEFAULT = 2e-3
 TANK, TANK_RES = 0.25, 80
 
 
-def series(g_n):
+def series(g_n, g):
     """[(label, scene, args, dx, sqrt(p_floor / rho0))]; ``g_n`` the
-    incline's floor-normal body force."""
+    incline's floor-normal body force, ``g`` the tank's gravity."""
     out = []
     for label, depth, k, extra in (
             [('h/dx = %d' % k, H, k, []) for k in (24, 36, 48, 72)] +
@@ -74,7 +75,7 @@ def series(g_n):
     out.append(('tank at rest, H = %g m, H/dx = %d' % (TANK, TANK_RES),
                 'water_at_rest', ['--height', repr(TANK), '--width',
                                   repr(TANK), '--dx', repr(TANK / TANK_RES)],
-                TANK / TANK_RES, float(np.sqrt(9.81 * TANK))))
+                TANK / TANK_RES, float(np.sqrt(g * TANK))))
     return out
 
 
@@ -200,9 +201,10 @@ def main():
     s = app.scheme
     # the floor-normal body force: p_floor = rho0 g_n H
     g_n = -float(app.g_vector[1])
+    g = -float(ISPHApp.gravity[1])      # the tank's, as the incline's
     tmp = tempfile.mkdtemp(prefix='pressure_limit_')
     cases = []
-    for label, name, args, dx, c_p in series(g_n):
+    for label, name, args, dx, c_p in series(g_n, g):
         base = args + ['--tf', repr(TF), '--no-vtk', '--pfreq', '100000']
         for dt in CEILINGS:
             cases.append((dict(series=label, scene=name, ceiling=dt,
@@ -236,7 +238,7 @@ def main():
                                r['v_max'] <= max(GROWTH * ref['v_max'],
                                                  STOP_SPEED))
     summary = []
-    for label, *_ in series(g_n):
+    for label, *_ in series(g_n, g):
         grp = [r for r in rows if r['series'] == label and not r['limit']]
         ok = [r['C'] for r in grp if r['stable'] and 'C' in r]
         bad = [r['C'] for r in grp if not r['stable'] and 'C' in r]

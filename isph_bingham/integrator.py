@@ -3,6 +3,7 @@
 ``one_timestep`` is pasted by PySPH into generated Cython; the global PPE
 solve is Python, reached through ``self.integrator`` (this object).
 """
+from collections import deque
 from dataclasses import dataclass
 from math import sqrt  # noqa: F401 (compiled code uses libc's sqrt)
 
@@ -13,6 +14,7 @@ from pysph.sph.integrator import Integrator
 from pysph.sph.integrator_step import IntegratorStep
 
 from .parallel import ranks_of
+from .ppe import number_rows
 
 #: the pressure limit reads the largest fluid pressure of this many steps:
 #: the PPE's pressure carries a part that scales as 1 / dt (the correction
@@ -24,7 +26,6 @@ PRESSURE_WINDOW = 10
 #: within this many steps: each is then within 1 / END_STEPS of the step
 #: the rules allow
 END_STEPS = 50
-from .ppe import number_rows
 
 
 @dataclass
@@ -39,7 +40,8 @@ class StepSettings:
     force limit 0.25 sqrt(h / |g|) [s] (inf without one); ``dt_visc``: explicit
     viscous limit [s] (inf when implicit); ``dt_max``: the largest time
     step [s]; ``pressure_cfl``: C of the pressure limit C h / sqrt(p_max /
-    rho0) (0: none) and ``rho0`` its density [kg/m^3]; ``skin``: keep the neighbour lists with this skin (0: no);
+    rho0) (0: none) and ``rho0`` its density [kg/m^3]; ``skin``: keep the
+    neighbour lists with this skin (0: no);
     ``outer``: passes of the viscous solve and the projection per step;
     ``picard``: at most this many viscous solves per pass, eta_eff taken
     again from each solve's velocities, until a solve changes them by
@@ -184,8 +186,9 @@ class ProjectionIntegrator(Integrator):
 
     def configure(self, settings):
         self.settings = settings
-        # the largest fluid pressure of the last PRESSURE_WINDOW steps
-        self.recent_pressure = []
+        # the largest fluid pressure of each of the last PRESSURE_WINDOW
+        # steps
+        self.recent_pressure = deque(maxlen=PRESSURE_WINDOW)
 
     def set_parallel_manager(self, pm):
         super().set_parallel_manager(pm)
@@ -465,12 +468,10 @@ class ProjectionIntegrator(Integrator):
                 umax = max(umax, float(np.sqrt(u2.max())))
                 pmax = max(pmax, float(pa.p[:n].max()))
         dt_cfl = cfl * st.h / umax if umax > 0 else np.inf
-        dt_p = np.inf
-        self.recent_pressure = (self.recent_pressure +
-                                [pmax])[-PRESSURE_WINDOW:]
+        self.recent_pressure.append(pmax)
         pmax = max(self.recent_pressure)
-        if st.pressure_cfl > 0 and pmax > 0:
-            dt_p = st.pressure_cfl * st.h / np.sqrt(pmax / st.rho0)
+        dt_p = (st.pressure_cfl * st.h / np.sqrt(pmax / st.rho0)
+                if st.pressure_cfl > 0 and pmax > 0 else np.inf)
         return float(min(st.dt_max, dt_cfl, st.dt_visc, st.dt_force, dt_p))
 
     # Report ----------------------------------------------------------------
